@@ -1,0 +1,4 @@
+# The `navcore` command line (CONTRACT.md §4-6) and the demos.
+if(NAVCORE_BUILD_IO)
+  add_subdirectory(cli)
+endif()

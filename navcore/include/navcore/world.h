@@ -1,0 +1,228 @@
+// navcore/world.h: the navigation world, its roadmaps and path queries.
+//
+// A NavWorld owns obstacles (polygons, circles, an optional grid layer and an
+// optional outer boundary) and builds, per agent radius and graph kind, an
+// immutable Roadmap on first use. Queries run against a Roadmap with a
+// caller-owned SearchWorkspace, so any number of threads may query one
+// roadmap at once (one workspace per thread). Mutating the world is not
+// thread-safe against anything: do it between queries.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "navcore/grid.h"
+#include "navcore/scene.h"
+#include "navcore/status.h"
+#include "navcore/types.h"
+
+namespace navcore {
+
+/// The library's fixed-point scale: every coordinate is snapped to a multiple
+/// of 1 / kFixedPointScale before any predicate runs. 2^31 keeps |1e9| * scale
+/// below 2^61, so differences fit in int64 and cross products in int128 (exact).
+inline constexpr double kFixedPointScale = 2147483648.0;
+
+/// Which roadmap to build over the free space.
+enum class GraphKind : std::uint8_t {
+  visibility,  ///< exact visibility graph: shortest paths
+  theta,       ///< constrained Θ_m graph (spanner)
+  yao,         ///< constrained Yao_m graph (spanner)
+};
+
+struct GraphSpec {
+  GraphKind kind = GraphKind::visibility;
+  int cones = 0;  ///< m for theta / yao [Limit: >= 2], 0 for visibility
+  friend bool operator==(const GraphSpec&, const GraphSpec&) = default;
+};
+
+/// Parses "visibility", "theta:M" or "yao:M". The message names the bad text.
+Status parse_graph_spec(std::string_view text, GraphSpec* out);
+std::string to_string(const GraphSpec& spec);
+
+/// How a roadmap is built. `sweep` is the production builder (angular sweep,
+/// O(n^2 log n)); `naive` is the O(n^3) reference kept for tests.
+enum class BuildMethod : std::uint8_t { sweep, naive };
+
+struct RoadmapOptions {
+  GraphSpec graph{};
+  double radius = 0.0;  ///< agent radius [Units: world] [Limit: 0 <= r <= 1e9]
+  BuildMethod method = BuildMethod::sweep;
+};
+
+/// Settings of a world. Every field has a working default.
+struct WorldDef {
+  /// A circle obstacle becomes a circumscribed regular polygon whose edges lie
+  /// at most this far outside the circle. [Units: world] [Limit: > 0]
+  double circle_tolerance = 1e-3;
+  /// Inflation by an agent radius approximates the round joins by chords; the
+  /// inflated boundary lies outside the exact Minkowski sum by at most about
+  /// this much, and never inside it (conservative). [Units: world] [Limit: > 0]
+  double arc_tolerance = 1e-3;
+  /// Threads used to build a roadmap; 0 = std::thread::hardware_concurrency().
+  unsigned build_threads = 0;
+};
+
+/// Opaque, generational obstacle handle. Zero is null. Stable while the
+/// obstacle lives; a removed obstacle's handle stays invalid for ever.
+struct ObstacleId {
+  std::uint64_t value = 0;
+  std::uint32_t index() const { return static_cast<std::uint32_t>(value & 0xffffffffu) - 1u; }
+  std::uint32_t generation() const { return static_cast<std::uint32_t>(value >> 32); }
+  bool is_null() const { return value == 0; }
+  friend bool operator==(const ObstacleId&, const ObstacleId&) = default;
+};
+
+class Roadmap;
+class SearchWorkspace;
+
+enum class SearchAlgorithm : std::uint8_t { astar, dijkstra };
+
+/// One path request.
+struct PathQuery {
+  Vec2 start;
+  Vec2 goal;
+  SearchAlgorithm algorithm = SearchAlgorithm::astar;
+  /// Move a blocked start or goal to the nearest free point (on the blocked
+  /// region's boundary) instead of failing with start_blocked / goal_blocked.
+  bool snap_to_free = false;
+};
+
+/// The answer to a path request.
+struct PathResult {
+  /// ok ("found"), unreachable, start_blocked, goal_blocked, invalid_input.
+  StatusCode status = StatusCode::invalid_input;
+  std::string message;             ///< why, when status is not ok
+  double length = 0.0;             ///< Euclidean length of `path` [Units: world]
+  std::vector<Vec2> path;          ///< start, bends..., goal (start == goal: one point)
+  std::uint64_t expanded = 0;      ///< search node expansions
+  Vec2 start_used;                 ///< the start after snapping (== start otherwise)
+  Vec2 goal_used;                  ///< the goal after snapping
+  std::uint64_t roadmap_version = 0;  ///< the world version the roadmap was built from
+};
+
+/// An immutable roadmap over the free space of one agent radius.
+class Roadmap {
+ public:
+  struct Stats {
+    std::size_t ring_vertices = 0;   ///< vertices of the blocked region's boundary
+    std::size_t ring_edges = 0;      ///< edges of the blocked region's boundary
+    std::size_t nodes = 0;           ///< roadmap vertices (convex corners)
+    std::size_t edges = 0;           ///< undirected roadmap edges
+    double free_space_ms = 0.0;      ///< union / inflation / indexing time
+    double graph_ms = 0.0;           ///< roadmap edge construction time
+    std::size_t memory_bytes = 0;    ///< geometry + index + graph
+  };
+
+  ~Roadmap();
+  Roadmap(const Roadmap&) = delete;
+  Roadmap& operator=(const Roadmap&) = delete;
+
+  const RoadmapOptions& options() const;
+  const Stats& stats() const;
+  std::uint64_t world_version() const;
+
+  std::size_t node_count() const;
+  Vec2 node_position(std::uint32_t node) const;
+  /// Neighbours of a node, and the matching edge lengths.
+  std::span<const std::uint32_t> neighbors(std::uint32_t node) const;
+  std::span<const double> neighbor_lengths(std::uint32_t node) const;
+  /// Every undirected edge once, (i, j) with i < j, sorted.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> edge_list() const;
+
+  /// True when the point lies in the interior of the blocked region (or outside the boundary).
+  bool is_blocked(Vec2 p) const;
+  /// True when the segment is a valid path piece by CONTRACT.md §3 (exact).
+  bool segment_valid(Vec2 a, Vec2 b) const;
+  /// True when the whole polyline is valid (every piece, and every bend).
+  bool path_valid(std::span<const Vec2> path) const;
+  /// The blocked region's boundary rings (blocked on the left), for drawing and checks.
+  std::vector<Ring> boundary_rings() const;
+
+  /// Internal representation; defined in the library's sources.
+  struct Impl;
+  const Impl& impl() const { return *impl_; }
+  explicit Roadmap(std::unique_ptr<Impl> impl);
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Per-thread search memory. Reused across queries: once warmed up on a
+/// roadmap, a query does not allocate per node expansion.
+class SearchWorkspace {
+ public:
+  SearchWorkspace();
+  ~SearchWorkspace();
+  SearchWorkspace(SearchWorkspace&&) noexcept;
+  SearchWorkspace& operator=(SearchWorkspace&&) noexcept;
+  struct Impl;
+  Impl& impl() { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Shortest (visibility) or spanner (theta/yao) path on a roadmap. Read-only on
+/// the roadmap: safe from many threads with one workspace each.
+PathResult find_path(const Roadmap& roadmap, SearchWorkspace& workspace, const PathQuery& query);
+
+/// The navigation world.
+class NavWorld {
+ public:
+  explicit NavWorld(WorldDef def = {});
+  ~NavWorld();
+  NavWorld(NavWorld&&) noexcept;
+  NavWorld& operator=(NavWorld&&) noexcept;
+
+  const WorldDef& def() const;
+
+  /// Replaces the world's contents with a scene's boundary and obstacles (validated first;
+  /// on error the world is unchanged). Obstacle handles are returned in scene order.
+  Status load_scene(const Scene& scene, std::vector<ObstacleId>* ids = nullptr);
+
+  /// The walkable region's outline (validated); without one the plane is unbounded.
+  Status set_boundary(const Ring& boundary);
+  void clear_boundary();
+  const std::optional<Ring>& boundary() const;
+
+  /// A static layer of blocked cells (e.g. a Moving AI map). Without an explicit
+  /// boundary, the grid's rectangle bounds the walkable region.
+  Status set_grid(GridMap grid);
+  void clear_grid();
+
+  /// Adds a validated obstacle. On error nothing is added and `out` is untouched.
+  Status add_obstacle(ObstacleDef obstacle, ObstacleId* out = nullptr);
+  Status remove_obstacle(ObstacleId id);
+  /// Replaces an obstacle's shape (its id string is kept when the new one is empty).
+  Status move_obstacle(ObstacleId id, ObstacleDef new_shape);
+  bool is_valid(ObstacleId id) const;
+  const ObstacleDef* obstacle(ObstacleId id) const;
+  /// The live obstacle with this id string (first added), or a null handle.
+  ObstacleId find_obstacle(std::string_view id) const;
+  std::size_t obstacle_count() const;
+  /// Live obstacle handles in the order they were added.
+  std::vector<ObstacleId> obstacle_ids() const;
+
+  /// Counts changes to the world's geometry (boundary, grid, obstacles).
+  std::uint64_t version() const;
+
+  /// The roadmap for these options, built now if it is missing or out of date.
+  Status roadmap(const RoadmapOptions& options, std::shared_ptr<const Roadmap>* out);
+
+  /// Convenience: roadmap(options) then find_path with the world's own workspace.
+  PathResult find_path(const PathQuery& query, const RoadmapOptions& options = {});
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace navcore

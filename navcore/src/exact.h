@@ -1,0 +1,102 @@
+// exact.h (internal): the fixed-point plane on which every predicate is exact.
+//
+// Coordinates are snapped to multiples of 1/kFixedPointScale (2^-31) and held
+// as int64. With |coordinate| <= 1e9 a snapped value is below 2^61, so a
+// difference of two fits in int64 (< 2^62) and a product of two differences
+// in int128 (< 2^124): orientation, dot products and comparisons of squared
+// lengths are computed without rounding. No epsilon decides anything.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+#include "navcore/types.h"
+#include "navcore/world.h"
+
+namespace navcore::detail {
+
+using i64 = std::int64_t;
+using i128 = __int128;
+
+struct IPoint {
+  i64 x = 0;
+  i64 y = 0;
+  friend bool operator==(const IPoint&, const IPoint&) = default;
+  friend bool operator<(const IPoint& a, const IPoint& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); }
+};
+
+/// Snaps a world coordinate (finite, |v| <= kMaxCoordinate + margin) to the fixed-point grid.
+inline i64 to_fixed(double v) { return static_cast<i64>(std::llround(v * kFixedPointScale)); }
+inline IPoint to_fixed(Vec2 p) { return {to_fixed(p.x), to_fixed(p.y)}; }
+inline double to_world(i64 v) { return static_cast<double>(v) / kFixedPointScale; }
+inline Vec2 to_world(IPoint p) { return {to_world(p.x), to_world(p.y)}; }
+
+inline int sign(i128 v) { return (v > 0) - (v < 0); }
+
+/// Cross product of the vectors a and b (exact).
+inline i128 cross(i64 ax, i64 ay, i64 bx, i64 by) { return static_cast<i128>(ax) * by - static_cast<i128>(ay) * bx; }
+
+/// Sign of the turn a -> b -> c: +1 counter-clockwise (c left of a->b), -1 clockwise, 0 collinear.
+inline int orient(IPoint a, IPoint b, IPoint c) { return sign(cross(b.x - a.x, b.y - a.y, c.x - a.x, c.y - a.y)); }
+
+/// Sign of the cross product of the directions u and v (as vectors).
+inline int cross_sign(IPoint u, IPoint v) { return sign(cross(u.x, u.y, v.x, v.y)); }
+
+inline i128 dot(i64 ax, i64 ay, i64 bx, i64 by) { return static_cast<i128>(ax) * bx + static_cast<i128>(ay) * by; }
+
+inline IPoint sub(IPoint a, IPoint b) { return {a.x - b.x, a.y - b.y}; }
+
+/// Squared length of b - a. Differences are below 2^62, so each square is below 2^124
+/// and their sum below 2^125: exact in int128.
+inline i128 dist2(IPoint a, IPoint b) {
+  const i64 dx = b.x - a.x, dy = b.y - a.y;
+  return static_cast<i128>(dx) * dx + static_cast<i128>(dy) * dy;
+}
+
+/// Euclidean distance in world units (rounded once per coordinate and once by sqrt).
+inline double world_distance(IPoint a, IPoint b) {
+  return std::hypot(static_cast<double>(b.x - a.x), static_cast<double>(b.y - a.y)) / kFixedPointScale;
+}
+
+/// True when c lies strictly between a and b on the segment ab (assumes orient(a,b,c) == 0).
+inline bool strictly_between(IPoint a, IPoint b, IPoint c) {
+  return dot(c.x - a.x, c.y - a.y, b.x - a.x, b.y - a.y) > 0 && dot(c.x - b.x, c.y - b.y, a.x - b.x, a.y - b.y) > 0;
+}
+
+/// True when c lies on the closed segment ab (exact).
+inline bool on_segment(IPoint a, IPoint b, IPoint c) {
+  if (orient(a, b, c) != 0) return false;
+  return dot(c.x - a.x, c.y - a.y, b.x - a.x, b.y - a.y) >= 0 && dot(c.x - b.x, c.y - b.y, a.x - b.x, a.y - b.y) >= 0;
+}
+
+/// True when the open segments ab and cd cross at a single interior point of both
+/// (a proper, transversal crossing).
+inline bool proper_crossing(IPoint a, IPoint b, IPoint c, IPoint d) {
+  const int o1 = orient(a, b, c), o2 = orient(a, b, d);
+  if (o1 == 0 || o2 == 0 || o1 == o2) return false;
+  const int o3 = orient(c, d, a), o4 = orient(c, d, b);
+  return o3 != 0 && o4 != 0 && o3 != o4;
+}
+
+/// True when the closed segments ab and cd share at least one point.
+inline bool segments_intersect(IPoint a, IPoint b, IPoint c, IPoint d) {
+  const int o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
+  if (o1 != o2 && o3 != o4 && !(o1 == 0 && o2 == 0)) {
+    if (o1 * o2 <= 0 && o3 * o4 <= 0) return true;
+  }
+  return on_segment(a, b, c) || on_segment(a, b, d) || on_segment(c, d, a) || on_segment(c, d, b);
+}
+
+/// Half of the plane a direction belongs to, for exact angular sorting:
+/// 0 for angles in [0, pi), 1 for [pi, 2 pi).
+inline int half_of(IPoint d) { return (d.y < 0 || (d.y == 0 && d.x < 0)) ? 1 : 0; }
+
+/// Exact counter-clockwise angular order of non-zero directions, starting at
+/// the positive x axis: true when u comes strictly before v.
+inline bool angle_less(IPoint u, IPoint v) {
+  const int hu = half_of(u), hv = half_of(v);
+  if (hu != hv) return hu < hv;
+  return cross_sign(u, v) > 0;
+}
+
+}  // namespace navcore::detail

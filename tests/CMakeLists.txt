@@ -1,0 +1,45 @@
+# Tests: one GoogleTest binary per folder, every case registered with CTest.
+# Data: the bundled assets/ and the shared Moving AI maps. The maps are read in
+# place (never copied): NAVCORE_MOVINGAI_DIR at configure time, or the
+# environment variable of the same name at run time, overrides the default.
+set(NAVCORE_MOVINGAI_DIR "${PROJECT_SOURCE_DIR}/../shared/movingai" CACHE PATH "Moving AI maps and scenarios")
+
+if(NAVCORE_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+
+  function(navcore_add_test_dir dir)
+    file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+    if(NOT sources)
+      return()
+    endif()
+    set(target navcore_${dir}_tests)
+    add_executable(${target} ${sources})
+    target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/navcore/src ${CMAKE_CURRENT_SOURCE_DIR}/support)
+    target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
+    target_compile_definitions(${target} PRIVATE
+      NAVCORE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
+      NAVCORE_MOVINGAI_DIR="${NAVCORE_MOVINGAI_DIR}")
+    navcore_target_warnings(${target})
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  endfunction()
+
+  navcore_add_test_dir(unit navcore::navcore)
+  if(NAVCORE_BUILD_IO)
+    navcore_add_test_dir(io navcore::io)
+    navcore_add_test_dir(scenario navcore::io)
+  endif()
+  if(NAVCORE_BUILD_BOX2D)
+    navcore_add_test_dir(box2d navcore::box2d)
+  endif()
+  if(NAVCORE_BUILD_DEMOS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
+    add_subdirectory(cli)
+  endif()
+endif()
+
+if(NAVCORE_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()
+if(NAVCORE_BUILD_FUZZ AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/CMakeLists.txt)
+  add_subdirectory(fuzz)
+endif()
