@@ -81,9 +81,7 @@ inline bool proper_crossing(IPoint a, IPoint b, IPoint c, IPoint d) {
 /// True when the closed segments ab and cd share at least one point.
 inline bool segments_intersect(IPoint a, IPoint b, IPoint c, IPoint d) {
   const int o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
-  if (o1 != o2 && o3 != o4 && !(o1 == 0 && o2 == 0)) {
-    if (o1 * o2 <= 0 && o3 * o4 <= 0) return true;
-  }
+  if (o1 * o2 < 0 && o3 * o4 < 0) return true;
   return on_segment(a, b, c) || on_segment(a, b, d) || on_segment(c, d, a) || on_segment(c, d, b);
 }
 
