@@ -16,7 +16,8 @@
 namespace navcore::detail {
 
 using i64 = std::int64_t;
-using i128 = __int128;
+// __int128 is a GCC/Clang extension (both compilers we support); __extension__ keeps -Wpedantic quiet.
+__extension__ using i128 = __int128;
 
 struct IPoint {
   i64 x = 0;

@@ -1,0 +1,397 @@
+// free_space.cpp: building the exact free-space structure and its predicates.
+#include "free_space.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace navcore::detail {
+
+namespace {
+
+// Position of direction u in the counter-clockwise order that starts at
+// `base`: 0 for angles in [0, 180), 1 for [180, 360).
+int half_from(IPoint base, IPoint u) {
+  const int c = cross_sign(base, u);
+  if (c > 0) return 0;
+  if (c < 0) return 1;
+  return dot(base.x, base.y, u.x, u.y) > 0 ? 0 : 1;
+}
+
+bool same_direction(IPoint u, IPoint v) { return cross_sign(u, v) == 0 && dot(u.x, u.y, v.x, v.y) > 0; }
+
+// Counter-clockwise angle from u to v is at least 180 degrees (v == u counts as 0).
+bool gap_at_least_half_turn(IPoint u, IPoint v) {
+  const int c = cross_sign(u, v);
+  if (c < 0) return true;
+  if (c > 0) return false;
+  return dot(u.x, u.y, v.x, v.y) < 0;
+}
+bool gap_exactly_half_turn(IPoint u, IPoint v) { return cross_sign(u, v) == 0 && dot(u.x, u.y, v.x, v.y) < 0; }
+
+// Removes repeated points, straight-through vertices and zero-width spikes.
+void simplify_ring(std::vector<IPoint>& ring) {
+  bool changed = true;
+  while (changed && ring.size() >= 3) {
+    changed = false;
+    std::vector<IPoint> out;
+    out.reserve(ring.size());
+    const std::size_t n = ring.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const IPoint prev = out.empty() ? ring[(i + n - 1) % n] : out.back();
+      const IPoint cur = ring[i];
+      const IPoint next = ring[(i + 1) % n];
+      if (cur == prev || cur == next || orient(prev, cur, next) == 0) {
+        changed = true;  // collinear (straight or spike) or repeated: drop the vertex
+        continue;
+      }
+      out.push_back(cur);
+    }
+    ring.swap(out);
+  }
+  if (ring.size() < 3) ring.clear();
+}
+
+}  // namespace
+
+bool angle_less_from(IPoint base, IPoint u, IPoint v) {
+  const int hu = half_from(base, u), hv = half_from(base, v);
+  if (hu != hv) return hu < hv;
+  return cross_sign(u, v) > 0;
+}
+
+bool strictly_inside_wedge(IPoint d, IPoint r1, IPoint r2) {
+  if (same_direction(d, r1) || same_direction(d, r2)) return false;
+  if (same_direction(r1, r2)) return false;
+  // d is inside iff, going counter-clockwise from r1, we meet d before r2.
+  return angle_less_from(r1, d, r2);
+}
+
+// ---------------------------------------------------------------- EdgeGrid
+
+void EdgeGrid::build(std::span<const IPoint> points, std::span<const BoundaryEdge> edges) {
+  offsets_.clear();
+  items_.clear();
+  nx_ = ny_ = 0;
+  if (edges.empty()) return;
+  i64 min_x = points[edges[0].a].x, max_x = min_x, min_y = points[edges[0].a].y, max_y = min_y;
+  for (const auto& e : edges) {
+    for (std::uint32_t v : {e.a, e.b}) {
+      min_x = std::min(min_x, points[v].x);
+      max_x = std::max(max_x, points[v].x);
+      min_y = std::min(min_y, points[v].y);
+      max_y = std::max(max_y, points[v].y);
+    }
+  }
+  origin_x_ = min_x;
+  origin_y_ = min_y;
+  const double w = static_cast<double>(max_x - min_x), h = static_cast<double>(max_y - min_y);
+  // About one edge per cell: cell side from the average edge length and the
+  // area, at most 2048 cells per side.
+  double total_len = 0.0;
+  for (const auto& e : edges) {
+    total_len += std::hypot(static_cast<double>(points[e.b].x - points[e.a].x),
+                            static_cast<double>(points[e.b].y - points[e.a].y));
+  }
+  const double avg_len = total_len / static_cast<double>(edges.size());
+  const double by_area = std::sqrt(std::max(w * h, 1.0) / static_cast<double>(edges.size()));
+  double cell = std::max({avg_len, by_area, std::max(w, h) / 2048.0, 1.0});
+  cell_ = cell;
+  nx_ = std::max(1, static_cast<int>(std::ceil(w / cell)) + 1);
+  ny_ = std::max(1, static_cast<int>(std::ceil(h / cell)) + 1);
+  nx_ = std::min(nx_, 2049);
+  ny_ = std::min(ny_, 2049);
+  // Rounding in the double-valued cell walk is far below a millionth of a
+  // cell plus a few fixed-point units; that padding makes the walk conservative.
+  pad_ = cell_ * 1e-6 + 4.0;
+  const std::size_t cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
+  std::vector<std::uint32_t> counts(cells + 1, 0);
+  auto walk = [&](const BoundaryEdge& e, auto&& visit) {
+    for_cells_of_segment(static_cast<double>(points[e.a].x - origin_x_), static_cast<double>(points[e.a].y - origin_y_),
+                         static_cast<double>(points[e.b].x - origin_x_), static_cast<double>(points[e.b].y - origin_y_),
+                         visit);
+  };
+  for (const auto& e : edges) {
+    walk(e, [&](std::size_t c) {
+      ++counts[c];
+      return true;
+    });
+  }
+  offsets_.assign(cells + 1, 0);
+  for (std::size_t c = 0; c < cells; ++c) offsets_[c + 1] = offsets_[c] + counts[c];
+  items_.resize(offsets_[cells]);
+  std::vector<std::uint32_t> fill(offsets_.begin(), offsets_.end() - 1);
+  for (std::uint32_t i = 0; i < edges.size(); ++i) {
+    walk(edges[i], [&](std::size_t c) {
+      items_[fill[c]++] = i;
+      return true;
+    });
+  }
+}
+
+// ---------------------------------------------------------------- FreeSpace
+
+void FreeSpace::build(std::vector<std::vector<IPoint>> rings, bool bounded) {
+  bounded_ = bounded;
+  for (auto& r : rings) simplify_ring(r);
+  rings.erase(std::remove_if(rings.begin(), rings.end(), [](const auto& r) { return r.empty(); }), rings.end());
+
+  // 1. Unique locations.
+  std::vector<IPoint> pts;
+  for (const auto& r : rings) pts.insert(pts.end(), r.begin(), r.end());
+  std::sort(pts.begin(), pts.end());
+  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
+
+  // 2. Split ring edges at locations lying strictly inside them (T-junctions,
+  // where one ring touches another's edge), so that every point where rings
+  // meet is a location of each ring involved.
+  {
+    std::vector<BoundaryEdge> tmp_edges;
+    std::vector<IPoint> tmp_pts = pts;
+    // A grid of the points, built as degenerate edges, finds candidates fast.
+    std::vector<BoundaryEdge> point_items(pts.size());
+    for (std::uint32_t i = 0; i < pts.size(); ++i) point_items[i] = {i, i};
+    EdgeGrid point_grid;
+    point_grid.build(pts, point_items);
+    std::vector<std::uint32_t> hits;
+    for (auto& ring : rings) {
+      std::vector<IPoint> out;
+      out.reserve(ring.size());
+      const std::size_t n = ring.size();
+      for (std::size_t i = 0; i < n; ++i) {
+        const IPoint a = ring[i], b = ring[(i + 1) % n];
+        out.push_back(a);
+        hits.clear();
+        point_grid.for_each_near_segment(a, b, [&](std::uint32_t k) {
+          const IPoint c = pts[k];
+          if (!(c == a) && !(c == b) && orient(a, b, c) == 0 && strictly_between(a, b, c)) hits.push_back(k);
+          return true;
+        });
+        if (hits.empty()) continue;
+        std::sort(hits.begin(), hits.end());
+        hits.erase(std::unique(hits.begin(), hits.end()), hits.end());
+        std::sort(hits.begin(), hits.end(), [&](std::uint32_t u, std::uint32_t v) { return dist2(a, pts[u]) < dist2(a, pts[v]); });
+        for (std::uint32_t k : hits) out.push_back(pts[k]);
+      }
+      ring.swap(out);
+    }
+  }
+
+  // 3. Locations, edges and wedges.
+  locations_.assign(pts.size(), Location{});
+  for (std::size_t i = 0; i < pts.size(); ++i) locations_[i].p = pts[i];
+  auto loc_of = [&](IPoint p) {
+    return static_cast<std::uint32_t>(std::lower_bound(pts.begin(), pts.end(), p) - pts.begin());
+  };
+  edges_.clear();
+  struct RawWedge {
+    std::uint32_t loc;
+    Wedge w;
+  };
+  std::vector<RawWedge> raw;
+  for (const auto& ring : rings) {
+    const std::size_t n = ring.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const IPoint prev = ring[(i + n - 1) % n], cur = ring[i], next = ring[(i + 1) % n];
+      const std::uint32_t l = loc_of(cur);
+      edges_.push_back({l, loc_of(next)});
+      // The blocked side is left of prev->cur and of cur->next, so seen from
+      // cur it runs counter-clockwise from the direction of next to that of prev.
+      raw.push_back({l, Wedge{sub(next, cur), sub(prev, cur)}});
+    }
+  }
+  std::sort(raw.begin(), raw.end(), [](const RawWedge& x, const RawWedge& y) {
+    if (x.loc != y.loc) return x.loc < y.loc;
+    return angle_less(x.w.r1, y.w.r1);
+  });
+  wedges_.clear();
+  wedges_.reserve(raw.size());
+  for (std::size_t i = 0; i < raw.size();) {
+    std::size_t j = i;
+    Location& L = locations_[raw[i].loc];
+    L.first_wedge = static_cast<std::uint32_t>(wedges_.size());
+    while (j < raw.size() && raw[j].loc == raw[i].loc) wedges_.push_back(raw[j++].w);
+    L.wedge_count = static_cast<std::uint32_t>(j - i);
+    // The wedges are sorted by their start direction and have disjoint
+    // interiors. They fit in a sector < 180 iff one of the gaps between
+    // consecutive wedges (cyclically) exceeds 180; then the hull runs from the
+    // wedge after that gap to the wedge before it.
+    L.hull = HullKind::none;
+    const std::uint32_t k = L.wedge_count;
+    for (std::uint32_t g = 0; g < k; ++g) {
+      const Wedge& before = wedges_[L.first_wedge + g];
+      const Wedge& after = wedges_[L.first_wedge + (g + 1) % k];
+      if (!gap_at_least_half_turn(before.r2, after.r1)) continue;
+      if (k == 1 && same_direction(before.r2, after.r1)) continue;  // a full turn cannot happen
+      L.hull = gap_exactly_half_turn(before.r2, after.r1) ? HullKind::flat : HullKind::convex;
+      L.hull_start = after.r1;
+      L.hull_end = before.r2;
+      break;
+    }
+    i = j;
+  }
+
+  // 4. Incident edges per location.
+  incident_offsets_.assign(locations_.size() + 1, 0);
+  for (const auto& e : edges_) {
+    ++incident_offsets_[e.a + 1];
+    ++incident_offsets_[e.b + 1];
+  }
+  for (std::size_t i = 0; i < locations_.size(); ++i) incident_offsets_[i + 1] += incident_offsets_[i];
+  incident_.assign(incident_offsets_.back(), 0);
+  {
+    std::vector<std::uint32_t> fill(incident_offsets_.begin(), incident_offsets_.end() - 1);
+    for (std::uint32_t i = 0; i < edges_.size(); ++i) {
+      incident_[fill[edges_[i].a]++] = i;
+      incident_[fill[edges_[i].b]++] = i;
+    }
+  }
+  rings_ = std::move(rings);
+
+  // 5. Spatial index.
+  grid_.build(pts, edges_);
+}
+
+std::int64_t FreeSpace::find_location(IPoint p) const {
+  auto it = std::lower_bound(locations_.begin(), locations_.end(), p,
+                             [](const Location& l, const IPoint& q) { return l.p < q; });
+  if (it == locations_.end() || !(it->p == p)) return -1;
+  return it - locations_.begin();
+}
+
+bool FreeSpace::point_blocked_by_parity(IPoint p) const {
+  // Crossings of the ray from p towards +x, with the half-open rule on y so
+  // that a vertex on the ray's line is counted once. Each edge is counted once
+  // even when the grid lists it in several cells.
+  thread_local std::vector<std::uint32_t> candidates;
+  candidates.clear();
+  grid_.for_each_right_of(p, [&](std::uint32_t e) { candidates.push_back(e); });
+  std::sort(candidates.begin(), candidates.end());
+  candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+  bool odd = false;
+  for (std::uint32_t e : candidates) {
+    const IPoint u = edge_from(e), v = edge_to(e);
+    if ((u.y > p.y) == (v.y > p.y)) continue;
+    const int o = orient(u, v, p);
+    if (v.y > u.y ? o > 0 : o < 0) odd = !odd;
+  }
+  // Inside an odd number of rings: with an outer boundary, that is inside the
+  // walkable outline (free); without one, inside an obstacle (blocked).
+  return odd != bounded_;
+}
+
+PointContext FreeSpace::classify(IPoint p) const {
+  PointContext ctx;
+  ctx.p = p;
+  const std::int64_t loc = find_location(p);
+  if (loc >= 0) {
+    ctx.kind = PointContext::Kind::on_location;
+    ctx.index = static_cast<std::uint32_t>(loc);
+    return ctx;
+  }
+  bool found = false;
+  grid_.for_each_near_point(p, [&](std::uint32_t e) {
+    if (found) return;
+    if (on_segment(edge_from(e), edge_to(e), p)) {
+      found = true;
+      ctx.kind = PointContext::Kind::on_edge;
+      ctx.index = e;
+    }
+  });
+  if (found) return ctx;
+  ctx.kind = point_blocked_by_parity(p) ? PointContext::Kind::blocked : PointContext::Kind::free;
+  return ctx;
+}
+
+bool FreeSpace::passes_through(std::uint32_t loc, IPoint d) const {
+  const Location& L = locations_[loc];
+  switch (L.hull) {
+    case HullKind::none:
+      return false;
+    case HullKind::flat:
+      // The wedges fill a closed half-plane: only its bounding line passes.
+      return cross_sign(d, L.hull_start) == 0;
+    case HullKind::convex: {
+      // The hull is under 180 degrees, so it lies in a closed side of the line
+      // iff both of its bounding directions do.
+      const int s1 = cross_sign(d, L.hull_start), s2 = cross_sign(d, L.hull_end);
+      return (s1 >= 0 && s2 >= 0) || (s1 <= 0 && s2 <= 0);
+    }
+  }
+  return false;
+}
+
+bool FreeSpace::direction_free(const PointContext& at, IPoint d) const {
+  switch (at.kind) {
+    case PointContext::Kind::free:
+      return true;
+    case PointContext::Kind::blocked:
+      return false;
+    case PointContext::Kind::on_edge: {
+      // Blocked is left of the edge: d may not point strictly to the left.
+      const IPoint dir = sub(edge_to(at.index), edge_from(at.index));
+      return cross_sign(dir, d) <= 0;
+    }
+    case PointContext::Kind::on_location: {
+      const Location& L = locations_[at.index];
+      for (std::uint32_t k = 0; k < L.wedge_count; ++k) {
+        const Wedge& w = wedges_[L.first_wedge + k];
+        if (strictly_inside_wedge(d, w.r1, w.r2)) return false;
+      }
+      return true;
+    }
+  }
+  return false;
+}
+
+bool FreeSpace::edge_blocks_segment(std::uint32_t e, IPoint a, IPoint b) const {
+  const BoundaryEdge& E = edges_[e];
+  const IPoint u = locations_[E.a].p, v = locations_[E.b].p;
+  const int ou = orient(a, b, u), ov = orient(a, b, v);
+  if (ou != 0 && ov != 0) {
+    if (ou == ov) return false;
+    const int oa = orient(u, v, a), ob = orient(u, v, b);
+    return oa != 0 && ob != 0 && oa != ob;  // transversal crossing of both interiors
+  }
+  // An edge end on the segment's line: if it lies strictly inside the segment,
+  // the location decides (fact 1).
+  const IPoint d = sub(b, a);
+  if (ou == 0 && strictly_between(a, b, u) && !passes_through(E.a, d)) return true;
+  if (ov == 0 && strictly_between(a, b, v) && !passes_through(E.b, d)) return true;
+  return false;
+}
+
+bool FreeSpace::segment_interior_clear(IPoint a, IPoint b) const {
+  if (a == b) return true;
+  return grid_.for_each_near_segment(a, b, [&](std::uint32_t e) { return !edge_blocks_segment(e, a, b); });
+}
+
+bool FreeSpace::segment_interior_clear_naive(IPoint a, IPoint b) const {
+  if (a == b) return true;
+  for (std::uint32_t e = 0; e < edges_.size(); ++e) {
+    if (edge_blocks_segment(e, a, b)) return false;
+  }
+  return true;
+}
+
+bool FreeSpace::segment_valid(IPoint a, IPoint b) const {
+  const PointContext ca = classify(a), cb = classify(b);
+  if (ca.kind == PointContext::Kind::blocked || cb.kind == PointContext::Kind::blocked) return false;
+  if (a == b) return true;
+  if (!direction_free(ca, sub(b, a)) || !direction_free(cb, sub(a, b))) return false;
+  if (!segment_interior_clear(a, b)) return false;
+  // A segment between two free points that crosses nothing can still lie in
+  // the blocked interior only if both ends are on the boundary; the direction
+  // tests above exclude leaving into the interior, so it is free.
+  return true;
+}
+
+std::size_t FreeSpace::memory_bytes() const {
+  std::size_t bytes = locations_.capacity() * sizeof(Location) + wedges_.capacity() * sizeof(Wedge) +
+                      edges_.capacity() * sizeof(BoundaryEdge) + incident_offsets_.capacity() * 4 +
+                      incident_.capacity() * 4 + grid_.memory_bytes();
+  for (const auto& r : rings_) bytes += r.capacity() * sizeof(IPoint);
+  return bytes;
+}
+
+}  // namespace navcore::detail

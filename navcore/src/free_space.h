@@ -1,0 +1,264 @@
+// free_space.h (internal): the free region of one agent radius as exact
+// fixed-point geometry, with the local structure that visibility needs.
+//
+// The blocked region's boundary is a set of rings whose edges all have the
+// blocked side on their LEFT. Vertices at the same point are merged into one
+// *location*; around a location the blocked region is a set of closed
+// *wedges* (one per ring corner there), with disjoint interiors.
+//
+// Two facts carry the whole visibility graph:
+//  1. A straight piece of path may pass through a location only if every
+//     wedge there lies in one closed half-plane of the piece's line
+//     (CONTRACT.md §3: one side of the path must be free near every point;
+//     two cells touching diagonally put blocked area on both sides, so the
+//     pinch is closed).
+//  2. A shortest path bends only at a location whose wedges fit together in a
+//     sector of less than 180 degrees (their angular *hull*), wrapping around
+//     that hull: a path bending anywhere else, or the other way round, can be
+//     shortened by a small push into free space. Reflex corners (a wedge over
+//     180 degrees, the free space's convex corners) and pinch points therefore
+//     never appear as bends: only "convex" locations are roadmap nodes, and an
+//     edge leaving a node must be tangent to its hull (fact 1 at its ends).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "exact.h"
+
+namespace navcore::detail {
+
+/// A blocked wedge at a location: directions from r1 counter-clockwise to r2
+/// (both non-zero direction vectors, closed). Its angle lies in (0, 360).
+struct Wedge {
+  IPoint r1;
+  IPoint r2;
+};
+
+enum class HullKind : std::uint8_t {
+  none,    ///< the wedges do not fit in a closed half-plane: no path passes through
+  flat,    ///< they fit in exactly a half-plane: only the bounding line passes
+  convex,  ///< they fit in a sector < 180 degrees: a roadmap node
+};
+
+struct Location {
+  IPoint p;
+  HullKind hull = HullKind::none;
+  IPoint hull_start;  ///< direction where the hull begins (counter-clockwise order)
+  IPoint hull_end;    ///< direction where it ends
+  std::uint32_t first_wedge = 0;
+  std::uint32_t wedge_count = 0;
+};
+
+/// A boundary edge between two locations; the blocked side is on the left of a -> b.
+struct BoundaryEdge {
+  std::uint32_t a;
+  std::uint32_t b;
+};
+
+/// Uniform grid over the boundary edges: a cell lists every edge that may meet
+/// it. Cell membership is conservative (padded), so the candidate sets it
+/// returns are supersets; the exact predicates decide.
+class EdgeGrid {
+ public:
+  void build(std::span<const IPoint> points, std::span<const BoundaryEdge> edges);
+
+  /// Calls f(edge_index) for every edge registered in a cell the segment ab may
+  /// touch (an edge can be reported more than once). f returns false to stop;
+  /// the function then returns false.
+  template <class F>
+  bool for_each_near_segment(IPoint a, IPoint b, F&& f) const;
+
+  /// Calls f(edge_index) for every edge in the cells of p's row from p's column
+  /// to the right end (duplicates possible).
+  template <class F>
+  void for_each_right_of(IPoint p, F&& f) const;
+
+  /// Calls f(edge_index) for the edges in p's cell (and the padded neighbours).
+  template <class F>
+  void for_each_near_point(IPoint p, F&& f) const;
+
+  std::size_t memory_bytes() const { return offsets_.capacity() * 4 + items_.capacity() * 4; }
+  bool empty() const { return nx_ == 0; }
+
+ private:
+  template <class F>
+  void for_cells_of_segment(double ax, double ay, double bx, double by, F&& f) const;
+  int col_of(double x) const;
+  int row_of(double y) const;
+
+  i64 origin_x_ = 0, origin_y_ = 0;
+  double cell_ = 1.0;
+  double pad_ = 0.0;
+  int nx_ = 0, ny_ = 0;
+  std::vector<std::uint32_t> offsets_;  // nx * ny + 1
+  std::vector<std::uint32_t> items_;
+};
+
+/// Where a query point lies.
+struct PointContext {
+  enum class Kind : std::uint8_t { free, blocked, on_location, on_edge } kind = Kind::free;
+  std::uint32_t index = 0;  ///< location or edge index
+  IPoint p;
+};
+
+class FreeSpace {
+ public:
+  /// Builds from rings whose edges have the blocked side on the left.
+  /// `bounded`: the region outside every ring's reach is blocked (an outer
+  /// boundary exists); otherwise the plane is open at infinity.
+  void build(std::vector<std::vector<IPoint>> rings, bool bounded);
+
+  bool bounded() const { return bounded_; }
+  std::span<const Location> locations() const { return locations_; }
+  std::span<const Wedge> wedges() const { return wedges_; }
+  std::span<const BoundaryEdge> edges() const { return edges_; }
+  std::span<const std::uint32_t> incident_edges(std::uint32_t loc) const {
+    return {incident_.data() + incident_offsets_[loc], incident_.data() + incident_offsets_[loc + 1]};
+  }
+  const std::vector<std::vector<IPoint>>& rings() const { return rings_; }
+  IPoint edge_from(std::uint32_t e) const { return locations_[edges_[e].a].p; }
+  IPoint edge_to(std::uint32_t e) const { return locations_[edges_[e].b].p; }
+
+  /// The location at exactly p, or -1.
+  std::int64_t find_location(IPoint p) const;
+  PointContext classify(IPoint p) const;
+
+  /// Fact 1: may a straight piece of direction d (either sense) pass through `loc`?
+  /// For a node this is also the tangency test of an edge leaving it.
+  bool passes_through(std::uint32_t loc, IPoint d) const;
+  /// May a path leave (or arrive at) the point in direction d without entering
+  /// the blocked interior? (d not strictly inside any wedge there.)
+  bool direction_free(const PointContext& at, IPoint d) const;
+
+  /// True when the open segment ab meets no blocked interior and passes every
+  /// location on it (fact 1). The ends' own conditions are the caller's.
+  bool segment_interior_clear(IPoint a, IPoint b) const;
+  /// The same by scanning every edge: the tests' reference.
+  bool segment_interior_clear_naive(IPoint a, IPoint b) const;
+  /// Full validity of a path piece between two arbitrary points (ends included).
+  bool segment_valid(IPoint a, IPoint b) const;
+
+  std::size_t memory_bytes() const;
+
+ private:
+  bool edge_blocks_segment(std::uint32_t e, IPoint a, IPoint b) const;
+  bool point_blocked_by_parity(IPoint p) const;
+
+  bool bounded_ = false;
+  std::vector<Location> locations_;  // sorted by point
+  std::vector<Wedge> wedges_;
+  std::vector<BoundaryEdge> edges_;
+  std::vector<std::uint32_t> incident_offsets_;
+  std::vector<std::uint32_t> incident_;
+  std::vector<std::vector<IPoint>> rings_;  // after splitting, for drawing
+  EdgeGrid grid_;
+};
+
+/// Angular order relative to a base direction: the counter-clockwise angle from
+/// `base` to u is smaller than to v (angles in [0, 360)).
+bool angle_less_from(IPoint base, IPoint u, IPoint v);
+/// d strictly inside the wedge from r1 counter-clockwise to r2.
+bool strictly_inside_wedge(IPoint d, IPoint r1, IPoint r2);
+
+// ---- template implementations ----
+
+inline int EdgeGrid::col_of(double x) const {
+  const double c = x / cell_;
+  if (c < 0) return -1;
+  if (c >= nx_) return nx_;
+  return static_cast<int>(c);
+}
+inline int EdgeGrid::row_of(double y) const {
+  const double r = y / cell_;
+  if (r < 0) return -1;
+  if (r >= ny_) return ny_;
+  return static_cast<int>(r);
+}
+
+template <class F>
+void EdgeGrid::for_cells_of_segment(double ax, double ay, double bx, double by, F&& f) const {
+  // Walk the columns the segment spans; in each, the rows its y-range covers
+  // over that column's x-interval, everything padded by pad_ so that rounding
+  // can only add cells, never lose one.
+  if (ax > bx) {
+    std::swap(ax, bx);
+    std::swap(ay, by);
+  }
+  const double total_w = cell_ * nx_, total_h = cell_ * ny_;
+  if (bx < -pad_ || ax > total_w + pad_ || std::max(ay, by) < -pad_ || std::min(ay, by) > total_h + pad_) return;
+  int c0 = std::max(0, col_of(ax - pad_));
+  int c1 = std::min(nx_ - 1, col_of(bx + pad_));
+  const double dx = bx - ax;
+  for (int c = c0; c <= c1; ++c) {
+    double x_lo = std::max(ax, c * cell_ - pad_);
+    double x_hi = std::min(bx, (c + 1) * cell_ + pad_);
+    double y_lo, y_hi;
+    if (dx <= 0.0) {
+      y_lo = std::min(ay, by);
+      y_hi = std::max(ay, by);
+    } else {
+      const double t_lo = (x_lo - ax) / dx, t_hi = (x_hi - ax) / dx;
+      const double y1 = ay + (by - ay) * std::clamp(t_lo, 0.0, 1.0);
+      const double y2 = ay + (by - ay) * std::clamp(t_hi, 0.0, 1.0);
+      y_lo = std::min(y1, y2);
+      y_hi = std::max(y1, y2);
+    }
+    int r0 = std::max(0, row_of(y_lo - pad_));
+    int r1 = std::min(ny_ - 1, row_of(y_hi + pad_));
+    for (int r = r0; r <= r1; ++r) {
+      if (!f(static_cast<std::size_t>(r) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(c))) return;
+    }
+  }
+}
+
+template <class F>
+bool EdgeGrid::for_each_near_segment(IPoint a, IPoint b, F&& f) const {
+  if (nx_ == 0) return true;
+  bool keep_going = true;
+  for_cells_of_segment(static_cast<double>(a.x - origin_x_), static_cast<double>(a.y - origin_y_),
+                       static_cast<double>(b.x - origin_x_), static_cast<double>(b.y - origin_y_),
+                       [&](std::size_t cell) {
+                         for (std::uint32_t k = offsets_[cell]; k < offsets_[cell + 1]; ++k) {
+                           if (!f(items_[k])) {
+                             keep_going = false;
+                             return false;
+                           }
+                         }
+                         return true;
+                       });
+  return keep_going;
+}
+
+template <class F>
+void EdgeGrid::for_each_right_of(IPoint p, F&& f) const {
+  if (nx_ == 0) return;
+  const double px = static_cast<double>(p.x - origin_x_), py = static_cast<double>(p.y - origin_y_);
+  const int r0 = std::max(0, row_of(py - pad_)), r1 = std::min(ny_ - 1, row_of(py + pad_));
+  const int c0 = std::max(0, col_of(px - pad_));
+  for (int r = r0; r <= r1; ++r) {
+    for (int c = c0; c < nx_; ++c) {
+      const std::size_t cell = static_cast<std::size_t>(r) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(c);
+      for (std::uint32_t k = offsets_[cell]; k < offsets_[cell + 1]; ++k) f(items_[k]);
+    }
+  }
+}
+
+template <class F>
+void EdgeGrid::for_each_near_point(IPoint p, F&& f) const {
+  if (nx_ == 0) return;
+  const double px = static_cast<double>(p.x - origin_x_), py = static_cast<double>(p.y - origin_y_);
+  const int r0 = std::max(0, row_of(py - pad_)), r1 = std::min(ny_ - 1, row_of(py + pad_));
+  const int c0 = std::max(0, col_of(px - pad_)), c1 = std::min(nx_ - 1, col_of(px + pad_));
+  for (int r = r0; r <= r1; ++r) {
+    for (int c = c0; c <= c1; ++c) {
+      const std::size_t cell = static_cast<std::size_t>(r) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(c);
+      for (std::uint32_t k = offsets_[cell]; k < offsets_[cell + 1]; ++k) f(items_[k]);
+    }
+  }
+}
+
+}  // namespace navcore::detail

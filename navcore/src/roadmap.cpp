@@ -1,0 +1,176 @@
+// roadmap.cpp: Roadmap's public face and its construction from a free space.
+#include <algorithm>
+#include <chrono>
+
+#include "roadmap_impl.h"
+#include "visibility.h"
+
+namespace navcore {
+
+Roadmap::Roadmap(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Roadmap::~Roadmap() = default;
+
+const RoadmapOptions& Roadmap::options() const { return impl_->options; }
+const Roadmap::Stats& Roadmap::stats() const { return impl_->stats; }
+std::uint64_t Roadmap::world_version() const { return impl_->world_version; }
+std::size_t Roadmap::node_count() const { return impl_->node_location.size(); }
+Vec2 Roadmap::node_position(std::uint32_t node) const { return impl_->node_world[node]; }
+
+std::span<const std::uint32_t> Roadmap::neighbors(std::uint32_t node) const {
+  return {impl_->targets.data() + impl_->offsets[node], impl_->targets.data() + impl_->offsets[node + 1]};
+}
+std::span<const double> Roadmap::neighbor_lengths(std::uint32_t node) const {
+  return {impl_->lengths.data() + impl_->offsets[node], impl_->lengths.data() + impl_->offsets[node + 1]};
+}
+
+std::vector<std::pair<std::uint32_t, std::uint32_t>> Roadmap::edge_list() const {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
+  for (std::uint32_t u = 0; u < node_count(); ++u) {
+    for (std::uint32_t v : neighbors(u)) {
+      if (u < v) out.emplace_back(u, v);
+    }
+  }
+  return out;
+}
+
+bool Roadmap::is_blocked(Vec2 p) const {
+  if (!std::isfinite(p.x) || !std::isfinite(p.y) || std::abs(p.x) > kMaxCoordinate || std::abs(p.y) > kMaxCoordinate) {
+    return true;
+  }
+  return impl_->space->classify(detail::to_fixed(p)).kind == detail::PointContext::Kind::blocked;
+}
+
+bool Roadmap::segment_valid(Vec2 a, Vec2 b) const {
+  if (is_blocked(a) || is_blocked(b)) return false;
+  return impl_->space->segment_valid(detail::to_fixed(a), detail::to_fixed(b));
+}
+
+bool Roadmap::path_valid(std::span<const Vec2> path) const {
+  if (path.empty()) return false;
+  if (is_blocked(path[0])) return false;
+  const auto& fs = *impl_->space;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    if (!segment_valid(path[i], path[i + 1])) return false;
+  }
+  // At every bend on the boundary one side must be free (CONTRACT.md §3): the
+  // sector on one side between the incoming and outgoing pieces holds no
+  // wedge interior. Equivalently, no wedge pokes strictly into both sides.
+  for (std::size_t i = 1; i + 1 < path.size(); ++i) {
+    const detail::IPoint p = detail::to_fixed(path[i]);
+    const auto ctx = fs.classify(p);
+    if (ctx.kind != detail::PointContext::Kind::on_location && ctx.kind != detail::PointContext::Kind::on_edge) continue;
+    const detail::IPoint in = detail::sub(detail::to_fixed(path[i - 1]), p);
+    const detail::IPoint out = detail::sub(detail::to_fixed(path[i + 1]), p);
+    if (in == detail::IPoint{} || out == detail::IPoint{}) continue;
+    // Side A: directions strictly counter-clockwise from out to in; side B:
+    // from in to out. Two open arcs (a1, a2) and (b1, b2) overlap iff a1 lies
+    // in (b1, b2), b1 lies in (a1, a2), or they start together.
+    auto same_dir = [](detail::IPoint u, detail::IPoint v) {
+      return detail::cross_sign(u, v) == 0 && detail::dot(u.x, u.y, v.x, v.y) > 0;
+    };
+    auto overlaps = [&](detail::IPoint a1, detail::IPoint a2, detail::IPoint b1, detail::IPoint b2) {
+      return detail::strictly_inside_wedge(a1, b1, b2) || detail::strictly_inside_wedge(b1, a1, a2) || same_dir(a1, b1);
+    };
+    bool a_blocked = false, b_blocked = false;
+    auto mark = [&](detail::IPoint r1, detail::IPoint r2) {
+      if (overlaps(r1, r2, out, in)) a_blocked = true;
+      if (overlaps(r1, r2, in, out)) b_blocked = true;
+    };
+    if (ctx.kind == detail::PointContext::Kind::on_edge) {
+      const detail::IPoint dir = detail::sub(fs.edge_to(ctx.index), fs.edge_from(ctx.index));
+      mark(dir, detail::IPoint{-dir.x, -dir.y});
+    } else {
+      const auto& L = fs.locations()[ctx.index];
+      for (std::uint32_t k = 0; k < L.wedge_count; ++k) {
+        const auto& w = fs.wedges()[L.first_wedge + k];
+        mark(w.r1, w.r2);
+      }
+    }
+    if (a_blocked && b_blocked) return false;
+  }
+  return true;
+}
+
+std::vector<Ring> Roadmap::boundary_rings() const {
+  std::vector<Ring> out;
+  for (const auto& r : impl_->space->rings()) {
+    Ring ring;
+    ring.reserve(r.size());
+    for (const auto& p : r) ring.push_back(detail::to_world(p));
+    out.push_back(std::move(ring));
+  }
+  return out;
+}
+
+namespace detail {
+
+Status build_roadmap(std::shared_ptr<const FreeSpace> space, const RoadmapOptions& options, std::uint64_t world_version,
+                     unsigned threads, std::unique_ptr<Roadmap::Impl>* out) {
+  if (options.graph.kind != GraphKind::visibility) {
+    return Status::invalid("graph \"" + to_string(options.graph) +
+                           "\" is not available in this build: only \"visibility\" roadmaps are");
+  }
+  auto impl = std::make_unique<Roadmap::Impl>();
+  impl->options = options;
+  impl->world_version = world_version;
+  const FreeSpace& fs = *space;
+  const auto locs = fs.locations();
+  impl->location_node.assign(locs.size(), -1);
+  for (std::uint32_t i = 0; i < locs.size(); ++i) {
+    if (locs[i].hull != HullKind::convex) continue;
+    impl->location_node[i] = static_cast<std::int32_t>(impl->node_location.size());
+    impl->node_location.push_back(i);
+    impl->node_point.push_back(locs[i].p);
+    impl->node_world.push_back(to_world(locs[i].p));
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto loc_edges = options.method == BuildMethod::naive ? build_visibility_edges_naive(fs)
+                                                              : build_visibility_edges_sweep(fs, threads);
+  const auto t1 = std::chrono::steady_clock::now();
+  const std::size_t n = impl->node_location.size();
+  impl->offsets.assign(n + 1, 0);
+  for (const auto& [a, b] : loc_edges) {
+    ++impl->offsets[static_cast<std::size_t>(impl->location_node[a]) + 1];
+    ++impl->offsets[static_cast<std::size_t>(impl->location_node[b]) + 1];
+  }
+  for (std::size_t i = 0; i < n; ++i) impl->offsets[i + 1] += impl->offsets[i];
+  impl->targets.assign(impl->offsets[n], 0);
+  impl->lengths.assign(impl->offsets[n], 0.0);
+  std::vector<std::uint32_t> fill(impl->offsets.begin(), impl->offsets.end() - 1);
+  for (const auto& [a, b] : loc_edges) {
+    const auto u = static_cast<std::uint32_t>(impl->location_node[a]);
+    const auto v = static_cast<std::uint32_t>(impl->location_node[b]);
+    const double len = world_distance(locs[a].p, locs[b].p);
+    impl->targets[fill[u]] = v;
+    impl->lengths[fill[u]++] = len;
+    impl->targets[fill[v]] = u;
+    impl->lengths[fill[v]++] = len;
+  }
+  // Neighbours sorted by index: deterministic expansion order.
+  for (std::size_t u = 0; u < n; ++u) {
+    const std::uint32_t b = impl->offsets[u], e = impl->offsets[u + 1];
+    std::vector<std::pair<std::uint32_t, double>> row;
+    row.reserve(e - b);
+    for (std::uint32_t k = b; k < e; ++k) row.emplace_back(impl->targets[k], impl->lengths[k]);
+    std::sort(row.begin(), row.end());
+    for (std::uint32_t k = b; k < e; ++k) {
+      impl->targets[k] = row[k - b].first;
+      impl->lengths[k] = row[k - b].second;
+    }
+  }
+  impl->stats.ring_vertices = locs.size();
+  impl->stats.ring_edges = fs.edges().size();
+  impl->stats.nodes = n;
+  impl->stats.edges = loc_edges.size();
+  impl->stats.graph_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+  impl->stats.memory_bytes = fs.memory_bytes() + impl->offsets.capacity() * 4 + impl->targets.capacity() * 4 +
+                             impl->lengths.capacity() * 8 + impl->node_location.capacity() * 4 +
+                             impl->location_node.capacity() * 4 + impl->node_point.capacity() * sizeof(IPoint) +
+                             impl->node_world.capacity() * sizeof(Vec2);
+  impl->space = std::move(space);
+  *out = std::move(impl);
+  return Status::success();
+}
+
+}  // namespace detail
+}  // namespace navcore

@@ -1,0 +1,36 @@
+// roadmap_impl.h (internal): what a Roadmap holds.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "free_space.h"
+#include "navcore/world.h"
+
+namespace navcore {
+
+struct Roadmap::Impl {
+  RoadmapOptions options;
+  Stats stats;
+  std::uint64_t world_version = 0;
+  std::shared_ptr<const detail::FreeSpace> space;
+  // Nodes are the convex locations, in location order.
+  std::vector<std::uint32_t> node_location;
+  std::vector<std::int32_t> location_node;  // -1 where the location is no node
+  std::vector<detail::IPoint> node_point;
+  std::vector<Vec2> node_world;
+  // Symmetric adjacency in compressed rows, neighbours sorted by index.
+  std::vector<std::uint32_t> offsets;
+  std::vector<std::uint32_t> targets;
+  std::vector<double> lengths;
+};
+
+namespace detail {
+
+/// Builds a roadmap of the given kind over a free space.
+Status build_roadmap(std::shared_ptr<const FreeSpace> space, const RoadmapOptions& options, std::uint64_t world_version,
+                     unsigned threads, std::unique_ptr<Roadmap::Impl>* out);
+
+}  // namespace detail
+}  // namespace navcore

@@ -1,0 +1,420 @@
+// world.cpp: the navigation world: obstacles, their union, inflation by agent
+// radius, and roadmaps per radius built on first use.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include <clipper.hpp>
+
+#include "free_space.h"
+#include "grid_trace.h"
+#include "roadmap_impl.h"
+#include "search.h"
+
+namespace navcore {
+
+using detail::i64;
+using detail::IPoint;
+
+namespace {
+
+struct Slot {
+  ObstacleDef def;
+  std::uint32_t generation = 1;
+  bool alive = false;
+  std::uint64_t sequence = 0;  // insertion order
+};
+
+// Signed area (twice) of a fixed-point ring, in doubles relative to its first
+// vertex: only its sign is used, and only on rings of non-trivial area.
+double twice_area(const ClipperLib::Path& ring) {
+  double a = 0.0;
+  const double x0 = static_cast<double>(ring[0].X), y0 = static_cast<double>(ring[0].Y);
+  for (std::size_t i = 1; i + 1 < ring.size(); ++i) {
+    const double x1 = static_cast<double>(ring[i].X) - x0, y1 = static_cast<double>(ring[i].Y) - y0;
+    const double x2 = static_cast<double>(ring[i + 1].X) - x0, y2 = static_cast<double>(ring[i + 1].Y) - y0;
+    a += x1 * y2 - x2 * y1;
+  }
+  return a;
+}
+
+ClipperLib::Path to_path(const Ring& ring) {
+  ClipperLib::Path path;
+  path.reserve(ring.size());
+  for (const Vec2& p : ring) path.emplace_back(detail::to_fixed(p.x), detail::to_fixed(p.y));
+  return path;
+}
+
+void make_positive(ClipperLib::Path& path) {
+  if (twice_area(path) < 0) std::reverse(path.begin(), path.end());
+}
+
+// A circle as a circumscribed regular polygon: with n sides its edges lie at
+// distance r from the centre and its vertices at r / cos(pi / n), so it
+// exceeds the circle by at most r (1 / cos(pi / n) - 1) <= tolerance.
+// n = ceil(pi / acos(r / (r + tolerance))), at least 8 and at most 4096 (for
+// huge radii with tiny tolerances the excess is then larger than asked).
+// Two fixed-point units are added to the radius so that rounding the vertices
+// to the grid can never cut into the circle.
+ClipperLib::Path circle_path(Vec2 c, double r, double tolerance) {
+  int n = 8;
+  if (r > 0) {
+    const double needed = std::numbers::pi / std::acos(r / (r + tolerance));
+    n = std::clamp(static_cast<int>(std::ceil(needed)), 8, 4096);
+  }
+  const double rr = (r + 2.0 / kFixedPointScale) / std::cos(std::numbers::pi / n);
+  ClipperLib::Path path;
+  path.reserve(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const double a = 2.0 * std::numbers::pi * i / n;
+    path.emplace_back(detail::to_fixed(c.x + rr * std::cos(a)), detail::to_fixed(c.y + rr * std::sin(a)));
+  }
+  return path;
+}
+
+std::vector<std::vector<IPoint>> to_rings(const ClipperLib::Paths& paths, bool reverse) {
+  std::vector<std::vector<IPoint>> rings;
+  rings.reserve(paths.size());
+  for (const auto& path : paths) {
+    std::vector<IPoint> ring;
+    ring.reserve(path.size());
+    for (const auto& q : path) ring.push_back({q.X, q.Y});
+    if (reverse) std::reverse(ring.begin(), ring.end());
+    rings.push_back(std::move(ring));
+  }
+  return rings;
+}
+
+}  // namespace
+
+struct NavWorld::Impl {
+  WorldDef def;
+  std::vector<Slot> slots;
+  std::vector<std::uint32_t> free_slots;
+  std::uint64_t next_sequence = 1;
+  std::optional<Ring> boundary;
+  std::optional<GridMap> grid;
+  std::uint64_t version = 0;
+
+  struct SpaceEntry {
+    double radius;
+    std::uint64_t version;
+    std::shared_ptr<const detail::FreeSpace> space;
+    double build_ms;
+  };
+  struct RoadmapEntry {
+    RoadmapOptions options;
+    std::shared_ptr<const Roadmap> roadmap;
+  };
+  std::vector<SpaceEntry> spaces;
+  std::vector<RoadmapEntry> roadmaps;
+  SearchWorkspace workspace;
+
+  Slot* slot_of(ObstacleId id) {
+    if (id.is_null()) return nullptr;
+    const std::uint32_t index = id.index();
+    if (index >= slots.size()) return nullptr;
+    Slot& s = slots[index];
+    if (!s.alive || s.generation != id.generation()) return nullptr;
+    return &s;
+  }
+  void changed() {
+    ++version;
+  }
+  std::shared_ptr<const detail::FreeSpace> free_space(double radius, double* build_ms);
+};
+
+std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radius, double* build_ms) {
+  for (const auto& e : spaces) {
+    if (e.radius == radius && e.version == version) {
+      *build_ms = e.build_ms;
+      return e.space;
+    }
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  auto fs = std::make_shared<detail::FreeSpace>();
+  bool any_obstacle = false;
+  for (const auto& s : slots) any_obstacle = any_obstacle || s.alive;
+  const i64 unit = grid ? detail::to_fixed(grid->cell_size) : 0;
+  const IPoint grid_origin = grid ? detail::to_fixed(grid->origin) : IPoint{};
+  if (grid && radius == 0.0 && !any_obstacle && !boundary) {
+    // The grid alone: its traced rings (outside the rectangle counts as
+    // blocked) already are the free region's boundary.
+    fs->build(detail::trace_grid_rings(*grid, true, unit, grid_origin), true);
+  } else {
+    // Union of every obstacle interior, in fixed point (Clipper, exact integer
+    // topology, intersections rounded to the grid), then inflation by the
+    // radius, then the walkable outline minus the blocked region.
+    ClipperLib::Paths blocked;
+    for (const auto& s : slots) {
+      if (!s.alive) continue;
+      const ObstacleDef& d = s.def;
+      if (d.kind == ObstacleDef::Kind::circle) {
+        blocked.push_back(circle_path(d.center, d.radius, def.circle_tolerance));
+        continue;
+      }
+      ClipperLib::Path outer = to_path(d.polygon);
+      make_positive(outer);
+      if (d.holes.empty()) {
+        blocked.push_back(std::move(outer));
+        continue;
+      }
+      ClipperLib::Clipper c;
+      c.AddPath(outer, ClipperLib::ptSubject, true);
+      for (const auto& h : d.holes) c.AddPath(to_path(h), ClipperLib::ptClip, true);
+      ClipperLib::Paths piece;
+      c.Execute(ClipperLib::ctDifference, piece, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+      blocked.insert(blocked.end(), piece.begin(), piece.end());
+    }
+    if (grid) {
+      for (auto& r : detail::trace_grid_rings(*grid, false, unit, grid_origin)) {
+        ClipperLib::Path path;
+        path.reserve(r.size());
+        for (const auto& q : r) path.emplace_back(q.x, q.y);
+        blocked.push_back(std::move(path));  // blocked on the left: outer rings positive, holes negative
+      }
+    }
+    ClipperLib::Paths merged;
+    {
+      ClipperLib::Clipper c;
+      c.StrictlySimple(true);
+      c.AddPaths(blocked, ClipperLib::ptSubject, true);
+      c.Execute(ClipperLib::ctUnion, merged, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+    }
+    // Inflation: offsetting by r + arc_tolerance (+ 2 units of rounding) keeps
+    // every chord of the round joins at least r from the obstacle, since Clipper
+    // places the chords within arc_tolerance of the true arc: conservative.
+    const double delta = radius > 0 ? (radius + def.arc_tolerance) * kFixedPointScale + 2.0 : 0.0;
+    if (radius > 0 && !merged.empty()) {
+      ClipperLib::ClipperOffset off;
+      off.ArcTolerance = def.arc_tolerance * kFixedPointScale;
+      off.AddPaths(merged, ClipperLib::jtRound, ClipperLib::etClosedPolygon);
+      ClipperLib::Paths grown;
+      off.Execute(grown, delta);
+      merged.swap(grown);
+    }
+    std::optional<ClipperLib::Path> outline;
+    if (boundary) {
+      outline = to_path(*boundary);
+    } else if (grid) {
+      const i64 w = unit * grid->width, h = unit * grid->height;
+      outline = ClipperLib::Path{{grid_origin.x, grid_origin.y},
+                                 {grid_origin.x + w, grid_origin.y},
+                                 {grid_origin.x + w, grid_origin.y + h},
+                                 {grid_origin.x, grid_origin.y + h}};
+    }
+    if (outline) {
+      make_positive(*outline);
+      ClipperLib::Paths walkable{*outline};
+      if (radius > 0) {
+        ClipperLib::ClipperOffset off;
+        off.ArcTolerance = def.arc_tolerance * kFixedPointScale;
+        off.AddPath(*outline, ClipperLib::jtRound, ClipperLib::etClosedPolygon);
+        walkable.clear();
+        off.Execute(walkable, -delta);
+      }
+      ClipperLib::Paths free_region;
+      ClipperLib::Clipper c;
+      c.StrictlySimple(true);
+      c.AddPaths(walkable, ClipperLib::ptSubject, true);
+      c.AddPaths(merged, ClipperLib::ptClip, true);
+      c.Execute(ClipperLib::ctDifference, free_region, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+      // Free-region rings have the free side on the left: reverse them so the
+      // blocked side is on the left. An empty result: nothing is walkable.
+      fs->build(to_rings(free_region, true), true);
+    } else {
+      fs->build(to_rings(merged, false), false);
+    }
+  }
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  // Keep one free space per radius: drop stale versions.
+  spaces.erase(std::remove_if(spaces.begin(), spaces.end(), [&](const SpaceEntry& e) { return e.radius == radius; }),
+               spaces.end());
+  spaces.push_back({radius, version, fs, ms});
+  *build_ms = ms;
+  return fs;
+}
+
+NavWorld::NavWorld(WorldDef def) : impl_(std::make_unique<Impl>()) { impl_->def = def; }
+NavWorld::~NavWorld() = default;
+NavWorld::NavWorld(NavWorld&&) noexcept = default;
+NavWorld& NavWorld::operator=(NavWorld&&) noexcept = default;
+
+const WorldDef& NavWorld::def() const { return impl_->def; }
+
+Status NavWorld::load_scene(const Scene& scene, std::vector<ObstacleId>* ids) {
+  if (Status st = validate_scene(scene); !st) return st;
+  impl_->slots.clear();
+  impl_->free_slots.clear();
+  impl_->boundary = scene.boundary;
+  impl_->changed();
+  std::vector<ObstacleId> out;
+  out.reserve(scene.obstacles.size());
+  for (const auto& o : scene.obstacles) {
+    ObstacleId id;
+    if (Status st = add_obstacle(o, &id); !st) return st;
+    out.push_back(id);
+  }
+  if (ids) *ids = std::move(out);
+  return Status::success();
+}
+
+Status NavWorld::set_boundary(const Ring& boundary) {
+  if (Status st = validate_ring(boundary, "boundary"); !st) return st;
+  impl_->boundary = boundary;
+  impl_->changed();
+  return Status::success();
+}
+
+void NavWorld::clear_boundary() {
+  impl_->boundary.reset();
+  impl_->changed();
+}
+
+const std::optional<Ring>& NavWorld::boundary() const { return impl_->boundary; }
+
+Status NavWorld::set_grid(GridMap grid) {
+  if (grid.width <= 0 || grid.height <= 0 || grid.width > 65536 || grid.height > 65536) {
+    return Status::invalid("grid: width and height must be in 1..65536");
+  }
+  if (grid.blocked.size() != static_cast<std::size_t>(grid.width) * static_cast<std::size_t>(grid.height)) {
+    return Status::invalid("grid: blocked has " + std::to_string(grid.blocked.size()) + " cells, expected width*height");
+  }
+  if (!is_valid_coordinate(grid.origin.x) || !is_valid_coordinate(grid.origin.y) || !std::isfinite(grid.cell_size) ||
+      grid.cell_size <= 0 || !is_valid_coordinate(grid.origin.x + grid.cell_size * grid.width) ||
+      !is_valid_coordinate(grid.origin.y + grid.cell_size * grid.height)) {
+    return Status::invalid("grid: origin and extent must be finite and within 1e9, cell_size > 0");
+  }
+  impl_->grid = std::move(grid);
+  impl_->changed();
+  return Status::success();
+}
+
+void NavWorld::clear_grid() {
+  impl_->grid.reset();
+  impl_->changed();
+}
+
+Status NavWorld::add_obstacle(ObstacleDef obstacle, ObstacleId* out) {
+  if (Status st = validate_obstacle(obstacle, impl_->slots.size() - impl_->free_slots.size()); !st) return st;
+  std::uint32_t index;
+  if (!impl_->free_slots.empty()) {
+    index = impl_->free_slots.back();
+    impl_->free_slots.pop_back();
+  } else {
+    index = static_cast<std::uint32_t>(impl_->slots.size());
+    impl_->slots.emplace_back();
+  }
+  Slot& s = impl_->slots[index];
+  s.def = std::move(obstacle);
+  s.alive = true;
+  s.sequence = impl_->next_sequence++;
+  impl_->changed();
+  if (out) out->value = (static_cast<std::uint64_t>(s.generation) << 32) | (index + 1u);
+  return Status::success();
+}
+
+Status NavWorld::remove_obstacle(ObstacleId id) {
+  Slot* s = impl_->slot_of(id);
+  if (!s) return Status::error(StatusCode::not_found, "obstacle handle " + std::to_string(id.value) + " is not live");
+  s->alive = false;
+  s->def = ObstacleDef{};
+  ++s->generation;  // old handles stay invalid for ever
+  impl_->free_slots.push_back(id.index());
+  impl_->changed();
+  return Status::success();
+}
+
+Status NavWorld::move_obstacle(ObstacleId id, ObstacleDef new_shape) {
+  Slot* s = impl_->slot_of(id);
+  if (!s) return Status::error(StatusCode::not_found, "obstacle handle " + std::to_string(id.value) + " is not live");
+  if (new_shape.id.empty()) new_shape.id = s->def.id;
+  if (Status st = validate_obstacle(new_shape, id.index()); !st) return st;
+  s->def = std::move(new_shape);
+  impl_->changed();
+  return Status::success();
+}
+
+bool NavWorld::is_valid(ObstacleId id) const { return impl_->slot_of(id) != nullptr; }
+
+const ObstacleDef* NavWorld::obstacle(ObstacleId id) const {
+  const Slot* s = impl_->slot_of(id);
+  return s ? &s->def : nullptr;
+}
+
+ObstacleId NavWorld::find_obstacle(std::string_view id) const {
+  const Slot* best = nullptr;
+  std::uint32_t best_index = 0;
+  for (std::uint32_t i = 0; i < impl_->slots.size(); ++i) {
+    const Slot& s = impl_->slots[i];
+    if (s.alive && s.def.id == id && (!best || s.sequence < best->sequence)) {
+      best = &s;
+      best_index = i;
+    }
+  }
+  if (!best) return {};
+  return ObstacleId{(static_cast<std::uint64_t>(best->generation) << 32) | (best_index + 1u)};
+}
+
+std::size_t NavWorld::obstacle_count() const { return impl_->slots.size() - impl_->free_slots.size(); }
+
+std::vector<ObstacleId> NavWorld::obstacle_ids() const {
+  std::vector<std::pair<std::uint64_t, ObstacleId>> live;
+  for (std::uint32_t i = 0; i < impl_->slots.size(); ++i) {
+    const Slot& s = impl_->slots[i];
+    if (s.alive) live.push_back({s.sequence, ObstacleId{(static_cast<std::uint64_t>(s.generation) << 32) | (i + 1u)}});
+  }
+  std::sort(live.begin(), live.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<ObstacleId> out;
+  out.reserve(live.size());
+  for (const auto& l : live) out.push_back(l.second);
+  return out;
+}
+
+std::uint64_t NavWorld::version() const { return impl_->version; }
+
+Status NavWorld::roadmap(const RoadmapOptions& options, std::shared_ptr<const Roadmap>* out) {
+  if (!std::isfinite(options.radius) || options.radius < 0 || options.radius > kMaxCoordinate) {
+    return Status::invalid("radius must be finite, >= 0 and <= 1e9");
+  }
+  if (options.graph.kind != GraphKind::visibility && options.graph.cones < 2) {
+    return Status::invalid("graph " + to_string(options.graph) + ": the cone count must be at least 2");
+  }
+  for (const auto& e : impl_->roadmaps) {
+    if (e.options.graph == options.graph && e.options.radius == options.radius && e.options.method == options.method &&
+        e.roadmap->world_version() == impl_->version) {
+      *out = e.roadmap;
+      return Status::success();
+    }
+  }
+  double space_ms = 0.0;
+  auto space = impl_->free_space(options.radius, &space_ms);
+  std::unique_ptr<Roadmap::Impl> rm;
+  if (Status st = detail::build_roadmap(space, options, impl_->version, impl_->def.build_threads, &rm); !st) return st;
+  rm->stats.free_space_ms = space_ms;
+  auto roadmap = std::make_shared<const Roadmap>(std::move(rm));
+  auto& list = impl_->roadmaps;
+  list.erase(std::remove_if(list.begin(), list.end(),
+                            [&](const Impl::RoadmapEntry& e) {
+                              return e.options.graph == options.graph && e.options.radius == options.radius &&
+                                     e.options.method == options.method;
+                            }),
+             list.end());
+  list.push_back({options, roadmap});
+  *out = std::move(roadmap);
+  return Status::success();
+}
+
+PathResult NavWorld::find_path(const PathQuery& query, const RoadmapOptions& options) {
+  std::shared_ptr<const Roadmap> rm;
+  if (Status st = roadmap(options, &rm); !st) {
+    PathResult r;
+    r.status = st.code;
+    r.message = st.message;
+    return r;
+  }
+  return navcore::find_path(*rm, impl_->workspace, query);
+}
+
+}  // namespace navcore
