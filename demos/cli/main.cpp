@@ -1,0 +1,283 @@
+// The `navcore` command line (CONTRACT.md §4).
+//
+//   navcore path --scene FILE [--graph visibility|theta:M|yao:M] [--radius R]
+//   navcore path --map FILE.map --scen FILE.scen [--lattice] [...]
+//
+// prints one JSON object a line, one per query, in input order. Exit status:
+// 0 when the input was read, 2 for an input or usage error (one line on
+// stderr naming the file and the item), 1 for anything else (out of memory,
+// output failure). Each subcommand is a pair add_X_command / run_X; main only
+// dispatches.
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <exception>
+#include <memory>
+#include <new>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "navcore/io/movingai.h"
+#include "navcore/io/scene_json.h"
+#include "navcore/navcore.h"
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitFailure = 1;
+constexpr int kExitInputError = 2;
+
+/// Prints one line to stderr ("navcore: " + message, newlines flattened) and
+/// returns the input-error exit status.
+int input_error(std::string_view message) {
+  std::string line = "navcore: ";
+  for (const char c : message) line.push_back(c == '\n' || c == '\r' ? ' ' : c);
+  while (line.size() > 9 && line.back() == ' ') line.pop_back();
+  std::fprintf(stderr, "%s\n", line.c_str());
+  return kExitInputError;
+}
+
+// ---- JSON output ----------------------------------------------------------
+
+/// Shortest text that reads back as the same double; null for a non-finite one.
+void append_number(std::string* out, double v) {
+  if (!std::isfinite(v)) {
+    *out += "null";
+    return;
+  }
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out->append(buf, r.ptr);
+}
+
+void append_string(std::string* out, std::string_view s) {
+  static const char hex[] = "0123456789abcdef";
+  out->push_back('"');
+  for (const char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c == '"' || c == '\\') {
+      out->push_back('\\');
+      out->push_back(ch);
+    } else if (c < 0x20) {
+      *out += "\\u00";
+      out->push_back(hex[c >> 4]);
+      out->push_back(hex[c & 15]);
+    } else {
+      out->push_back(ch);
+    }
+  }
+  out->push_back('"');
+}
+
+/// Writes to stdout; false once the output is gone (closed pipe, full disk).
+bool write_out(const std::string& text) {
+  return std::fwrite(text.data(), 1, text.size(), stdout) == text.size();
+}
+
+// ---- navcore path -----------------------------------------------------------
+
+struct PathOptions {
+  std::string scene;
+  std::string map;
+  std::string scen;
+  bool lattice = false;
+  std::string graph = "visibility";
+  double radius = 0.0;
+  bool no_path = false;
+  std::string algorithm = "astar";
+  bool snap = false;
+};
+
+CLI::App* add_path_command(CLI::App& app, PathOptions* o) {
+  CLI::App* cmd =
+      app.add_subcommand("path", "Shortest paths for the queries of a scene or a Moving AI scenario file");
+  auto* scene = cmd->add_option("--scene", o->scene, "Scene file (navcore.scene/1 JSON)");
+  auto* map = cmd->add_option("--map", o->map, "Moving AI .map file");
+  auto* scen = cmd->add_option("--scen", o->scen, "Moving AI .scen file (queries on --map)");
+  map->needs(scen);
+  scen->needs(map);
+  scene->excludes(map)->excludes(scen);
+  cmd->add_flag("--lattice", o->lattice, "Read scenario endpoints as grid points (x, y), not cell centres");
+  cmd->add_option("--graph", o->graph, "Roadmap: visibility, theta:M or yao:M")->capture_default_str();
+  cmd->add_option("--radius", o->radius, "Agent radius (world units)")->capture_default_str();
+  cmd->add_flag("--no-path", o->no_path, "Leave the \"path\" member out");
+  cmd->add_option("--algorithm", o->algorithm, "Search: astar or dijkstra")
+      ->check(CLI::IsMember({"astar", "dijkstra"}))
+      ->capture_default_str();
+  cmd->add_flag("--snap", o->snap, "Move a blocked start or goal to the nearest free point");
+  return cmd;
+}
+
+/// One query to run: its id, already rendered as JSON, and the request.
+struct Job {
+  std::string id_json;
+  navcore::PathQuery query;
+};
+
+/// Loads a scene into the world; fills the jobs from its queries.
+int load_scene_input(const PathOptions& o, navcore::NavWorld* world, std::vector<Job>* jobs) {
+  navcore::Scene scene;
+  if (navcore::Status s = navcore::io::load_scene_file(o.scene, &scene); !s) return input_error(s.message);
+  if (navcore::Status s = world->load_scene(scene); !s) return input_error(o.scene + ": " + s.message);
+  for (std::size_t i = 0; i < scene.queries.size(); ++i) {
+    const navcore::QueryDef& q = scene.queries[i];
+    Job job;
+    // A query without an id is named by its index, as .scen queries are.
+    if (q.id.empty()) {
+      job.id_json = std::to_string(i);
+    } else {
+      append_string(&job.id_json, q.id);
+    }
+    job.query.start = q.start;
+    job.query.goal = q.goal;
+    jobs->push_back(std::move(job));
+  }
+  return kExitOk;
+}
+
+/// Loads a Moving AI map into the world; fills the jobs from the scenarios.
+int load_movingai_input(const PathOptions& o, navcore::NavWorld* world, std::vector<Job>* jobs) {
+  navcore::GridMap grid;
+  if (navcore::Status s = navcore::io::load_movingai_map(o.map, &grid); !s) return input_error(s.message);
+  std::vector<navcore::io::Scenario> scenarios;
+  if (navcore::Status s = navcore::io::load_movingai_scen(o.scen, &scenarios); !s)
+    return input_error(s.message);
+  for (std::size_t i = 0; i < scenarios.size(); ++i) {
+    const navcore::io::Scenario& sc = scenarios[i];
+    if (sc.map_width != grid.width || sc.map_height != grid.height) {
+      return input_error(o.scen + ": scenario " + std::to_string(i) + " is for a " +
+                         std::to_string(sc.map_width) + "x" + std::to_string(sc.map_height) + " map, but " +
+                         o.map + " is " + std::to_string(grid.width) + "x" + std::to_string(grid.height));
+    }
+    Job job;
+    job.id_json = std::to_string(i);
+    job.query.start = navcore::io::scenario_start(sc, o.lattice);
+    job.query.goal = navcore::io::scenario_goal(sc, o.lattice);
+    jobs->push_back(std::move(job));
+  }
+  if (navcore::Status s = world->set_grid(std::move(grid)); !s) return input_error(o.map + ": " + s.message);
+  return kExitOk;
+}
+
+void append_result(std::string* line, const Job& job, const navcore::PathResult& r, double micros,
+                   bool with_path) {
+  *line += "{\"id\":";
+  *line += job.id_json;
+  *line += ",\"status\":";
+  append_string(line, navcore::to_string(r.status));
+  *line += ",\"length\":";
+  if (r.status == navcore::StatusCode::ok) {
+    append_number(line, r.length);
+  } else {
+    *line += "null";
+  }
+  if (with_path) {
+    *line += ",\"path\":[";
+    for (std::size_t k = 0; k < r.path.size(); ++k) {
+      if (k) line->push_back(',');
+      line->push_back('[');
+      append_number(line, r.path[k].x);
+      line->push_back(',');
+      append_number(line, r.path[k].y);
+      line->push_back(']');
+    }
+    line->push_back(']');
+  }
+  *line += ",\"expanded\":";
+  *line += std::to_string(r.expanded);
+  *line += ",\"micros\":";
+  append_number(line, micros);
+  if (r.status != navcore::StatusCode::ok && !r.message.empty()) {
+    *line += ",\"message\":";
+    append_string(line, r.message);
+  }
+  *line += "}\n";
+}
+
+int run_path(const PathOptions& o) {
+  if (o.scene.empty() && o.map.empty()) {
+    return input_error("path: give --scene FILE, or --map FILE.map --scen FILE.scen");
+  }
+  navcore::RoadmapOptions options;
+  if (navcore::Status s = navcore::parse_graph_spec(o.graph, &options.graph); !s) {
+    return input_error("--graph: " + s.message);
+  }
+  if (!std::isfinite(o.radius) || o.radius < 0.0 || o.radius > navcore::kMaxCoordinate) {
+    return input_error("--radius: must be a finite number from 0 to 1e9");
+  }
+  options.radius = o.radius;
+  const navcore::SearchAlgorithm algorithm =
+      o.algorithm == "dijkstra" ? navcore::SearchAlgorithm::dijkstra : navcore::SearchAlgorithm::astar;
+
+  navcore::NavWorld world;
+  std::vector<Job> jobs;
+  const int loaded =
+      o.scene.empty() ? load_movingai_input(o, &world, &jobs) : load_scene_input(o, &world, &jobs);
+  if (loaded != kExitOk) return loaded;
+  const std::string& input = o.scene.empty() ? o.map : o.scene;
+
+  // The roadmap is built once, before the first query, so that `micros`
+  // measures the query alone.
+  std::shared_ptr<const navcore::Roadmap> roadmap;
+  if (navcore::Status s = world.roadmap(options, &roadmap); !s) {
+    return input_error(input + ": cannot build the roadmap: " + s.message);
+  }
+  navcore::SearchWorkspace workspace;
+  std::string line;
+  for (Job& job : jobs) {
+    job.query.algorithm = algorithm;
+    job.query.snap_to_free = o.snap;
+    const auto t0 = std::chrono::steady_clock::now();
+    const navcore::PathResult r = navcore::find_path(*roadmap, workspace, job.query);
+    const auto t1 = std::chrono::steady_clock::now();
+    line.clear();
+    append_result(&line, job, r, std::chrono::duration<double, std::micro>(t1 - t0).count(), !o.no_path);
+    if (!write_out(line)) break;
+  }
+  if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    std::fprintf(stderr, "navcore: cannot write the output\n");
+    return kExitFailure;
+  }
+  return kExitOk;
+}
+
+// ---- main ---------------------------------------------------------------
+
+int run(int argc, char** argv) {
+  CLI::App app{"navcore: exact 2D navigation over polygon obstacles and grids", "navcore"};
+  app.require_subcommand(1);
+  PathOptions path_options;
+  CLI::App* path_cmd = add_path_command(app, &path_options);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);  // --help
+    return input_error(e.what());
+  }
+  if (path_cmd->parsed()) return run_path(path_options);
+  return input_error("no subcommand (try --help)");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // A closed output pipe is reported as a write error, not a signal.
+  std::signal(SIGPIPE, SIG_IGN);
+  static char out_buffer[1 << 16];
+  std::setvbuf(stdout, out_buffer, _IOFBF, sizeof out_buffer);
+  try {
+    return run(argc, argv);
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "navcore: out of memory\n");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "navcore: internal error: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "navcore: internal error\n");
+  }
+  return kExitFailure;
+}
