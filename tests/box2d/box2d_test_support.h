@@ -118,9 +118,13 @@ struct Oracle {
     }
   }
 
-  // Least distance from segment ab to the core geometry of every counted
-  // fixture (0 when it touches or enters one). Circles: distance to the disc.
-  double clearance(Vec2 a, Vec2 b) const {
+  // The least, over every counted fixture, of the distance from segment ab to
+  // its core geometry minus the clearance physics keeps from it: the skin
+  // b2Shape::m_radius for polygons, edges and chains, nothing for a circle
+  // (its m_radius is the radius itself). >= 0 means the segment stays where
+  // Box2D would let a point be; -skin when it touches a core shape or enters a
+  // loop interior; -infinity outside the boundary loop.
+  double margin(Vec2 a, Vec2 b) const {
     double best = std::numeric_limits<double>::infinity();
     for (const b2Body* body = world->GetBodyList(); body != nullptr; body = body->GetNext()) {
       for (const b2Fixture* f = body->GetFixtureList(); f != nullptr; f = f->GetNext()) {
@@ -131,7 +135,7 @@ struct Oracle {
             const auto& p = *static_cast<const b2PolygonShape*>(s);
             std::vector<Vec2> ring;
             for (int i = 0; i < p.m_count; ++i) ring.push_back(world_point(*body, p.m_vertices[i]));
-            best = std::min(best, segment_ring_distance(a, b, ring));
+            best = std::min(best, segment_ring_distance(a, b, ring) - p.m_radius);
             break;
           }
           case b2Shape::e_circle: {
@@ -143,14 +147,16 @@ struct Oracle {
           case b2Shape::e_edge: {
             const auto& e = *static_cast<const b2EdgeShape*>(s);
             best = std::min(best, segment_segment_distance(a, b, world_point(*body, e.m_vertex1),
-                                                           world_point(*body, e.m_vertex2)));
+                                                           world_point(*body, e.m_vertex2)) -
+                                      e.m_radius);
             break;
           }
           case b2Shape::e_chain: {
             const auto& c = *static_cast<const b2ChainShape*>(s);
             for (int i = 0; i + 1 < c.m_count; ++i) {
               best = std::min(best, segment_segment_distance(a, b, world_point(*body, c.m_vertices[i]),
-                                                             world_point(*body, c.m_vertices[i + 1])));
+                                                             world_point(*body, c.m_vertices[i + 1])) -
+                                        c.m_radius);
             }
             break;
           }
@@ -159,13 +165,15 @@ struct Oracle {
         }
       }
     }
-    for (const auto& ring : loop_interiors) best = std::min(best, segment_ring_distance(a, b, ring));
+    for (const auto& ring : loop_interiors) {
+      best = std::min(best, segment_ring_distance(a, b, ring) - b2_polygonRadius);
+    }
     if (!boundary_ring.empty() && (!point_in_ring(a, boundary_ring) || !point_in_ring(b, boundary_ring))) {
-      best = 0.0;
+      best = -std::numeric_limits<double>::infinity();
     }
     return best;
   }
-  double clearance(Vec2 p) const { return clearance(p, p); }
+  double margin(Vec2 p) const { return margin(p, p); }
 
   // Box2D's own verdict on segment ab: b2World::RayCast both ways (rays that
   // start inside a polygon or circle do not report it, and sensors and
@@ -176,8 +184,18 @@ struct Oracle {
     struct Callback : b2RayCastCallback {
       const Oracle* oracle = nullptr;
       const b2Fixture* hit = nullptr;
+      Vec2 a, b;
       float ReportFixture(b2Fixture* f, const b2Vec2&, const b2Vec2&, float) override {
         if (!oracle->counts(*f)) return -1.0f;
+        // Circles have no skin, so a path may run along a tangent of one (the
+        // core's circumscribed polygon touches the circle at its edges'
+        // midpoints); the float ray cast may then report the graze. Only a
+        // real entry (deeper than float noise) counts.
+        if (f->GetType() == b2Shape::e_circle) {
+          const auto& c = *static_cast<const b2CircleShape*>(f->GetShape());
+          const Vec2 centre = world_point(*f->GetBody(), c.m_p);
+          if (point_segment_distance(centre, a, b) >= c.m_radius - 1e-5) return -1.0f;
+        }
         hit = f;
         return 0.0f;
       }
@@ -187,6 +205,8 @@ struct Oracle {
       for (int dir = 0; dir < 2; ++dir) {
         Callback cb;
         cb.oracle = this;
+        cb.a = a;
+        cb.b = b;
         if (dir == 0) {
           world->RayCast(&cb, pa, pb);
         } else {
@@ -203,7 +223,15 @@ struct Oracle {
       const Vec2 p = a + (static_cast<double>(i) / kSamples) * (b - a);
       for (const b2Body* body = world->GetBodyList(); body != nullptr; body = body->GetNext()) {
         for (const b2Fixture* f = body->GetFixtureList(); f != nullptr; f = f->GetNext()) {
-          if (counts(*f) && f->TestPoint(to_b2(p))) {
+          if (!counts(*f)) continue;
+          bool inside = f->TestPoint(to_b2(p));
+          if (inside && f->GetType() == b2Shape::e_circle) {
+            // b2CircleShape::TestPoint counts the circle itself as inside
+            // (|d|^2 <= r^2 in float); a tangent graze is allowed (see above).
+            const auto& c = *static_cast<const b2CircleShape*>(f->GetShape());
+            inside = distance(p, world_point(*body, c.m_p)) < c.m_radius - 1e-5;
+          }
+          if (inside) {
             if (why) *why = "b2Fixture::TestPoint inside at sample " + std::to_string(i);
             return true;
           }

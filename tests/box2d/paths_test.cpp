@@ -19,9 +19,9 @@ using test::Oracle;
 constexpr double kSkin = b2_polygonRadius;
 // Float rounding of Box2D data and the core's fixed-point snapping.
 constexpr double kTiny = 1e-6;
-// The blocked region extends at most skin + arc/circle tolerance beyond a core
-// shape (plus a margin for rounding).
-constexpr double kMaxInflation = kSkin + 1e-3 + 1e-6;
+// The blocked region extends at most the arc / circle tolerance beyond the
+// skin (Oracle::margin below that is blocked, above it free).
+constexpr double kMaxInflation = 1e-3 + kTiny;
 
 WorldDef quiet_world() {
   WorldDef def;
@@ -34,24 +34,25 @@ struct Counts {
 };
 
 // Checks one path against the oracle (gtest failures on violations).
-void check_path(const Oracle& oracle, const PathQuery& q, const PathResult& r, double min_clearance) {
+void check_path(const Oracle& oracle, const PathQuery& q, const PathResult& r, double min_margin) {
   ASSERT_FALSE(r.path.empty());
-  EXPECT_EQ(r.path.front(), q.start);
-  EXPECT_EQ(r.path.back(), q.goal);
+  // The core snaps coordinates to its fixed-point grid (step 2^-31).
+  EXPECT_LE(distance(r.path.front(), q.start), 1e-9);
+  EXPECT_LE(distance(r.path.back(), q.goal), 1e-9);
   double len = 0.0;
   for (std::size_t i = 0; i + 1 < r.path.size(); ++i) {
     const Vec2 a = r.path[i], b = r.path[i + 1];
     len += distance(a, b);
     std::string why;
     EXPECT_FALSE(oracle.box2d_blocks(a, b, &why)) << test::describe(a, b) << ": " << why;
-    const double c = oracle.clearance(a, b);
-    EXPECT_GE(c, min_clearance) << test::describe(a, b);
+    const double c = oracle.margin(a, b);
+    EXPECT_GE(c, min_margin) << test::describe(a, b);
   }
   EXPECT_NEAR(len, r.length, 1e-9 * (1.0 + len));
 }
 
 Counts run_random_queries(MixedScene& scene, NavWorld& nav, const Oracle& oracle, int pairs,
-                          std::uint64_t seed, double min_clearance) {
+                          std::uint64_t seed, double min_margin) {
   Counts counts;
   test::Rng rng(seed);
   std::shared_ptr<const Roadmap> roadmap;
@@ -63,14 +64,14 @@ Counts run_random_queries(MixedScene& scene, NavWorld& nav, const Oracle& oracle
     // Every eighth goal is put in the closed room.
     if (i % 8 == 3) q.goal = {rng.uniform(35.5, 38.5), rng.uniform(13.5, 16.5)};
     const PathResult r = nav.find_path(q);
-    const double cs = oracle.clearance(q.start), cg = oracle.clearance(q.goal);
+    const double cs = oracle.margin(q.start), cg = oracle.margin(q.goal);
     switch (r.status) {
       case StatusCode::ok: {
         ++counts.found;
-        EXPECT_GE(cs, min_clearance);
-        EXPECT_GE(cg, min_clearance);
+        EXPECT_GE(cs, min_margin);
+        EXPECT_GE(cg, min_margin);
         EXPECT_EQ(scene.in_room(q.start), scene.in_room(q.goal)) << test::describe(q.start, q.goal);
-        check_path(oracle, q, r, min_clearance);
+        check_path(oracle, q, r, min_margin);
         if (roadmap) {
           EXPECT_TRUE(roadmap->path_valid(r.path));
         }
@@ -87,7 +88,7 @@ Counts run_random_queries(MixedScene& scene, NavWorld& nav, const Oracle& oracle
       case StatusCode::goal_blocked:
         ++counts.goal_blocked;
         EXPECT_LT(cg, kMaxInflation) << test::describe(q.start, q.goal);
-        EXPECT_GE(cs, min_clearance);
+        EXPECT_GE(cs, min_margin);
         break;
       default:
         ADD_FAILURE() << "status " << to_string(r.status) << ": " << r.message;
@@ -103,6 +104,31 @@ Counts run_random_queries(MixedScene& scene, NavWorld& nav, const Oracle& oracle
   return counts;
 }
 
+TEST(Box2DPaths, OracleSeesEveryKindOfFixture) {
+  // The oracle itself must catch crossings, or the path checks prove nothing.
+  MixedScene scene;
+  Oracle oracle;
+  oracle.world = &scene.world;
+  oracle.mask = MixedScene::kMask;
+  oracle.scan();
+  const auto blocked = [&](Vec2 a, Vec2 b) { return oracle.box2d_blocks(a, b, nullptr); };
+  EXPECT_TRUE(blocked({3.0, 5.0}, {7.0, 5.0})) << "through a box";
+  EXPECT_TRUE(blocked({5.0, 5.0}, {5.1, 5.1})) << "inside a box (rays starting inside miss)";
+  EXPECT_TRUE(blocked({12.0, 14.0}, {17.0, 14.0})) << "through the circle";
+  EXPECT_TRUE(blocked({14.4, 14.0}, {14.6, 14.1})) << "inside the circle";
+  EXPECT_TRUE(blocked({24.0, 13.0}, {24.0, 16.0})) << "across the open chain";
+  const Vec2 in_loop = test::to_nav(scene.body[6]->GetWorldPoint({0.7f, 3.0f}));
+  EXPECT_TRUE(blocked(in_loop, in_loop + Vec2{0.1, 0.0})) << "inside the loop";
+  EXPECT_TRUE(blocked({4.0, 21.0}, {4.0, 24.0})) << "across the edge";
+  EXPECT_TRUE(blocked({39.0, 6.0}, {41.0, 6.0})) << "across the one-sided edge, from the front";
+  EXPECT_TRUE(blocked({41.0, 6.0}, {39.0, 6.0})) << "and from behind";
+  EXPECT_FALSE(blocked({9.0, 24.0}, {15.0, 24.0})) << "through the sensor";
+  EXPECT_FALSE(blocked({17.0, 24.0}, {23.0, 24.0})) << "through the filtered box";
+  EXPECT_FALSE(blocked({25.0, 24.0}, {31.0, 24.0})) << "through the dynamic box";
+  EXPECT_LT(oracle.margin({6.005, 5.0}), 0.0) << "within the skin";
+  EXPECT_GT(oracle.margin({6.02, 5.0}), 0.0);
+}
+
 TEST(Box2DPaths, RandomQueriesAgreeWithBox2DRayCasts) {
   MixedScene scene;
   NavWorld nav(quiet_world());
@@ -115,7 +141,7 @@ TEST(Box2DPaths, RandomQueriesAgreeWithBox2DRayCasts) {
   oracle.scan();
   ASSERT_EQ(oracle.loop_interiors.size(), 1u);
 
-  const Counts c = run_random_queries(scene, nav, oracle, 400, 20240611, kSkin - kTiny);
+  const Counts c = run_random_queries(scene, nav, oracle, 400, 20240611, -kTiny);
   // The mix must exercise every outcome.
   EXPECT_GT(c.found, 200);
   EXPECT_GT(c.unreachable, 10);
@@ -179,7 +205,7 @@ TEST(Box2DPaths, SkinKeepsPathsOffTheBoxCore) {
     }
     EXPECT_GT(bent, 50);
     if (skin) {
-      EXPECT_GE(min_distance, kSkin - kTiny);
+      EXPECT_GE(min_distance, -kTiny);
       EXPECT_LE(min_distance, kSkin + 2e-3) << "paths hug the inflated box";
     } else {
       EXPECT_GE(min_distance, 0.0);
@@ -223,10 +249,10 @@ TEST(Box2DPaths, RandomQueriesInsideABoundaryLoop) {
     q.start = {rng.uniform(-2.0, 32.0), rng.uniform(-2.0, 22.0)};
     q.goal = {rng.uniform(-2.0, 32.0), rng.uniform(-2.0, 22.0)};
     const PathResult r = nav.find_path(q);
-    const double cs = oracle.clearance(q.start), cg = oracle.clearance(q.goal);
+    const double cs = oracle.margin(q.start), cg = oracle.margin(q.goal);
     if (r.status == StatusCode::ok) {
       ++found;
-      check_path(oracle, q, r, kSkin - kTiny);
+      check_path(oracle, q, r, -kTiny);
     } else if (r.status == StatusCode::start_blocked) {
       ++outside;
       EXPECT_LT(cs, kMaxInflation);

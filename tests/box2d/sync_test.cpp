@@ -52,7 +52,7 @@ void check_random_paths(b2World& world, NavWorld& nav, std::uint64_t seed) {
       std::string why;
       EXPECT_FALSE(oracle.box2d_blocks(r.path[k], r.path[k + 1], &why))
           << test::describe(r.path[k], r.path[k + 1]) << ": " << why;
-      EXPECT_GE(oracle.clearance(r.path[k], r.path[k + 1]), b2_polygonRadius - 1e-6);
+      EXPECT_GE(oracle.margin(r.path[k], r.path[k + 1]), -1e-6);
     }
   }
   EXPECT_GT(found, 10);

@@ -268,7 +268,7 @@ Ring inflate_convex(std::span<const Vec2> ccw, double radius, double tolerance) 
     // (+-0, -1) would give +-pi, so it is set directly.
     const double turn = n == 2 ? kPi : std::atan2(cross(n0, n1), dot(n0, n1));
     int pieces = 1;
-    if (turn > phi_max) pieces = static_cast<int>(std::min(64.0, std::ceil(turn / phi_max)));
+    if (turn > phi_max) pieces = static_cast<int>(std::min(4096.0, std::ceil(turn / phi_max)));
     // turn <= 0 only for collinear (or, after rounding, nearly collinear)
     // corners; one vertex at the offset lines' intersection is then exact.
     const double phi = turn / pieces;
