@@ -101,59 +101,106 @@ Status check_cones(int cones) {
 
 /// Scratch buffers of the sorts, sized once per build.
 struct SortScratch {
-  struct Approx {
-    double key;
+  struct Rec {
+    std::uint64_t key;
     std::uint32_t idx;
   };
-  struct Exact {
-    i64 k1, k2;
-    std::uint32_t idx;
-  };
-  std::vector<Approx> approx;
-  std::vector<Exact> exact;
+  static constexpr unsigned kDigitBits = 14;
+  explicit SortScratch(std::size_t n)
+      : a(n, Rec{0, 0}), b(n, Rec{0, 0}), approx(n, 0.0), count(std::size_t{1} << kDigitBits, 0) {}
+  std::vector<Rec> a, b;             // ping-pong buffers of the radix sort
+  std::vector<double> approx;        // double key of each point (irrational directions)
+  std::vector<std::uint32_t> count;  // digit histogram
 };
+
+/// Stable LSD radix sort of scratch->a[0..n) by key, keys in [0, max_key];
+/// only as many 14-bit digits as max_key needs. The result is in scratch->a.
+void radix_sort(SortScratch* sc, std::size_t n, std::uint64_t max_key) {
+  if (n < 512) {
+    // Small inputs: clearing the 2^14-entry histogram would dominate.
+    std::stable_sort(sc->a.begin(), sc->a.begin() + static_cast<std::ptrdiff_t>(n),
+                     [](const SortScratch::Rec& x, const SortScratch::Rec& y) { return x.key < y.key; });
+    return;
+  }
+  constexpr std::uint64_t mask = (std::uint64_t{1} << SortScratch::kDigitBits) - 1;
+  SortScratch::Rec* src = sc->a.data();
+  SortScratch::Rec* dst = sc->b.data();
+  for (unsigned shift = 0; shift < 64 && (max_key >> shift) != 0; shift += SortScratch::kDigitBits) {
+    std::fill(sc->count.begin(), sc->count.end(), 0u);
+    for (std::size_t j = 0; j < n; ++j) ++sc->count[(src[j].key >> shift) & mask];
+    std::uint32_t sum = 0;
+    for (std::uint32_t& c : sc->count) {
+      const std::uint32_t here = c;
+      c = sum;
+      sum += here;
+    }
+    for (std::size_t j = 0; j < n; ++j) dst[sc->count[(src[j].key >> shift) & mask]++] = src[j];
+    std::swap(src, dst);
+  }
+  if (src != sc->a.data()) std::copy(src, src + n, sc->a.data());
+}
+
+/// Radix keys of an exact integer form: v - min, so that only the digits the
+/// spread needs are sorted.
+void load_exact_keys(const ConeDirection& e, std::span<const IPoint> pts, SortScratch* sc,
+                     std::uint64_t* max_key) {
+  const std::size_t n = pts.size();
+  i64 lo = 0, hi = 0;
+  for (std::size_t j = 0; j < n; ++j) {
+    const std::uint32_t q = sc->a[j].idx;
+    // |x|, |y| <= 2^61, so the form stays below 2^62 in magnitude.
+    const i64 v = e.ex * pts[q].x + e.ey * pts[q].y;
+    lo = j == 0 ? v : std::min(lo, v), hi = j == 0 ? v : std::max(hi, v);
+    sc->a[j].key = static_cast<std::uint64_t>(v);
+  }
+  for (std::size_t j = 0; j < n; ++j) sc->a[j].key -= static_cast<std::uint64_t>(lo);
+  *max_key = static_cast<std::uint64_t>(hi) - static_cast<std::uint64_t>(lo);
+}
 
 /// Writes the points in the order compare_by(e1, e2) (a total order of
 /// distinct points) into `order`.
 ///
-/// e1 at a multiple of 45°: both keys are exact integer linear forms. Otherwise
-/// the points are sorted by dot(e1, q) in double, whose error is below
-/// 5·2^-53·(|qx| + |qy|) <= 2^-50·S (S = max |qx| + |qy|); two keys more than
-/// `tolerance` = 2^-48·S apart are therefore in the right order, and each
-/// maximal run of neighbours closer than that is re-sorted exactly.
-void order_by(const ConeDirection& e1, const ConeDirection& e2, std::span<const IPoint> pts, double tolerance,
-              SortScratch* scratch, std::uint32_t* order) {
+/// e1 at a multiple of 45°: both keys are exact integer linear forms, sorted
+/// by e2's then (stably) by e1's. Otherwise the key is k(q) = dot(e1, q) in
+/// double, whose error is below 5·2^-53·(|qx| + |qy|) <= 2^-50.6·S (S = `extent`
+/// = max |qx| + |qy|), so keys more than 2^-49.6·S apart are in the right
+/// order. The radix key is floor((k + S)·2^53 / S), monotone in k, which
+/// merges keys less than S·2^-53 apart; after sorting by it, consecutive
+/// elements whose double keys are more than `tolerance` = 2^-48·S apart
+/// (or out of order) are certainly ordered, and each maximal run of closer
+/// neighbours is re-sorted exactly. (Across a run boundary two elements'
+/// keys differ by more than tolerance - 2·S·2^-53 > 2^-49.6·S.)
+void order_by(const ConeDirection& e1, const ConeDirection& e2, std::span<const IPoint> pts, double extent,
+              SortScratch* sc, std::uint32_t* order) {
   const std::size_t n = pts.size();
+  for (std::size_t j = 0; j < n; ++j) sc->a[j].idx = static_cast<std::uint32_t>(j);
+  std::uint64_t max_key = 0;
   if (e1.exact) {
-    auto& v = scratch->exact;
-    for (std::size_t j = 0; j < n; ++j) {
-      // |x|, |y| <= 2^61, so each form stays below 2^62 in magnitude.
-      v[j] = {e1.ex * pts[j].x + e1.ey * pts[j].y, e2.ex * pts[j].x + e2.ey * pts[j].y,
-              static_cast<std::uint32_t>(j)};
-    }
-    std::sort(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(n),
-              [](const SortScratch::Exact& a, const SortScratch::Exact& b) {
-                return a.k1 < b.k1 || (a.k1 == b.k1 && a.k2 < b.k2);
-              });
-    for (std::size_t j = 0; j < n; ++j) order[j] = v[j].idx;
+    load_exact_keys(e2, pts, sc, &max_key);
+    radix_sort(sc, n, max_key);
+    load_exact_keys(e1, pts, sc, &max_key);
+    radix_sort(sc, n, max_key);
+    for (std::size_t j = 0; j < n; ++j) order[j] = sc->a[j].idx;
     return;
   }
-  auto& v = scratch->approx;
-  for (std::size_t j = 0; j < n; ++j)
-    v[j] = {static_cast<double>(pts[j].x) * e1.c + static_cast<double>(pts[j].y) * e1.s,
-            static_cast<std::uint32_t>(j)};
-  std::sort(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(n),
-            [](const SortScratch::Approx& a, const SortScratch::Approx& b) { return a.key < b.key; });
-  const auto exact_less = [&](const SortScratch::Approx& a, const SortScratch::Approx& b) {
-    const int c = compare_by(e1, e2, pts[a.idx], pts[b.idx]);
-    return c < 0;
+  const double scale = 0x1p53 / extent;
+  for (std::size_t j = 0; j < n; ++j) {
+    const double k = static_cast<double>(pts[j].x) * e1.c + static_cast<double>(pts[j].y) * e1.s;
+    sc->approx[j] = k;
+    // k + S lies in [0, 2S] up to rounding; clamp so the conversion is defined.
+    const double r = std::clamp((k + extent) * scale, 0.0, 0x1p54);
+    sc->a[j].key = static_cast<std::uint64_t>(r);
+  }
+  radix_sort(sc, n, std::uint64_t{1} << 54);
+  const double tolerance = extent * 0x1p-48;
+  const auto exact_less = [&](const SortScratch::Rec& a, const SortScratch::Rec& b) {
+    return compare_by(e1, e2, pts[a.idx], pts[b.idx]) < 0;
   };
+  SortScratch::Rec* v = sc->a.data();
   for (std::size_t begin = 0; begin < n;) {
     std::size_t end = begin + 1;
-    while (end < n && v[end].key - v[end - 1].key <= tolerance) ++end;
-    if (end - begin > 1)
-      std::sort(v.begin() + static_cast<std::ptrdiff_t>(begin), v.begin() + static_cast<std::ptrdiff_t>(end),
-                exact_less);
+    while (end < n && sc->approx[v[end].idx] - sc->approx[v[end - 1].idx] <= tolerance) ++end;
+    if (end - begin > 1) std::sort(v + begin, v + end, exact_less);
     begin = end;
   }
   for (std::size_t j = 0; j < n; ++j) order[j] = v[j].idx;
@@ -178,53 +225,71 @@ class PrefixMin {
   std::vector<std::uint32_t> tree_;
 };
 
-/// A k-d tree over the (centred) points, leaves of at most kLeafSize points
-/// stored contiguously for the Yao searches.
+/// A k-d tree over the (centred) points for the Yao searches: median splits,
+/// leaves of at most kLeafSize points stored contiguously, parent links, and
+/// per node its split cell (the closed region its ancestors' splits leave it:
+/// every point outside the node's subtree lies outside the cell's interior).
 class KdTree {
  public:
   static constexpr std::uint32_t kLeafSize = 8;
   struct Node {
     i64 minx, miny, maxx, maxy;  // bounding box of the node's points
-    std::uint32_t begin, end;    // the node's points: x_[begin..end) ...
+    std::uint32_t begin, end;    // the node's points are positions [begin, end)
     std::uint32_t left, right;   // children, or kNone for a leaf
+    std::uint32_t parent;        // kNone for the root
     bool split_x;                // children split by x (else by y)
+  };
+  /// A closed axis-parallel cell; a side without a bound is open to infinity.
+  struct Cell {
+    i64 lo[2] = {0, 0}, hi[2] = {0, 0};
+    bool has_lo[2] = {false, false}, has_hi[2] = {false, false};
   };
 
   explicit KdTree(std::span<const IPoint> pts) {
     std::vector<std::uint32_t> ids(pts.size());
     for (std::uint32_t j = 0; j < ids.size(); ++j) ids[j] = j;
     nodes_.reserve(2 * (pts.size() / kLeafSize + 1) + 1);
-    if (!ids.empty()) build(pts, ids, 0, static_cast<std::uint32_t>(ids.size()));
+    cells_.reserve(nodes_.capacity());
+    leaf_of_.assign(pts.size(), kNone);
+    if (!ids.empty()) build(pts, ids, 0, static_cast<std::uint32_t>(ids.size()), kNone, Cell{});
     x_.resize(ids.size()), y_.resize(ids.size()), id_ = ids;
     for (std::size_t j = 0; j < ids.size(); ++j) x_[j] = pts[ids[j]].x, y_[j] = pts[ids[j]].y;
   }
 
-  const std::vector<Node>& nodes() const { return nodes_; }
+  /// Renumbers the points in leaf order (spatially coherent, which keeps the
+  /// Yao searches' memory accesses local): returns the old index of each new
+  /// one; afterwards a point's index is its position in the tree.
+  std::vector<std::uint32_t> renumber() {
+    std::vector<std::uint32_t> old = id_;
+    for (std::uint32_t j = 0; j < id_.size(); ++j) id_[j] = j;
+    return old;
+  }
+
+  const Node& node(std::uint32_t k) const { return nodes_[k]; }
+  const Cell& cell(std::uint32_t k) const { return cells_[k]; }
+  /// After renumber(): the leaf holding point j.
+  std::uint32_t leaf_of(std::uint32_t j) const { return leaf_of_[j]; }
   i64 x(std::uint32_t j) const { return x_[j]; }
   i64 y(std::uint32_t j) const { return y_[j]; }
-  std::uint32_t id(std::uint32_t j) const { return id_[j]; }
 
  private:
   // Recursion depth is the tree height, at most 32 (median splits).
   std::uint32_t build(std::span<const IPoint> pts, std::vector<std::uint32_t>& ids, std::uint32_t begin,
-                      std::uint32_t end) {
+                      std::uint32_t end, std::uint32_t parent, const Cell& cell) {
     const std::uint32_t me = static_cast<std::uint32_t>(nodes_.size());
-    Node node{pts[ids[begin]].x,
-              pts[ids[begin]].y,
-              pts[ids[begin]].x,
-              pts[ids[begin]].y,
-              begin,
-              end,
-              kNone,
-              kNone,
-              false};
+    const IPoint first = pts[ids[begin]];
+    Node node{first.x, first.y, first.x, first.y, begin, end, kNone, kNone, parent, false};
     for (std::uint32_t j = begin; j < end; ++j) {
       const IPoint& p = pts[ids[j]];
       node.minx = std::min(node.minx, p.x), node.maxx = std::max(node.maxx, p.x);
       node.miny = std::min(node.miny, p.y), node.maxy = std::max(node.maxy, p.y);
     }
     nodes_.push_back(node);
-    if (end - begin <= kLeafSize) return me;
+    cells_.push_back(cell);
+    if (end - begin <= kLeafSize) {
+      for (std::uint32_t j = begin; j < end; ++j) leaf_of_[j] = me;
+      return me;
+    }
     const bool split_x = (node.maxx - node.minx) >= (node.maxy - node.miny);
     nodes_[me].split_x = split_x;
     const std::uint32_t mid = begin + (end - begin) / 2;
@@ -232,14 +297,22 @@ class KdTree {
                      [&](std::uint32_t a, std::uint32_t b) {
                        return split_x ? pts[a].x < pts[b].x : pts[a].y < pts[b].y;
                      });
-    const std::uint32_t l = build(pts, ids, begin, mid);
-    const std::uint32_t r = build(pts, ids, mid, end);
+    // Points before mid have coordinate <= s, points from mid on >= s.
+    const int d = split_x ? 0 : 1;
+    const i64 split = split_x ? pts[ids[mid]].x : pts[ids[mid]].y;
+    Cell lower = cell, upper = cell;
+    lower.hi[d] = split, lower.has_hi[d] = true;
+    upper.lo[d] = split, upper.has_lo[d] = true;
+    const std::uint32_t l = build(pts, ids, begin, mid, me, lower);
+    const std::uint32_t r = build(pts, ids, mid, end, me, upper);
     nodes_[me].left = l;
     nodes_[me].right = r;
     return me;
   }
 
   std::vector<Node> nodes_;
+  std::vector<Cell> cells_;
+  std::vector<std::uint32_t> leaf_of_;
   std::vector<i64> x_, y_;
   std::vector<std::uint32_t> id_;
 };
@@ -253,75 +326,133 @@ struct YaoCone {
   bool half_plane;              // M = 2: only the u test applies
 };
 
-/// Squared length as a double, within a relative 2^-52 of the exact int128.
-double approx_d2(i128 v) { return static_cast<double>(v); }
-
-/// Yao-neighbour of p in one cone, given its Θ-neighbour t (in the cone).
-std::uint32_t yao_search(const KdTree& tree, std::span<const IPoint> pts, const YaoCone& cone,
-                         std::uint32_t p, std::uint32_t t) {
-  const IPoint pp = pts[p];
-  const std::uint32_t ra = cone.rank_a[p], rb = cone.rank_b[p];
-  std::uint32_t best = t;
-  i128 best_d2 = detail::dist2(pp, pts[t]);
-  // A box is skipped by distance only when its computed minimum squared
-  // distance (relative error < 2^-50) exceeds the bound inflated by 2^-40.
-  double bound = approx_d2(best_d2) * (1.0 + 0x1p-40);
-  const auto& nodes = tree.nodes();
-  // Depth-first, nearer child first; the height is at most 32, so the stack
-  // never holds more than 33 entries.
-  std::array<std::uint32_t, 80> stack;
-  std::size_t top = 0;
-  stack[top++] = 0;
-  while (top > 0) {
-    const KdTree::Node& nd = nodes[stack[--top]];
-    // Box corners relative to p: exact int64 differences (|.| <= 2^62).
-    const i64 dx0 = nd.minx - pp.x, dx1 = nd.maxx - pp.x, dy0 = nd.miny - pp.y, dy1 = nd.maxy - pp.y;
-    const double gx = dx0 > 0 ? static_cast<double>(dx0) : dx1 < 0 ? static_cast<double>(-dx1) : 0.0;
-    const double gy = dy0 > 0 ? static_cast<double>(dy0) : dy1 < 0 ? static_cast<double>(-dy1) : 0.0;
-    if (gx * gx + gy * gy > bound) continue;
-    {
-      // Half-plane tests on the box: a linear form's extremes are at corners.
-      // Computed values err by less than 2^-50·(|dx| + |dy|); skip only beyond 2^-46 of that.
-      const double fx0 = static_cast<double>(dx0), fx1 = static_cast<double>(dx1);
-      const double fy0 = static_cast<double>(dy0), fy1 = static_cast<double>(dy1);
-      const double tol =
-          (std::max(std::fabs(fx0), std::fabs(fx1)) + std::max(std::fabs(fy0), std::fabs(fy1))) * 0x1p-46;
-      const double max_u =
-          std::max(cone.nux * fx0, cone.nux * fx1) + std::max(cone.nuy * fy0, cone.nuy * fy1);
-      if (max_u < -tol) continue;
-      if (!cone.half_plane) {
-        const double min_w =
-            std::min(cone.nwx * fx0, cone.nwx * fx1) + std::min(cone.nwy * fy0, cone.nwy * fy1);
-        if (min_w > tol) continue;
-      }
-    }
-    if (nd.left == kNone) {
-      for (std::uint32_t j = nd.begin; j < nd.end; ++j) {
-        const std::uint32_t q = tree.id(j);
-        // In the cone exactly when after p in A and before p in B (p itself fails).
-        if (cone.rank_a[q] <= ra || cone.rank_b[q] >= rb) continue;
-        const i64 ex = tree.x(j) - pp.x, ey = tree.y(j) - pp.y;
-        const i128 d2 = static_cast<i128>(ex) * ex + static_cast<i128>(ey) * ey;
-        if (d2 < best_d2 || (d2 == best_d2 && cone.rank_a[q] < cone.rank_a[best])) {
-          best = q;
-          best_d2 = d2;
-          bound = approx_d2(best_d2) * (1.0 + 0x1p-40);
-        }
-      }
-      continue;
-    }
-    // The child on p's side of the split is searched first (pushed last).
-    const KdTree::Node& l = nodes[nd.left];
-    const bool left_first = nd.split_x ? pp.x <= l.maxx : pp.y <= l.maxy;
-    stack[top++] = left_first ? nd.right : nd.left;
-    stack[top++] = left_first ? nd.left : nd.right;
+/// One Yao search: p's nearest point in one cone, starting from its
+/// Θ-neighbour t (in the cone, so its distance bounds the answer).
+class YaoSearch {
+ public:
+  YaoSearch(const KdTree& tree, const YaoCone& cone, std::uint32_t p, std::uint32_t t)
+      : tree_(tree),
+        cone_(cone),
+        p_(p),
+        px_(tree.x(p)),
+        py_(tree.y(p)),
+        ra_(cone.rank_a[p]),
+        rb_(cone.rank_b[p]) {
+    best_ = t;
+    const i64 dx = tree.x(t) - px_, dy = tree.y(t) - py_;
+    set_best(t, static_cast<i128>(dx) * dx + static_cast<i128>(dy) * dy);
   }
-  return best;
-}
 
-/// Directed neighbours on validated, centred points.
-void build_neighbors(std::span<const IPoint> pts, int cones, GraphKind kind,
-                     std::vector<std::uint32_t>* out) {
+  /// Bottom-up: scan p's leaf, then climb, searching each sibling subtree,
+  /// until the disk of the current best radius lies strictly inside a node's
+  /// split cell (every point outside that subtree is then strictly farther).
+  std::uint32_t run() {
+    std::uint32_t k = tree_.leaf_of(p_);
+    scan_leaf(tree_.node(k));
+    while (!disk_inside(tree_.cell(k))) {
+      const std::uint32_t parent = tree_.node(k).parent;
+      if (parent == kNone) break;
+      const KdTree::Node& pn = tree_.node(parent);
+      search_subtree(pn.left == k ? pn.right : pn.left);
+      k = parent;
+    }
+    return best_;
+  }
+
+ private:
+  void set_best(std::uint32_t q, i128 d2) {
+    best_ = q;
+    best_d2_ = d2;
+    // A box is skipped by distance only when its computed minimum squared
+    // distance (relative error < 2^-50) exceeds the bound inflated by 2^-40.
+    bound_ = static_cast<double>(d2) * (1.0 + 0x1p-40);
+  }
+
+  bool disk_inside(const KdTree::Cell& c) const {
+    const i64 p[2] = {px_, py_};
+    for (int d = 0; d < 2; ++d) {
+      // p lies in the closed cell, so these differences are >= 0 (and below 2^62).
+      if (c.has_lo[d]) {
+        const i64 g = p[d] - c.lo[d];
+        if (g <= 0 || static_cast<i128>(g) * g <= best_d2_) return false;
+      }
+      if (c.has_hi[d]) {
+        const i64 g = c.hi[d] - p[d];
+        if (g <= 0 || static_cast<i128>(g) * g <= best_d2_) return false;
+      }
+    }
+    return true;
+  }
+
+  void scan_leaf(const KdTree::Node& nd) {
+    for (std::uint32_t q = nd.begin; q < nd.end; ++q) {
+      // In the cone exactly when after p in A and before p in B (p itself fails).
+      if (cone_.rank_a[q] <= ra_ || cone_.rank_b[q] >= rb_) continue;
+      const i64 ex = tree_.x(q) - px_, ey = tree_.y(q) - py_;
+      const i128 d2 = static_cast<i128>(ex) * ex + static_cast<i128>(ey) * ey;
+      // Nearer, or as near and first in A (CGAL's min_element over the A order).
+      if (d2 < best_d2_ || (d2 == best_d2_ && cone_.rank_a[q] < cone_.rank_a[best_])) set_best(q, d2);
+    }
+  }
+
+  /// False when the box certainly holds no candidate (conservative double tests).
+  bool may_hold(const KdTree::Node& nd) const {
+    // Box corners relative to p: exact int64 differences (|.| <= 2^62).
+    const i64 dx0 = nd.minx - px_, dx1 = nd.maxx - px_, dy0 = nd.miny - py_, dy1 = nd.maxy - py_;
+    const double fx0 = static_cast<double>(dx0), fx1 = static_cast<double>(dx1);
+    const double fy0 = static_cast<double>(dy0), fy1 = static_cast<double>(dy1);
+    const double gx = dx0 > 0 ? fx0 : dx1 < 0 ? -fx1 : 0.0;
+    const double gy = dy0 > 0 ? fy0 : dy1 < 0 ? -fy1 : 0.0;
+    if (gx * gx + gy * gy > bound_) return false;
+    // Half-plane tests: a linear form's extremes over a box are at corners.
+    // Computed values err by less than 2^-50·(|dx| + |dy|); skip only beyond 2^-46 of that.
+    const double tol =
+        (std::max(std::fabs(fx0), std::fabs(fx1)) + std::max(std::fabs(fy0), std::fabs(fy1))) * 0x1p-46;
+    const double max_u =
+        std::max(cone_.nux * fx0, cone_.nux * fx1) + std::max(cone_.nuy * fy0, cone_.nuy * fy1);
+    if (max_u < -tol) return false;
+    if (!cone_.half_plane) {
+      const double min_w =
+          std::min(cone_.nwx * fx0, cone_.nwx * fx1) + std::min(cone_.nwy * fy0, cone_.nwy * fy1);
+      if (min_w > tol) return false;
+    }
+    return true;
+  }
+
+  /// Depth-first, the child on p's side of the split first. The height is at
+  /// most 32, so the stack never holds more than 33 entries.
+  void search_subtree(std::uint32_t root) {
+    std::array<std::uint32_t, 80> stack;
+    std::size_t top = 0;
+    stack[top++] = root;
+    while (top > 0) {
+      const KdTree::Node& nd = tree_.node(stack[--top]);
+      if (!may_hold(nd)) continue;
+      if (nd.left == kNone) {
+        scan_leaf(nd);
+        continue;
+      }
+      const KdTree::Node& l = tree_.node(nd.left);
+      const bool left_first = nd.split_x ? px_ <= l.maxx : py_ <= l.maxy;
+      stack[top++] = left_first ? nd.right : nd.left;
+      stack[top++] = left_first ? nd.left : nd.right;
+    }
+  }
+
+  const KdTree& tree_;
+  const YaoCone& cone_;
+  const std::uint32_t p_;
+  const i64 px_, py_;
+  const std::uint32_t ra_, rb_;
+  std::uint32_t best_ = kNone;
+  i128 best_d2_ = 0;
+  double bound_ = 0.0;
+};
+
+/// Directed neighbours on validated, centred points: Θ, or Yao when `tree`
+/// (over the same points) is given.
+void sweep_cones(std::span<const IPoint> pts, int cones, const KdTree* tree,
+                 std::vector<std::uint32_t>* out) {
   const std::size_t n = pts.size();
   const std::size_t m = static_cast<std::size_t>(cones);
   out->assign(n * m, kNone);
@@ -330,19 +461,12 @@ void build_neighbors(std::span<const IPoint> pts, int cones, GraphKind kind,
   double extent = 0.0;  // S = max |x| + |y|
   for (const IPoint& p : pts)
     extent = std::max(extent, std::fabs(static_cast<double>(p.x)) + std::fabs(static_cast<double>(p.y)));
-  const double tolerance = extent * 0x1p-48;
-
-  SortScratch scratch;
-  scratch.approx.assign(n, SortScratch::Approx{0.0, 0});
-  scratch.exact.assign(n, SortScratch::Exact{0, 0, 0});
+  SortScratch scratch(n);
   std::vector<std::uint32_t> order_first(n), order_a(n), order_b(n), theta_inv(n);
   std::vector<std::uint32_t> rank_a(n), rank_b(n), theta_rank(n);
   PrefixMin fenwick(n);
-  const bool yao = kind == GraphKind::yao;
-  std::vector<KdTree> tree_holder;
-  if (yao) tree_holder.emplace_back(pts);
 
-  order_by(frame.boundary_normal(0), frame.boundary(0), pts, tolerance, &scratch, order_first.data());
+  order_by(frame.boundary_normal(0), frame.boundary(0), pts, extent, &scratch, order_first.data());
   std::copy(order_first.begin(), order_first.end(), order_a.begin());
   for (int i = 0; i < cones; ++i) {
     const int next = (i + 1) % cones;
@@ -350,9 +474,9 @@ void build_neighbors(std::span<const IPoint> pts, int cones, GraphKind kind,
     if (next == 0)
       std::copy(order_first.begin(), order_first.end(), order_b.begin());
     else
-      order_by(frame.boundary_normal(next), frame.boundary(next), pts, tolerance, &scratch, order_b.data());
+      order_by(frame.boundary_normal(next), frame.boundary(next), pts, extent, &scratch, order_b.data());
     for (std::uint32_t r = 0; r < n; ++r) rank_a[order_a[r]] = r, rank_b[order_b[r]] = r;
-    order_by(frame.bisector(i), frame.bisector_cw(i), pts, tolerance, &scratch, theta_inv.data());
+    order_by(frame.bisector(i), frame.bisector_cw(i), pts, extent, &scratch, theta_inv.data());
     for (std::uint32_t r = 0; r < n; ++r) theta_rank[theta_inv[r]] = r;
 
     // Sweep in B order; Fenwick position of q is n-1-rank_a[q], so positions
@@ -366,17 +490,35 @@ void build_neighbors(std::span<const IPoint> pts, int cones, GraphKind kind,
       fenwick.lower(pos, theta_rank[p]);
     }
 
-    if (yao) {
+    if (tree != nullptr) {
       const ConeDirection& nu = frame.boundary_normal(i);
       const ConeDirection& nw = frame.boundary_normal(next);
       const YaoCone cone{rank_a.data(), rank_b.data(), nu.c, nu.s, nw.c, nw.s, cones == 2};
       for (std::uint32_t p = 0; p < n; ++p) {
         std::uint32_t& slot = (*out)[p * m + static_cast<std::size_t>(i)];
-        if (slot != kNone) slot = yao_search(tree_holder.front(), pts, cone, p, slot);
+        if (slot != kNone) slot = YaoSearch(*tree, cone, p, slot).run();
       }
     }
     std::swap(order_a, order_b);
   }
+}
+
+void build_neighbors(std::span<const IPoint> pts, int cones, GraphKind kind,
+                     std::vector<std::uint32_t>* out) {
+  const std::size_t n = pts.size(), m = static_cast<std::size_t>(cones);
+  if (kind != GraphKind::yao || n < 2) return sweep_cones(pts, cones, nullptr, out);
+  // Yao works on the points renumbered in k-d tree leaf order; every decision
+  // is geometric (no index tie-breaks), so renumbering changes nothing but speed.
+  KdTree tree(pts);
+  const std::vector<std::uint32_t> old = tree.renumber();
+  std::vector<IPoint> spatial(n);
+  for (std::size_t j = 0; j < n; ++j) spatial[j] = pts[old[j]];
+  std::vector<std::uint32_t> local;
+  sweep_cones(spatial, cones, &tree, &local);
+  out->assign(n * m, kNone);
+  for (std::size_t j = 0; j < n; ++j)
+    for (std::size_t i = 0; i < m; ++i)
+      if (const std::uint32_t q = local[j * m + i]; q != kNone) (*out)[old[j] * m + i] = old[q];
 }
 
 Status edges_from(std::span<const Vec2> points, int cones, GraphKind kind,

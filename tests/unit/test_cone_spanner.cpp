@@ -167,6 +167,14 @@ TEST(ConeSpanner, EqualsBruteForceClustered) {
       expect_equal_to_brute(clustered_points(rng, 200), cones, "clustered");
 }
 
+TEST(ConeSpanner, EqualsBruteForceLarger) {
+  // Deeper k-d trees and longer sorts than the small sets.
+  std::mt19937_64 rng(9);
+  expect_equal_to_brute(uniform_points(rng, 1500, 1000.0), 8, "uniform 1500");
+  expect_equal_to_brute(clustered_points(rng, 1500), 12, "clustered 1500");
+  expect_equal_to_brute(grid_points(rng, 1200, 40, 0.25), 9, "grid 1200");
+}
+
 TEST(ConeSpanner, EqualsBruteForceIntegerGrids) {
   std::mt19937_64 rng(3);
   for (int cones : kConeCounts) {

@@ -1,0 +1,234 @@
+// navcore vs CGAL's Construct_theta_graph_2 / Construct_yao_graph_2, in one run.
+//
+//   bench_cgal_cone_spanner [--cgal-max-n N] [--cgal-yao-max-n N] [--reps R] [--no-exact-check]
+//
+// For uniform and clustered points (10^4 and 10^5, M = 8 and 12) it times
+// navcore (median of R runs) and CGAL (one run; CGAL at 10^5 takes minutes,
+// so CGAL only runs for n <= --cgal-max-n, default 10000, and its Yao, which
+// scans a linear list per point and cone, for n <= --cgal-yao-max-n, default
+// 10000), prints the ratio, and checks that CGAL's edges equal navcore's on the
+// same points. CGAL uses Exact_predicates_inexact_constructions_kernel, one of
+// the two kernels its documentation allows for the cone spanners (the other,
+// Exact_predicates_exact_constructions_kernel_with_root_of, computes the cone
+// boundaries exactly and is much slower): it is the fast baseline. With it the
+// boundary rays and bisectors are rounded to double, so on degenerate inputs
+// (points exactly on a boundary direction) CGAL's answer depends on that
+// rounding; random doubles do not hit a boundary, and there the edge sets
+// must be equal. The convention check (skip with --no-exact-check) runs the
+// exact CGAL kernel on small sets, including integer grids full of exact
+// boundary directions, where the edge sets must be equal too.
+#include <CGAL/Construct_theta_graph_2.h>
+#include <CGAL/Construct_yao_graph_2.h>
+#include <CGAL/Exact_predicates_exact_constructions_kernel_with_root_of.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include <algorithm>
+#include <boost/graph/adjacency_list.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <random>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "navcore/cone_spanner.h"
+
+namespace {
+
+using navcore::Vec2;
+using Edges = std::vector<std::pair<std::uint32_t, std::uint32_t>>;
+
+double snap(double v) { return std::nearbyint(v * 0x1p31) * 0x1p-31; }
+
+/// Same generators as bench_cone_spanner: 0 uniform in [0, 1000]^2, 1 Gaussian
+/// clusters (σ = 2) of about 100 points; coordinates on navcore's grid.
+std::vector<Vec2> make_points(int distribution, std::size_t n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1000.0);
+  std::normal_distribution<double> g(0.0, 2.0);
+  std::vector<Vec2> centres(n / 100 + 1);
+  for (auto& c : centres) c = {u(rng), u(rng)};
+  std::vector<Vec2> pts(n);
+  for (auto& p : pts) {
+    if (distribution == 0) {
+      p = {snap(u(rng)), snap(u(rng))};
+    } else {
+      const Vec2 c = centres[rng() % centres.size()];
+      p = {snap(c.x + g(rng)), snap(c.y + g(rng))};
+    }
+  }
+  // Clusters may repeat a point; navcore rejects duplicates, CGAL would not.
+  std::vector<Vec2> sorted = pts;
+  std::sort(sorted.begin(), sorted.end(),
+            [](Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) {
+    std::fprintf(stderr, "duplicate point generated; change the seed\n");
+    std::exit(2);
+  }
+  return pts;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+template <class Kernel, bool Theta>
+Edges cgal_edges(const std::vector<Vec2>& pts, int cones, double* seconds) {
+  using Point = typename Kernel::Point_2;
+  using Graph = boost::adjacency_list<boost::listS, boost::vecS, boost::undirectedS, Point>;
+  std::vector<Point> cp;
+  cp.reserve(pts.size());
+  for (const Vec2& p : pts) cp.emplace_back(p.x, p.y);
+  const auto t0 = std::chrono::steady_clock::now();
+  Graph g;
+  if constexpr (Theta) {
+    CGAL::Construct_theta_graph_2<Kernel, Graph> build(static_cast<unsigned>(cones));
+    build(cp.begin(), cp.end(), g);
+  } else {
+    CGAL::Construct_yao_graph_2<Kernel, Graph> build(static_cast<unsigned>(cones));
+    build(cp.begin(), cp.end(), g);
+  }
+  if (seconds) *seconds = seconds_since(t0);
+  Edges e;
+  typename boost::graph_traits<Graph>::edge_iterator it, end;
+  for (boost::tie(it, end) = boost::edges(g); it != end; ++it) {
+    const auto a = static_cast<std::uint32_t>(boost::source(*it, g));
+    const auto b = static_cast<std::uint32_t>(boost::target(*it, g));
+    e.emplace_back(std::min(a, b), std::max(a, b));
+  }
+  std::sort(e.begin(), e.end());
+  e.erase(std::unique(e.begin(), e.end()), e.end());
+  return e;
+}
+
+Edges navcore_edges(const std::vector<Vec2>& pts, int cones, bool theta) {
+  Edges e;
+  const navcore::Status s =
+      theta ? navcore::theta_graph_edges(pts, cones, &e) : navcore::yao_graph_edges(pts, cones, &e);
+  if (!s) {
+    std::fprintf(stderr, "navcore: %s\n", s.message.c_str());
+    std::exit(1);
+  }
+  return e;
+}
+
+/// Describes how two edge sets differ ("equal" or counts and a first example).
+std::string compare(const Edges& ours, const Edges& theirs) {
+  Edges only_ours, only_theirs;
+  std::set_difference(ours.begin(), ours.end(), theirs.begin(), theirs.end(), std::back_inserter(only_ours));
+  std::set_difference(theirs.begin(), theirs.end(), ours.begin(), ours.end(),
+                      std::back_inserter(only_theirs));
+  if (only_ours.empty() && only_theirs.empty()) return "equal";
+  std::string r = "DIFFER: " + std::to_string(only_ours.size()) + " only navcore, " +
+                  std::to_string(only_theirs.size()) + " only CGAL";
+  if (!only_ours.empty())
+    r += "; e.g. navcore (" + std::to_string(only_ours[0].first) + "," + std::to_string(only_ours[0].second) +
+         ")";
+  if (!only_theirs.empty())
+    r += "; e.g. CGAL (" + std::to_string(only_theirs[0].first) + "," +
+         std::to_string(only_theirs[0].second) + ")";
+  return r;
+}
+
+/// The exact CGAL kernel on small sets: the convention check.
+int exact_convention_check() {
+  using Exact = CGAL::Exact_predicates_exact_constructions_kernel_with_root_of;
+  int failures = 0;
+  std::mt19937_64 rng(7);
+  std::printf("\nConvention check against CGAL with %s\n",
+              "Exact_predicates_exact_constructions_kernel_with_root_of");
+  for (int set = 0; set < 3; ++set) {
+    std::vector<Vec2> pts;
+    const char* name = "";
+    if (set == 0) {
+      name = "uniform n=150";
+      pts = make_points(0, 150, 11);
+    } else {
+      // Integer grids: many exact boundary directions (0°, 45°, 90°, ...) and ties.
+      const int side = set == 1 ? 8 : 12;
+      name = set == 1 ? "full 8x8 grid" : "random half of a 12x12 grid";
+      for (int x = 0; x < side; ++x)
+        for (int y = 0; y < side; ++y)
+          if (set == 1 || rng() % 2 == 0) pts.push_back({static_cast<double>(x), static_cast<double>(y)});
+    }
+    for (int cones : {2, 3, 4, 5, 6, 7, 8, 9, 12, 16}) {
+      for (bool theta : {true, false}) {
+        const Edges ours = navcore_edges(pts, cones, theta);
+        const Edges theirs = theta ? cgal_edges<Exact, true>(pts, cones, nullptr)
+                                   : cgal_edges<Exact, false>(pts, cones, nullptr);
+        const std::string verdict = compare(ours, theirs);
+        if (verdict != "equal") ++failures;
+        std::printf("  %-28s %-5s M=%-2d  %s\n", name, theta ? "theta" : "yao", cones, verdict.c_str());
+      }
+    }
+  }
+  return failures;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::size_t cgal_max_n = 10000, cgal_yao_max_n = 10000;
+  int reps = 5;
+  bool exact_check = true;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--cgal-max-n" && i + 1 < argc)
+      cgal_max_n = std::strtoull(argv[++i], nullptr, 10);
+    else if (a == "--cgal-yao-max-n" && i + 1 < argc)
+      cgal_yao_max_n = std::strtoull(argv[++i], nullptr, 10);
+    else if (a == "--reps" && i + 1 < argc)
+      reps = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--no-exact-check")
+      exact_check = false;
+    else {
+      std::fprintf(stderr, "usage: %s [--cgal-max-n N] [--cgal-yao-max-n N] [--reps R] [--no-exact-check]\n",
+                   argv[0]);
+      return 2;
+    }
+  }
+  std::printf("%-9s %7s %3s %-5s %12s %12s %9s %8s  %s\n", "points", "n", "M", "kind", "navcore ms",
+              "CGAL ms", "CGAL/nav", "edges", "CGAL edges vs navcore");
+  int differences = 0;
+  for (int dist : {0, 1}) {
+    for (std::size_t n : {std::size_t{10000}, std::size_t{100000}}) {
+      const std::vector<Vec2> pts = make_points(dist, n, 42);
+      for (int cones : {8, 12}) {
+        for (bool theta : {true, false}) {
+          std::vector<double> times;
+          Edges ours;
+          for (int r = 0; r < reps; ++r) {
+            const auto t0 = std::chrono::steady_clock::now();
+            ours = navcore_edges(pts, cones, theta);
+            times.push_back(seconds_since(t0));
+          }
+          std::sort(times.begin(), times.end());
+          const double nav_ms = times[times.size() / 2] * 1e3;
+          const bool run_cgal = n <= (theta ? cgal_max_n : cgal_yao_max_n);
+          std::string verdict = "(CGAL skipped)";
+          char cgal_ms[32] = "-", ratio[32] = "-";
+          if (run_cgal) {
+            double s = 0.0;
+            using Epick = CGAL::Exact_predicates_inexact_constructions_kernel;
+            const Edges theirs =
+                theta ? cgal_edges<Epick, true>(pts, cones, &s) : cgal_edges<Epick, false>(pts, cones, &s);
+            verdict = compare(ours, theirs);
+            if (verdict != "equal") ++differences;
+            std::snprintf(cgal_ms, sizeof cgal_ms, "%.1f", s * 1e3);
+            std::snprintf(ratio, sizeof ratio, "%.0fx", s * 1e3 / nav_ms);
+          }
+          std::printf("%-9s %7zu %3d %-5s %12.1f %12s %9s %8zu  %s\n", dist == 0 ? "uniform" : "clustered", n,
+                      cones, theta ? "theta" : "yao", nav_ms, cgal_ms, ratio, ours.size(), verdict.c_str());
+          std::fflush(stdout);
+        }
+      }
+    }
+  }
+  if (exact_check) differences += exact_convention_check();
+  std::printf("\n%s\n", differences == 0 ? "all compared edge sets equal" : "SOME EDGE SETS DIFFER");
+  return differences == 0 ? 0 : 1;
+}
