@@ -342,3 +342,52 @@ TEST(Box2DSync, KinematicBodiesFollowWhenIncluded) {
 
 }  // namespace
 }  // namespace navcore::box2d
+
+namespace navcore::box2d {
+namespace {
+
+TEST(Box2DSync, LargeWorldUpdatesIncrementally) {
+  // 40 x 40 static boxes on one body plus 200 single-box bodies: a sync of
+  // the unchanged world touches nothing; moving one body moves its obstacle only.
+  b2World world(b2Vec2(0.0f, 0.0f));
+  b2Body* grid = test::make_body(world, b2_staticBody, {0.0f, 0.0f}, 0.0f);
+  for (int i = 0; i < 40; ++i) {
+    for (int j = 0; j < 40; ++j) {
+      test::add_box(grid, 0.3f, 0.3f, {2.0f * static_cast<float>(i), 2.0f * static_cast<float>(j)}, 0.1f);
+    }
+  }
+  std::vector<b2Body*> singles;
+  for (int k = 0; k < 200; ++k) {
+    singles.push_back(test::make_body(
+        world, b2_staticBody, {100.0f + 2.0f * static_cast<float>(k % 20), 2.0f * static_cast<float>(k / 20)},
+        0.0f));
+    test::add_box(singles.back(), 0.4f, 0.4f);
+  }
+  NavWorld nav(quiet_world());
+  Box2DWorldAdapter adapter(world, nav);
+  SyncReport report;
+  ASSERT_TRUE(adapter.sync(&report).is_ok());
+  EXPECT_EQ(report.added, 1800u);
+  const std::uint64_t version = nav.version();
+  ASSERT_TRUE(adapter.sync(&report).is_ok());
+  EXPECT_EQ(report.unchanged_fixtures, 1800u);
+  EXPECT_EQ(nav.version(), version);
+
+  singles[77]->SetTransform({150.0f, 50.0f}, 1.0f);
+  world.DestroyBody(singles[78]);
+  ASSERT_TRUE(adapter.sync(&report).is_ok());
+  EXPECT_EQ(report.moved, 1u);
+  EXPECT_EQ(report.removed, 1u);
+  EXPECT_EQ(report.added, 0u);
+  EXPECT_EQ(report.unchanged_fixtures, 1798u);
+  EXPECT_EQ(nav.obstacle_count(), 1799u);
+  // The grid body is number 0, the singles 1..200.
+  const ObstacleDef* moved = nav.obstacle(nav.find_obstacle("body78/fixture0"));
+  ASSERT_NE(moved, nullptr);
+  EXPECT_NEAR(centroid(moved->polygon).x, 150.0, 1e-3);
+  EXPECT_TRUE(nav.find_obstacle("body79/fixture0").is_null());
+  EXPECT_FALSE(nav.find_obstacle("body0/fixture1599").is_null());
+}
+
+}  // namespace
+}  // namespace navcore::box2d

@@ -29,8 +29,8 @@ void put(Signature& s, const b2Vec2& v) {
   put(s, v.y);
 }
 
-Signature signature(const b2Fixture& fixture, const b2Transform& xf) {
-  Signature s;
+void signature(const b2Fixture& fixture, const b2Transform& xf, Signature& s) {
+  s.clear();
   put(s, xf.p);
   put(s, xf.q.s);
   put(s, xf.q.c);
@@ -68,7 +68,6 @@ Signature signature(const b2Fixture& fixture, const b2Transform& xf) {
     case b2Shape::e_typeCount:
       break;
   }
-  return s;
 }
 
 struct Piece {
@@ -111,6 +110,22 @@ struct Box2DWorldAdapter::Impl {
   int next_body = 0;
   std::uint64_t stamp = 0;
   bool boundary_owned = false;  // this adapter set the NavWorld's boundary
+
+  // One blocking fixture found by a sync, and what to do with it.
+  struct Planned {
+    std::size_t record = kNone;  // index into records, or kNone for a new fixture
+    bool changed = true;
+    b2Body* body = nullptr;
+    b2Fixture* fixture = nullptr;
+    bool is_boundary = false;
+    Signature sig;           // changed only
+    FixtureConversion conv;  // changed only
+  };
+  // Scratch kept between syncs so that an unchanged world costs no allocation.
+  std::vector<Planned> plan;
+  std::vector<b2Body*> body_list;
+  std::vector<b2Fixture*> fixture_list;
+  Signature scratch;
 
   void reindex() {
     by_fixture.clear();
@@ -184,20 +199,18 @@ struct Box2DWorldAdapter::Impl {
     rec.boundary = std::move(conv.boundary);
   }
 
-  int body_ordinal(const b2Body* body) {
+  BodyInfo& body_info(const b2Body* body) {
     auto [it, inserted] = bodies.try_emplace(body);
     if (inserted) it->second.ordinal = next_body++;
     it->second.stamp = stamp;
-    return it->second.ordinal;
+    return it->second;
   }
 
-  std::string stem(const b2Body* body, const b2Fixture* fixture) {
-    BodyInfo& info = bodies[body];
+  int fixture_ordinal(BodyInfo& info, const b2Fixture* fixture) {
     auto [it, inserted] = info.fixtures.try_emplace(fixture);
     if (inserted) it->second.ordinal = info.next_fixture++;
     it->second.stamp = stamp;
-    return options.id_prefix + "body" + std::to_string(info.ordinal) + "/fixture" +
-           std::to_string(it->second.ordinal);
+    return it->second.ordinal;
   }
 
   Status sync(SyncReport* report);
@@ -207,51 +220,48 @@ struct Box2DWorldAdapter::Impl {
 Status Box2DWorldAdapter::Impl::sync(SyncReport* report) {
   if (Status st = options.validate(); !st) return st;
   ++stamp;
-
-  struct Planned {
-    std::size_t record = kNone;  // index into records, or kNone for a new fixture
-    bool changed = true;
-    Record fresh;  // body, fixture, is_boundary, sig (pieces come from conv)
-    FixtureConversion conv;
-  };
-  std::vector<Planned> plan;
+  plan.clear();
   bool boundary_found = false;
+  bool dirty = false;  // anything to apply (else records and indexes stay as they are)
 
-  // Box2D keeps bodies (and each body's fixtures) newest first: b2World::CreateBody
-  // and b2Body::CreateFixture push at the list head. Walk them oldest first so
-  // numbering and obstacle order follow creation order.
-  std::vector<b2Body*> body_list;
+  // Box2D keeps bodies (and each body's fixtures) newest first:
+  // b2World::CreateBody and b2Body::CreateFixture push at the list head. Walk
+  // them oldest first so numbering and obstacle order follow creation order.
+  body_list.clear();
   for (b2Body* b = world->GetBodyList(); b != nullptr; b = b->GetNext()) body_list.push_back(b);
   std::reverse(body_list.begin(), body_list.end());
-  std::vector<b2Fixture*> fixture_list;
   for (b2Body* body : body_list) {
-    body_ordinal(body);
+    BodyInfo& info = body_info(body);
     const bool eligible = body_counts(*body, options);
     fixture_list.clear();
     for (b2Fixture* f = body->GetFixtureList(); f != nullptr; f = f->GetNext()) fixture_list.push_back(f);
     std::reverse(fixture_list.begin(), fixture_list.end());
     for (b2Fixture* f : fixture_list) {
-      const std::string name = stem(body, f);
+      const int ordinal = fixture_ordinal(info, f);
       const bool is_boundary = options.boundary_fixture != nullptr && f == options.boundary_fixture;
       boundary_found = boundary_found || is_boundary;
       if (!is_boundary && !(eligible && fixture_blocks(*f, options))) continue;
       Planned p;
-      p.fresh.body = body;
-      p.fresh.fixture = f;
-      p.fresh.is_boundary = is_boundary;
-      p.fresh.sig = signature(*f, body->GetTransform());
+      p.body = body;
+      p.fixture = f;
+      p.is_boundary = is_boundary;
+      signature(*f, body->GetTransform(), scratch);
       if (const auto it = by_fixture.find(f); it != by_fixture.end()) {
         p.record = it->second;
         const Record& old = records[p.record];
-        p.changed = old.body != body || old.is_boundary != is_boundary || old.sig != p.fresh.sig;
+        p.changed = old.body != body || old.is_boundary != is_boundary || old.sig != scratch;
       }
       if (p.changed) {
+        dirty = true;
+        p.sig = scratch;
+        const std::string name =
+            options.id_prefix + "body" + std::to_string(info.ordinal) + "/fixture" + std::to_string(ordinal);
         if (Status st = convert_fixture(*f, options, nav->def(), name, is_boundary, &p.conv); !st) return st;
       }
       plan.push_back(std::move(p));
     }
     // Forget numbers of fixtures that are gone from this body.
-    std::erase_if(bodies[body].fixtures, [&](const auto& entry) { return entry.second.stamp != stamp; });
+    std::erase_if(info.fixtures, [&](const auto& entry) { return entry.second.stamp != stamp; });
   }
   if (options.boundary_fixture != nullptr && !boundary_found) {
     return Status::error(StatusCode::not_found,
@@ -260,12 +270,19 @@ Status Box2DWorldAdapter::Impl::sync(SyncReport* report) {
   // Forget numbers of bodies that are gone (a later body at the same address
   // then gets a fresh number).
   std::erase_if(bodies, [&](const auto& entry) { return entry.second.stamp != stamp; });
+  // Every planned fixture matched a record and nothing changed: fixtures that
+  // stopped blocking (or were destroyed) are the only other change.
+  if (!dirty && plan.size() != records.size()) dirty = true;
+  const bool boundary_wanted = options.boundary_fixture != nullptr;
+  if (!dirty && boundary_wanted == boundary_owned) {
+    if (report != nullptr) report->unchanged_fixtures = plan.size();
+    return Status::success();
+  }
 
   // Apply. Nothing below fails as a whole: individual rejections are warnings.
   std::vector<char> kept(records.size(), 0);
   std::vector<Record> next;
   next.reserve(plan.size());
-  const Record* boundary = nullptr;
   for (Planned& p : plan) {
     Record rec;
     if (p.record != kNone) {
@@ -275,10 +292,10 @@ Status Box2DWorldAdapter::Impl::sync(SyncReport* report) {
     if (!p.changed) {
       if (report != nullptr) ++report->unchanged_fixtures;
     } else {
-      rec.body = p.fresh.body;
-      rec.fixture = p.fresh.fixture;
-      rec.is_boundary = p.fresh.is_boundary;
-      rec.sig = std::move(p.fresh.sig);
+      rec.body = p.body;
+      rec.fixture = p.fixture;
+      rec.is_boundary = p.is_boundary;
+      rec.sig = std::move(p.sig);
       apply(rec, std::move(p.conv), report);
     }
     next.push_back(std::move(rec));
@@ -287,6 +304,8 @@ Status Box2DWorldAdapter::Impl::sync(SyncReport* report) {
     if (!kept[i]) remove_pieces(records[i], report);
   }
   records = std::move(next);
+  plan.clear();
+  const Record* boundary = nullptr;
   for (const Record& rec : records) {
     if (rec.is_boundary) boundary = &rec;
   }

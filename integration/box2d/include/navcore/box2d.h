@@ -19,7 +19,9 @@
 //                   replaced by circumscribed arcs).
 //   b2CircleShape   ObstacleDef::make_circle(centre, m_radius); the core turns it
 //                   into a circumscribed polygon within WorldDef::circle_tolerance.
-//                   A circle has no extra skin: m_radius is its radius.
+//                   A circle has no extra skin: m_radius is its radius, so a
+//                   path may run along a tangent of the circle (where the
+//                   polygon's edges touch it), as a body would touch it.
 //   b2EdgeShape     a thin wall: the segment thickened to a capsule of radius
 //   open b2ChainShape  `wall_half_width` (below), approximated from outside by a
 //                   polygon (rectangle with circumscribed round end caps). A
@@ -83,6 +85,8 @@ struct IngestOptions {
   /// tests above are NOT applied; check IsSensor() yourself if you care). Body
   /// type and enabled rules below still apply first. Called on every sync, so
   /// it may look at the game's user data; it must not modify the world.
+  /// Box2D 2.4.1 declares b2Fixture::GetUserData() non-const only, so read it
+  /// with const_cast<b2Fixture&>(f).GetUserData().pointer (reading is safe).
   std::function<bool(const b2Fixture&)> fixture_filter;
   /// Kinematic bodies' fixtures block too (at their current transform; sync()
   /// moves them). Dynamic bodies never do: they are agents or debris, not map.
