@@ -55,7 +55,9 @@ TEST(Assets, ExpectedResultsCoverEveryQuery) {
       ASSERT_TRUE(e.contains("status") && e["status"].is_string());
       EXPECT_TRUE(statuses.count(e["status"].get<std::string>())) << e["status"];
       EXPECT_TRUE(e.contains("why") && e["why"].is_string()) << q.id;
-      if (e["status"] == "found") EXPECT_TRUE(e.contains("length") && e["length"].is_number()) << q.id;
+      if (e["status"] == "found") {
+        EXPECT_TRUE(e.contains("length") && e["length"].is_number()) << q.id;
+      }
     }
   }
   // Every scene has its expectations.

@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (CMake preset `fuzz`, clang) and runs each for
+# FUZZ_SECONDS seconds (default 30), seeded from assets/scenes, tests/cli/data
+# and the small shared Moving AI files. Corpora live in build/fuzz/corpus/
+# (never in shared/); crashes are written to build/fuzz/artifacts/ and make the
+# script fail. Turn each finding into a regression test in tests/io.
+#
+#   scripts/fuzz.sh                 # all targets, 30 s each
+#   FUZZ_SECONDS=300 scripts/fuzz.sh fuzz_scene_json
+set -euo pipefail
+
+root=$(cd "$(dirname "$0")/.." && pwd)
+seconds=${FUZZ_SECONDS:-30}
+jobs=${FUZZ_BUILD_JOBS:-2}
+movingai=${NAVCORE_MOVINGAI_DIR:-$root/../shared/movingai}
+build=$root/build/fuzz
+targets=("$@")
+[ ${#targets[@]} -gt 0 ] || targets=(fuzz_scene_json fuzz_movingai_map fuzz_movingai_scen)
+
+cd "$root"
+cmake --preset fuzz >/dev/null
+cmake --build --preset fuzz --parallel "$jobs" --target "${targets[@]}"
+
+# Seeds: copies of small files only (large maps slow libFuzzer down).
+seed_dir=$build/seeds
+rm -rf "$seed_dir"
+mkdir -p "$seed_dir"/{fuzz_scene_json,fuzz_movingai_map,fuzz_movingai_scen}
+cp "$root"/assets/scenes/*.json "$root"/tests/cli/data/*.json "$seed_dir/fuzz_scene_json/"
+cp "$root"/tests/cli/data/*.map "$seed_dir/fuzz_movingai_map/"
+cp "$root"/tests/cli/data/*.scen "$seed_dir/fuzz_movingai_scen/"
+if [ -d "$movingai" ]; then
+  find "$movingai" -name '*.map' -size -16k -exec cp {} "$seed_dir/fuzz_movingai_map/" \;
+  # The first lines of a few scenario files are enough.
+  for f in "$movingai"/dao/arena.map.scen "$movingai"/bgmaps/AR0011SR.map.scen "$movingai"/gppc-maze/maze-400-4.map.scen; do
+    [ -f "$f" ] && head -n 40 "$f" >"$seed_dir/fuzz_movingai_scen/$(basename "$f")"
+  done
+else
+  echo "fuzz.sh: no Moving AI folder at $movingai; seeding from the bundled files only" >&2
+fi
+
+status=0
+for t in "${targets[@]}"; do
+  corpus=$build/corpus/$t
+  artifacts=$build/artifacts/$t
+  mkdir -p "$corpus" "$artifacts"
+  echo "== $t: ${seconds}s"
+  if ! "$build/tests/fuzz/$t" "$corpus" "$seed_dir/$t" -max_total_time="$seconds" -max_len=65536 \
+      -timeout=10 -rss_limit_mb=2048 -artifact_prefix="$artifacts/" -print_final_stats=1 2>"$build/$t.log"; then
+    echo "fuzz.sh: $t found a problem; see $build/$t.log and $artifacts/" >&2
+    tail -n 40 "$build/$t.log" >&2
+    status=1
+  else
+    grep -E "stat::number_of_executed_units|cov:" "$build/$t.log" | tail -n 2
+  fi
+done
+exit $status
