@@ -1,6 +1,8 @@
 // navcore vs CGAL's Construct_theta_graph_2 / Construct_yao_graph_2, in one run.
 //
 //   bench_cgal_cone_spanner [--cgal-max-n N] [--cgal-yao-max-n N] [--reps R] [--no-exact-check]
+//                           [--only-n N] [--only-m M] [--only-kind theta|yao] [--only-points
+//                           uniform|clustered]
 //
 // For uniform and clustered points (10^4 and 10^5, M = 8 and 12) it times
 // navcore (median of R runs) and CGAL (one run; CGAL at 10^5 takes minutes,
@@ -16,7 +18,8 @@
 // rounding; random doubles do not hit a boundary, and there the edge sets
 // must be equal. The convention check (skip with --no-exact-check) runs the
 // exact CGAL kernel on small sets, including integer grids full of exact
-// boundary directions, where the edge sets must be equal too.
+// boundary directions, where the edge sets must be equal too (one documented
+// exception, see convention_check).
 #include <CGAL/Construct_theta_graph_2.h>
 #include <CGAL/Construct_yao_graph_2.h>
 #include <CGAL/Exact_predicates_exact_constructions_kernel_with_root_of.h>
@@ -134,17 +137,28 @@ std::string compare(const Edges& ours, const Edges& theirs) {
   return r;
 }
 
-/// The exact CGAL kernel on small sets: the convention check.
-int exact_convention_check() {
+/// The convention check on small sets: CGAL's exact kernel (uniform points
+/// and integer grids) and its inexact one (uniform points, where no point is
+/// on a boundary). One difference is expected and not counted: Θ_2 with the
+/// exact kernel, whose cone boundaries are exactly opposite rays; CGAL's
+/// bisector of two opposite lines (bisector_of_linesC2 in
+/// CGAL/constructions/kernel_ftC2.h: the sum of the normalised equations
+/// vanishes, so it falls back to their difference) is then the boundary line
+/// itself, and Θ_2 keys on the projection onto +x instead of onto the cone's
+/// bisector (+y). navcore keeps the definition, which is also what CGAL's
+/// inexact kernel computes (its 180° ray is rounded, so the bisector is
+/// nearly vertical).
+int convention_check() {
   using Exact = CGAL::Exact_predicates_exact_constructions_kernel_with_root_of;
+  using Epick = CGAL::Exact_predicates_inexact_constructions_kernel;
   int failures = 0;
   std::mt19937_64 rng(7);
-  std::printf("\nConvention check against CGAL with %s\n",
-              "Exact_predicates_exact_constructions_kernel_with_root_of");
-  for (int set = 0; set < 3; ++set) {
+  std::printf("\nConvention check against CGAL on small sets\n");
+  for (int set = 0; set < 4; ++set) {
     std::vector<Vec2> pts;
+    const bool exact = set != 3;
     const char* name = "";
-    if (set == 0) {
+    if (set == 0 || set == 3) {
       name = "uniform n=150";
       pts = make_points(0, 150, 11);
     } else {
@@ -158,11 +172,22 @@ int exact_convention_check() {
     for (int cones : {2, 3, 4, 5, 6, 7, 8, 9, 12, 16}) {
       for (bool theta : {true, false}) {
         const Edges ours = navcore_edges(pts, cones, theta);
-        const Edges theirs = theta ? cgal_edges<Exact, true>(pts, cones, nullptr)
-                                   : cgal_edges<Exact, false>(pts, cones, nullptr);
-        const std::string verdict = compare(ours, theirs);
-        if (verdict != "equal") ++failures;
-        std::printf("  %-28s %-5s M=%-2d  %s\n", name, theta ? "theta" : "yao", cones, verdict.c_str());
+        Edges theirs;
+        if (exact)
+          theirs = theta ? cgal_edges<Exact, true>(pts, cones, nullptr)
+                         : cgal_edges<Exact, false>(pts, cones, nullptr);
+        else
+          theirs = theta ? cgal_edges<Epick, true>(pts, cones, nullptr)
+                         : cgal_edges<Epick, false>(pts, cones, nullptr);
+        std::string verdict = compare(ours, theirs);
+        if (verdict != "equal") {
+          if (exact && theta && cones == 2)
+            verdict += " (expected: CGAL's exact bisector of opposite rays degenerates)";
+          else
+            ++failures;
+        }
+        std::printf("  %-6s %-28s %-5s M=%-2d  %s\n", exact ? "exact" : "epick", name,
+                    theta ? "theta" : "yao", cones, verdict.c_str());
       }
     }
   }
@@ -175,6 +200,9 @@ int main(int argc, char** argv) {
   std::size_t cgal_max_n = 10000, cgal_yao_max_n = 10000;
   int reps = 5;
   bool exact_check = true;
+  std::size_t only_n = 0;
+  int only_m = 0;
+  std::string only_kind, only_points;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--cgal-max-n" && i + 1 < argc)
@@ -195,10 +223,14 @@ int main(int argc, char** argv) {
               "CGAL ms", "CGAL/nav", "edges", "CGAL edges vs navcore");
   int differences = 0;
   for (int dist : {0, 1}) {
+    if (!only_points.empty() && only_points != (dist == 0 ? "uniform" : "clustered")) continue;
     for (std::size_t n : {std::size_t{10000}, std::size_t{100000}}) {
+      if (only_n != 0 && n != only_n) continue;
       const std::vector<Vec2> pts = make_points(dist, n, 42);
       for (int cones : {8, 12}) {
+        if (only_m != 0 && cones != only_m) continue;
         for (bool theta : {true, false}) {
+          if (!only_kind.empty() && only_kind != (theta ? "theta" : "yao")) continue;
           std::vector<double> times;
           Edges ours;
           for (int r = 0; r < reps; ++r) {
@@ -228,7 +260,7 @@ int main(int argc, char** argv) {
       }
     }
   }
-  if (exact_check) differences += exact_convention_check();
+  if (exact_check) differences += convention_check();
   std::printf("\n%s\n", differences == 0 ? "all compared edge sets equal" : "SOME EDGE SETS DIFFER");
   return differences == 0 ? 0 : 1;
 }
