@@ -9,8 +9,9 @@
 
 namespace navcore::io::detail {
 
-/// The largest file the parsers read (a guard against /dev/zero and friends).
-inline constexpr std::size_t kMaxFileBytes = std::size_t{1} << 30;
+/// The largest file the parsers read: room for the largest grid the map limits
+/// allow (2^28 cells), and a guard against /dev/zero and friends.
+inline constexpr std::size_t kMaxFileBytes = std::size_t{512} << 20;
 
 /// Reads a whole file. Errors name the path: "PATH: cannot open (No such file or directory)".
 Status read_text_file(const std::string& path, std::string* out);
