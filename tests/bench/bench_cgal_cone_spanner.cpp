@@ -213,9 +213,20 @@ int main(int argc, char** argv) {
       reps = std::max(1, std::atoi(argv[++i]));
     else if (a == "--no-exact-check")
       exact_check = false;
+    else if (a == "--only-n" && i + 1 < argc)
+      only_n = std::strtoull(argv[++i], nullptr, 10);
+    else if (a == "--only-m" && i + 1 < argc)
+      only_m = std::atoi(argv[++i]);
+    else if (a == "--only-kind" && i + 1 < argc)
+      only_kind = argv[++i];
+    else if (a == "--only-points" && i + 1 < argc)
+      only_points = argv[++i];
     else {
-      std::fprintf(stderr, "usage: %s [--cgal-max-n N] [--cgal-yao-max-n N] [--reps R] [--no-exact-check]\n",
-                   argv[0]);
+      std::fprintf(
+          stderr,
+          "usage: %s [--cgal-max-n N] [--cgal-yao-max-n N] [--reps R] [--no-exact-check] [--only-n N] "
+          "[--only-m M] [--only-kind theta|yao] [--only-points uniform|clustered]\n",
+          argv[0]);
       return 2;
     }
   }
