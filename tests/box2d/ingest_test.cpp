@@ -274,6 +274,49 @@ TEST(Box2DIngest, DegenerateShapesAreSkippedWithWarnings) {
   EXPECT_NE(result.warnings[0].message.find("zero-length"), std::string::npos) << result.warnings[0].message;
 }
 
+TEST(Box2DIngest, WallsWithoutSkinAndSelfIntersectingLoops) {
+  b2World world(b2Vec2(0.0f, 0.0f));
+  b2Body* body = test::make_body(world, b2_staticBody, {0.0f, 0.0f}, 0.0f);
+  b2EdgeShape edge;
+  edge.SetTwoSided({0.0f, 0.0f}, {4.0f, 0.0f});
+  b2Fixture* wall = body->CreateFixture(&edge, 0.0f);
+  // A bow-tie loop: its ring is not simple, so it has no interior polygon.
+  const b2Vec2 bow[4] = {{10, 0}, {14, 4}, {14, 0}, {10, 4}};
+  b2ChainShape chain;
+  chain.CreateLoop(bow, 4);
+  b2Fixture* bowtie = body->CreateFixture(&chain, 0.0f);
+
+  for (bool skin : {true, false}) {
+    NavWorld nav(quiet_world());
+    IngestOptions options;
+    options.include_skin = skin;
+    options.min_wall_half_width = skin ? 0.01 : 0.25;
+    Box2DWorldAdapter adapter(world, nav, options);
+    SyncReport report;
+    ASSERT_TRUE(adapter.sync(&report).is_ok());
+    ASSERT_EQ(report.warnings.size(), 1u);
+    EXPECT_EQ(report.warnings[0].fixture, bowtie);
+    EXPECT_EQ(report.warnings[0].child, -1);
+    EXPECT_EQ(adapter.obstacles_of(bowtie).size(), 4u) << "the loop's four segments as walls";
+    const auto ids = adapter.obstacles_of(wall);
+    ASSERT_EQ(ids.size(), 1u);
+    const ObstacleDef* def = nav.obstacle(ids[0]);
+    ASSERT_NE(def, nullptr);
+    double min_y = 0.0, max_y = 0.0, min_x = 0.0;
+    for (const Vec2& p : def->polygon) {
+      min_y = std::min(min_y, p.y);
+      max_y = std::max(max_y, p.y);
+      min_x = std::min(min_x, p.x);
+    }
+    const double w = options.min_wall_half_width;
+    EXPECT_NEAR(max_y, w, 1e-8);
+    EXPECT_NEAR(min_y, -w, 1e-8);
+    EXPECT_LE(min_x, -w + 1e-8) << "round end cap";
+    EXPECT_EQ(nav.find_path({{2.0, -1.0}, {2.0, w + 0.001}}).status, StatusCode::ok);
+    EXPECT_EQ(nav.find_path({{2.0, -1.0}, {2.0, w * 0.5}}).status, StatusCode::goal_blocked);
+  }
+}
+
 TEST(Box2DIngest, ErrorsLeaveTheWorldUnchanged) {
   MixedScene scene;
   NavWorld nav(quiet_world());

@@ -22,13 +22,16 @@
 //                   A circle has no extra skin: m_radius is its radius, so a
 //                   path may run along a tangent of the circle (where the
 //                   polygon's edges touch it), as a body would touch it.
-//   b2EdgeShape     a thin wall: the segment thickened to a capsule of radius
-//   open b2ChainShape  `wall_half_width` (below), approximated from outside by a
+//   b2EdgeShape,    a thin wall: the segment thickened to a capsule of radius
+//   open chain      max(skin, min_wall_half_width) (min_wall_half_width alone
+//                   without include_skin), approximated from outside by a
 //                   polygon (rectangle with circumscribed round end caps). A
 //                   chain gives one wall per segment (child edge).
-//   loop b2ChainShape  its interior is BLOCKED: one polygon obstacle for the loop
-//                   (child -1), plus, with `include_skin`, one wall per segment for
-//                   the skin around it. A loop used as a level outline that agents
+//   loop chain      its interior is BLOCKED: one polygon obstacle for the loop
+//                   (child -1), plus, with include_skin, one wall per segment
+//                   for the skin around it (without the skin, walls only when
+//                   the loop's ring is not a simple polygon, so that its curve
+//                   still blocks). A loop used as a level outline that agents
 //                   walk INSIDE must be named in IngestOptions::boundary_fixture
 //                   (or passed to ingest_boundary_loop) instead: it then becomes
 //                   NavWorld::set_boundary, plus skin walls along it.
