@@ -233,6 +233,14 @@ TEST(SceneJson, RoundTrip) {
   EXPECT_EQ(scene_to_json(back), text);
 }
 
+TEST(SceneJson, InvalidScenesStillWriteValidJson) {
+  Scene scene;
+  scene.obstacles.push_back(ObstacleDef::make_circle("nan", {std::nan(""), 0}, INFINITY));
+  Scene back;
+  EXPECT_EQ(parse_scene_json(scene_to_json(scene), "w.json", &back).message,
+            "w.json: obstacle 0 (\"nan\"): \"center\" must be [x, y] with two numbers");
+}
+
 TEST(SceneJson, EmptySceneRoundTrips) {
   Scene back;
   ASSERT_TRUE(IsOk(parse_scene_json(scene_to_json(Scene{}), "empty.json", &back)));

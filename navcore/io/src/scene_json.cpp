@@ -202,8 +202,13 @@ class SceneReader {
   std::string source_;
 };
 
-/// Shortest text that reads back as the same double (std::to_chars).
+/// Shortest text that reads back as the same double (std::to_chars); null for
+/// a non-finite one, which JSON cannot hold (and validation rejects anyway).
 void append_number(std::string* out, double v) {
+  if (!std::isfinite(v)) {
+    *out += "null";
+    return;
+  }
   char buf[32];
   const auto r = std::to_chars(buf, buf + sizeof buf, v);
   out->append(buf, r.ec == std::errc() ? r.ptr : buf);
