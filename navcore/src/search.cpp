@@ -162,7 +162,7 @@ PathResult find_path(const Roadmap& roadmap, SearchWorkspace& workspace, const P
   const Vec2 goal_world = result.goal_used;
   auto heuristic = [&](std::uint32_t v) -> double {
     if (!astar) return 0.0;
-    if (v == G) return 0.0;
+    if (v == G || v == S) return 0.0;  // the virtual nodes have no roadmap position
     const Vec2 p = rm.node_world[v];
     return std::hypot(p.x - goal_world.x, p.y - goal_world.y);
   };

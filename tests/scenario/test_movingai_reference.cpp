@@ -4,6 +4,7 @@
 // holds with the contract's visibility rule: diagonal pinches are closed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -13,6 +14,7 @@
 
 #include "navcore/io/movingai.h"
 #include "navcore/world.h"
+#include "grid_path_check.h"
 #include "test_data.h"
 
 namespace {
@@ -38,6 +40,11 @@ struct MapCase {
   const char* map;        // relative to the Moving AI folder
   const char* reference;  // reference CSV name
   bool large;             // skipped in sanitizer builds (too slow there)
+  // Scenarios whose reference length is longer than a path that the
+  // independent exact grid check (grid_path_check.h) accepts: the reference
+  // is not optimal there (see docs/movingai-reference.md). Listed one by one
+  // so that a new deviation fails the test.
+  std::vector<std::size_t> reference_longer = {};
 };
 
 class MovingAiReference : public ::testing::TestWithParam<MapCase> {};
@@ -67,7 +74,14 @@ TEST_P(MovingAiReference, VisibilityLengthsEqualPolyanyaOptimum) {
     q.goal = io::scenario_goal(scen[i], true);
     const PathResult r = find_path(*rm, ws, q);
     ASSERT_EQ(r.status, StatusCode::ok) << c.map << " scenario " << i << ": " << r.message;
+    const std::string invalid = test::check_lattice_path(grid, r.path);
+    EXPECT_EQ(invalid, "") << c.map << " scenario " << i;
     const double rel = std::abs(r.length - reference[i]) / std::max(1.0, reference[i]);
+    const bool known = std::find(c.reference_longer.begin(), c.reference_longer.end(), i) != c.reference_longer.end();
+    if (known) {
+      EXPECT_LT(r.length, reference[i]) << c.map << " scenario " << i << " no longer beats the reference";
+      continue;
+    }
     if (rel > 1e-6) {
       ++mismatches;
       ADD_FAILURE() << c.map << " scenario " << i << ": length " << r.length << ", optimum " << reference[i];
@@ -86,7 +100,7 @@ INSTANTIATE_TEST_SUITE_P(Maps, MovingAiReference,
                                            MapCase{"bgmaps/AR0011SR.map", "AR0011SR.csv", false},
                                            MapCase{"rooms/32room_000.map", "32room_000.csv", false},
                                            MapCase{"dao/brc202d.map", "brc202d.csv", true},
-                                           MapCase{"dao/orz100d.map", "orz100d.csv", true},
+                                           MapCase{"dao/orz100d.map", "orz100d.csv", true, {373, 1996, 2211, 2216}},
                                            MapCase{"sc1/Caldera.map", "Caldera.csv", true},
                                            MapCase{"gppc-maze/maze-400-4.map", "maze-400-4.csv", true}),
                          [](const ::testing::TestParamInfo<MapCase>& p) {
