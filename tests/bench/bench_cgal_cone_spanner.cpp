@@ -33,6 +33,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <random>
 #include <string>
 #include <utility>
@@ -75,18 +76,31 @@ std::vector<Vec2> make_points(int distribution, std::size_t n, std::uint64_t see
   return pts;
 }
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+/// Process CPU time: both sides are single-threaded, and CPU time stays fair
+/// when other jobs share the machine (wall time is printed alongside).
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
+struct Stopwatch {
+  double cpu0 = cpu_seconds();
+  std::chrono::steady_clock::time_point wall0 = std::chrono::steady_clock::now();
+  double cpu() const { return cpu_seconds() - cpu0; }
+  double wall() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  }
+};
+
 template <class Kernel, bool Theta>
-Edges cgal_edges(const std::vector<Vec2>& pts, int cones, double* seconds) {
+Edges cgal_edges(const std::vector<Vec2>& pts, int cones, double* seconds /* {cpu, wall} or null */) {
   using Point = typename Kernel::Point_2;
   using Graph = boost::adjacency_list<boost::listS, boost::vecS, boost::undirectedS, Point>;
   std::vector<Point> cp;
   cp.reserve(pts.size());
   for (const Vec2& p : pts) cp.emplace_back(p.x, p.y);
-  const auto t0 = std::chrono::steady_clock::now();
+  const Stopwatch watch;
   Graph g;
   if constexpr (Theta) {
     CGAL::Construct_theta_graph_2<Kernel, Graph> build(static_cast<unsigned>(cones));
@@ -95,7 +109,7 @@ Edges cgal_edges(const std::vector<Vec2>& pts, int cones, double* seconds) {
     CGAL::Construct_yao_graph_2<Kernel, Graph> build(static_cast<unsigned>(cones));
     build(cp.begin(), cp.end(), g);
   }
-  if (seconds) *seconds = seconds_since(t0);
+  if (seconds) seconds[0] = watch.cpu(), seconds[1] = watch.wall();
   Edges e;
   typename boost::graph_traits<Graph>::edge_iterator it, end;
   for (boost::tie(it, end) = boost::edges(g); it != end; ++it) {
@@ -230,8 +244,9 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  std::printf("%-9s %7s %3s %-5s %12s %12s %9s %8s  %s\n", "points", "n", "M", "kind", "navcore ms",
-              "CGAL ms", "CGAL/nav", "edges", "CGAL edges vs navcore");
+  std::printf("CPU ms (median of %d for navcore, one CGAL run); wall ms in parentheses\n", reps);
+  std::printf("%-9s %7s %3s %-5s %11s %9s %11s %11s %9s %8s  %s\n", "points", "n", "M", "kind", "navcore",
+              "(wall)", "CGAL", "(wall)", "CGAL/nav", "edges", "CGAL edges vs navcore");
   int differences = 0;
   for (int dist : {0, 1}) {
     if (!only_points.empty() && only_points != (dist == 0 ? "uniform" : "clustered")) continue;
@@ -242,30 +257,35 @@ int main(int argc, char** argv) {
         if (only_m != 0 && cones != only_m) continue;
         for (bool theta : {true, false}) {
           if (!only_kind.empty() && only_kind != (theta ? "theta" : "yao")) continue;
-          std::vector<double> times;
+          std::vector<double> times, wall_times;
           Edges ours;
           for (int r = 0; r < reps; ++r) {
-            const auto t0 = std::chrono::steady_clock::now();
+            const Stopwatch watch;
             ours = navcore_edges(pts, cones, theta);
-            times.push_back(seconds_since(t0));
+            times.push_back(watch.cpu());
+            wall_times.push_back(watch.wall());
           }
           std::sort(times.begin(), times.end());
-          const double nav_ms = times[times.size() / 2] * 1e3;
+          std::sort(wall_times.begin(), wall_times.end());
+          const double nav_ms = times[times.size() / 2] * 1e3,
+                       nav_wall_ms = wall_times[wall_times.size() / 2] * 1e3;
           const bool run_cgal = n <= (theta ? cgal_max_n : cgal_yao_max_n);
           std::string verdict = "(CGAL skipped)";
-          char cgal_ms[32] = "-", ratio[32] = "-";
+          char cgal_ms[32] = "-", cgal_wall[32] = "-", ratio[32] = "-";
           if (run_cgal) {
-            double s = 0.0;
+            double s[2] = {0.0, 0.0};
             using Epick = CGAL::Exact_predicates_inexact_constructions_kernel;
             const Edges theirs =
-                theta ? cgal_edges<Epick, true>(pts, cones, &s) : cgal_edges<Epick, false>(pts, cones, &s);
+                theta ? cgal_edges<Epick, true>(pts, cones, s) : cgal_edges<Epick, false>(pts, cones, s);
             verdict = compare(ours, theirs);
             if (verdict != "equal") ++differences;
-            std::snprintf(cgal_ms, sizeof cgal_ms, "%.1f", s * 1e3);
-            std::snprintf(ratio, sizeof ratio, "%.0fx", s * 1e3 / nav_ms);
+            std::snprintf(cgal_ms, sizeof cgal_ms, "%.1f", s[0] * 1e3);
+            std::snprintf(cgal_wall, sizeof cgal_wall, "%.1f", s[1] * 1e3);
+            std::snprintf(ratio, sizeof ratio, "%.0fx", s[0] * 1e3 / nav_ms);
           }
-          std::printf("%-9s %7zu %3d %-5s %12.1f %12s %9s %8zu  %s\n", dist == 0 ? "uniform" : "clustered", n,
-                      cones, theta ? "theta" : "yao", nav_ms, cgal_ms, ratio, ours.size(), verdict.c_str());
+          std::printf("%-9s %7zu %3d %-5s %11.1f %9.1f %11s %11s %9s %8zu  %s\n",
+                      dist == 0 ? "uniform" : "clustered", n, cones, theta ? "theta" : "yao", nav_ms,
+                      nav_wall_ms, cgal_ms, cgal_wall, ratio, ours.size(), verdict.c_str());
           std::fflush(stdout);
         }
       }
