@@ -43,8 +43,12 @@ for t in "${targets[@]}"; do
   corpus=$build/corpus/$t
   artifacts=$build/artifacts/$t
   mkdir -p "$corpus" "$artifacts"
+  case $t in
+    fuzz_scene_json) dict=$root/tests/fuzz/scene_json.dict ;;
+    *) dict=$root/tests/fuzz/movingai.dict ;;
+  esac
   echo "== $t: ${seconds}s"
-  if ! "$build/tests/fuzz/$t" "$corpus" "$seed_dir/$t" -max_total_time="$seconds" -max_len=65536 \
+  if ! "$build/tests/fuzz/$t" "$corpus" "$seed_dir/$t" -dict="$dict" -max_total_time="$seconds" -max_len=65536 \
       -timeout=10 -rss_limit_mb=2048 -artifact_prefix="$artifacts/" -print_final_stats=1 2>"$build/$t.log"; then
     echo "fuzz.sh: $t found a problem; see $build/$t.log and $artifacts/" >&2
     tail -n 40 "$build/$t.log" >&2

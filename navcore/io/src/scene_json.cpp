@@ -209,6 +209,10 @@ void append_number(std::string* out, double v) {
     *out += "null";
     return;
   }
+  if (v == 0.0 && std::signbit(v)) {
+    *out += "-0.0";  // "-0" would read back as the integer 0 (found by fuzz_scene_json)
+    return;
+  }
   char buf[32];
   const auto r = std::to_chars(buf, buf + sizeof buf, v);
   out->append(buf, r.ec == std::errc() ? r.ptr : buf);
