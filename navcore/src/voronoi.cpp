@@ -47,8 +47,6 @@ struct DirEdge {
   std::uint32_t next = 0;         ///< next directed edge around the same cell
   std::uint32_t from = kNoIndex;  ///< Voronoi vertex, kNoIndex = at infinity
   std::uint32_t to = kNoIndex;
-  Vec2 dir;  ///< rot90(b - a): the direction of travel
-  Vec2 mid;  ///< midpoint of the two sites (on the bisector)
 };
 
 /// The clipped part of a directed edge: from its start to its end.
@@ -142,6 +140,7 @@ class VoronoiBuilder {
     // Directed edges: one per finite half-edge whose two triangles are not
     // merged.
     std::vector<std::uint32_t> dir_of(v.size(), kNoIndex);
+    edges_.reserve(v.size());
     for (std::uint32_t h = 0; h < v.size(); ++h) {
       const std::uint32_t a = v[h], b = v[nxt(h)];
       if (a == kGhost || b == kGhost) continue;
@@ -150,13 +149,7 @@ class VoronoiBuilder {
       const std::uint32_t from = mesh_.is_ghost(right) ? kNoIndex : vertex_of[right];
       if (to != kNoIndex && to == from) continue;  // cocircular: merged, zero length
       dir_of[h] = static_cast<std::uint32_t>(edges_.size());
-      DirEdge e;
-      e.site = a;
-      e.from = from;
-      e.to = to;
-      e.dir = {-(sites_[b].y - sites_[a].y), sites_[b].x - sites_[a].x};
-      e.mid = {0.5 * (sites_[a].x + sites_[b].x), 0.5 * (sites_[a].y + sites_[b].y)};
-      edges_.push_back(e);
+      edges_.push_back({a, 0, 0, from, to});
     }
     for (std::uint32_t h = 0; h < v.size(); ++h) {
       const std::uint32_t id = dir_of[h];
@@ -176,12 +169,7 @@ class VoronoiBuilder {
     const std::uint32_t n = static_cast<std::uint32_t>(line.size());
     for (std::uint32_t k = 0; k + 1 < n; ++k) {
       for (int side = 0; side < 2; ++side) {
-        const std::uint32_t a = side == 0 ? line[k] : line[k + 1], b = side == 0 ? line[k + 1] : line[k];
-        DirEdge e;
-        e.site = a;
-        e.dir = {-(sites_[b].y - sites_[a].y), sites_[b].x - sites_[a].x};
-        e.mid = {0.5 * (sites_[a].x + sites_[b].x), 0.5 * (sites_[a].y + sites_[b].y)};
-        edges_.push_back(e);
+        edges_.push_back({side == 0 ? line[k] : line[k + 1], 0, 0, kNoIndex, kNoIndex});
       }
     }
     // Edge 2k: line[k] -> line[k+1]; edge 2k + 1: line[k+1] -> line[k].
@@ -264,8 +252,11 @@ class VoronoiBuilder {
   void clip(std::uint32_t i) {
     const DirEdge& e = edges_[i];
     Piece& piece = pieces_[i];
-    // Parametrization base + t * dir over [t0, t1].
-    Vec2 base = e.mid, dir = e.dir;
+    // Parametrization base + t * dir over [t0, t1]; for rays and lines dir
+    // is rot90(b - a) and the base the sites' midpoint (on the bisector).
+    const Vec2 a = sites_[e.site], b = sites_[edges_[e.twin].site];
+    Vec2 base{0.5 * (a.x + b.x), 0.5 * (a.y + b.y)};
+    Vec2 dir{-(b.y - a.y), b.x - a.x};
     double t0 = -kInfinity, t1 = kInfinity;
     if (e.from != kNoIndex && e.to != kNoIndex) {
       base = vpos_[e.from];

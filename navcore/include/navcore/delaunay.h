@@ -75,7 +75,7 @@ inline std::uint32_t prev_half_edge(std::uint32_t h) { return h % 3 == 0 ? h + 2
 /// The Delaunay triangulation of `points`: randomized incremental insertion
 /// in a biased randomized order (BRIO rounds, each sorted along a Hilbert
 /// curve), point location by a visibility walk from the previous insertion,
-/// Lawson flips. O(n log n) expected time, O(n) memory (about 60 bytes per
+/// Lawson flips. O(n log n) expected time, O(n) memory (64 bytes per
 /// point). Deterministic: the same input gives the same output.
 /// Errors (invalid_input, `*out` unchanged): a non-finite coordinate or one
 /// with |value| > kMaxCoordinate (names the point), two equal points (names
