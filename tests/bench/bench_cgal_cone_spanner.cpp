@@ -19,7 +19,7 @@
 // must be equal. The convention check (skip with --no-exact-check) runs the
 // exact CGAL kernel on small sets, including integer grids full of exact
 // boundary directions, where the edge sets must be equal too (one documented
-// exception, see convention_check).
+// exception, Θ_2, see convention_check).
 #include <CGAL/Construct_theta_graph_2.h>
 #include <CGAL/Construct_yao_graph_2.h>
 #include <CGAL/Exact_predicates_exact_constructions_kernel_with_root_of.h>
@@ -153,15 +153,16 @@ std::string compare(const Edges& ours, const Edges& theirs) {
 
 /// The convention check on small sets: CGAL's exact kernel (uniform points
 /// and integer grids) and its inexact one (uniform points, where no point is
-/// on a boundary). One difference is expected and not counted: Θ_2 with the
-/// exact kernel, whose cone boundaries are exactly opposite rays; CGAL's
-/// bisector of two opposite lines (bisector_of_linesC2 in
-/// CGAL/constructions/kernel_ftC2.h: the sum of the normalised equations
-/// vanishes, so it falls back to their difference) is then the boundary line
-/// itself, and Θ_2 keys on the projection onto +x instead of onto the cone's
-/// bisector (+y). navcore keeps the definition, which is also what CGAL's
-/// inexact kernel computes (its 180° ray is rounded, so the bisector is
-/// nearly vertical).
+/// on a boundary). One difference is expected and not counted: Θ_2. Its cones
+/// are half-planes, and CGAL takes the bisector of the two boundary *lines*
+/// (bisector_of_linesC2 in CGAL/constructions/kernel_ftC2.h), which for
+/// opposite rays is not the cone's bisector: with the exact kernel the sum of
+/// the normalised line equations vanishes and CGAL falls back to their
+/// difference, the boundary line itself (Θ_2 then keys on the projection onto
+/// +x); with the inexact kernel the 180° ray is rounded to (-1, 1.2e-16) and
+/// both cones get the bisector +y, so in cone 1 every point links to the
+/// lowest point of the set. navcore keeps the definition (+y for cone 0, -y
+/// for cone 1), where Θ_2 is the path through the points sorted by y.
 int convention_check() {
   using Exact = CGAL::Exact_predicates_exact_constructions_kernel_with_root_of;
   using Epick = CGAL::Exact_predicates_inexact_constructions_kernel;
@@ -195,8 +196,9 @@ int convention_check() {
                          : cgal_edges<Epick, false>(pts, cones, nullptr);
         std::string verdict = compare(ours, theirs);
         if (verdict != "equal") {
-          if (exact && theta && cones == 2)
-            verdict += " (expected: CGAL's exact bisector of opposite rays degenerates)";
+          if (theta && cones == 2)
+            verdict +=
+                " (expected: CGAL's bisector of opposite rays is not the cone's, see convention_check)";
           else
             ++failures;
         }
