@@ -62,7 +62,9 @@ TEST(VisibilityProperty, RectangleScenesSweepEqualsNaive) {
       const double w = 1 + static_cast<double>(rng() % 5), h = 1 + static_cast<double>(rng() % 5);
       ASSERT_TRUE(world.add_obstacle(ObstacleDef::make_polygon("r", {{x, y}, {x + w, y}, {x + w, y + h}, {x, y + h}})).is_ok());
     }
-    if (iter % 2 == 0) ASSERT_TRUE(world.set_boundary({{-1, -1}, {18, -1}, {18, 18}, {-1, 18}}).is_ok());
+    if (iter % 2 == 0) {
+      ASSERT_TRUE(world.set_boundary({{-1, -1}, {18, -1}, {18, 18}, {-1, 18}}).is_ok());
+    }
     expect_sweep_equals_naive(world, "rectangle scene " + std::to_string(iter));
     if (HasFatalFailure()) return;
   }
@@ -82,12 +84,16 @@ TEST(VisibilityProperty, ConvexPolygonScenesSweepEqualsNaive) {
       std::sort(angles.begin(), angles.end());
       Ring ring;
       for (double a : angles) ring.push_back({cx + r * std::cos(a), cy + r * std::sin(a)});
-      if (validate_ring(ring, "p").is_ok()) ASSERT_TRUE(world.add_obstacle(ObstacleDef::make_polygon("p", ring)).is_ok());
+      if (validate_ring(ring, "p").is_ok()) {
+        ASSERT_TRUE(world.add_obstacle(ObstacleDef::make_polygon("p", ring)).is_ok());
+      }
     }
     if (iter % 3 == 0) {
       ASSERT_TRUE(world.add_obstacle(ObstacleDef::make_circle("c", {coord(rng), coord(rng)}, radius(rng))).is_ok());
     }
-    if (iter % 2 == 1) ASSERT_TRUE(world.set_boundary({{-10, -10}, {110, -10}, {110, 110}, {-10, 110}}).is_ok());
+    if (iter % 2 == 1) {
+      ASSERT_TRUE(world.set_boundary({{-10, -10}, {110, -10}, {110, 110}, {-10, 110}}).is_ok());
+    }
     expect_sweep_equals_naive(world, "polygon scene " + std::to_string(iter));
     if (HasFatalFailure()) return;
   }
