@@ -55,7 +55,9 @@ TEST(Scenes, EveryBundledSceneMatchesItsHandDerivedAnswers) {
         // polygons) state their own tolerance, and are never shorter.
         const double tol = want.value("tolerance", 1e-9);
         EXPECT_NEAR(r.length, want["length"].get<double>(), tol) << file << " " << q.id << ": " << want.value("why", "");
-        if (want.contains("tolerance")) EXPECT_GE(r.length, want["length"].get<double>() - 1e-9);
+        if (want.contains("tolerance")) {
+          EXPECT_GE(r.length, want["length"].get<double>() - 1e-9);
+        }
         EXPECT_TRUE(rm->path_valid(r.path)) << file << " " << q.id;
       }
       ++checked;
