@@ -9,15 +9,6 @@ namespace navcore::detail {
 
 namespace {
 
-// Position of direction u in the counter-clockwise order that starts at
-// `base`: 0 for angles in [0, 180), 1 for [180, 360).
-int half_from(IPoint base, IPoint u) {
-  const int c = cross_sign(base, u);
-  if (c > 0) return 0;
-  if (c < 0) return 1;
-  return dot(base.x, base.y, u.x, u.y) > 0 ? 0 : 1;
-}
-
 bool same_direction(IPoint u, IPoint v) { return cross_sign(u, v) == 0 && dot(u.x, u.y, v.x, v.y) > 0; }
 
 // Counter-clockwise angle from u to v is at least 180 degrees (v == u counts as 0).
@@ -53,12 +44,6 @@ void simplify_ring(std::vector<IPoint>& ring) {
 }
 
 }  // namespace
-
-bool angle_less_from(IPoint base, IPoint u, IPoint v) {
-  const int hu = half_from(base, u), hv = half_from(base, v);
-  if (hu != hv) return hu < hv;
-  return cross_sign(u, v) > 0;
-}
 
 bool strictly_inside_wedge(IPoint d, IPoint r1, IPoint r2) {
   if (same_direction(d, r1) || same_direction(d, r2)) return false;

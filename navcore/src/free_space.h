@@ -160,7 +160,17 @@ class FreeSpace {
 
 /// Angular order relative to a base direction: the counter-clockwise angle from
 /// `base` to u is smaller than to v (angles in [0, 360)).
-bool angle_less_from(IPoint base, IPoint u, IPoint v);
+inline bool angle_less_from(IPoint base, IPoint u, IPoint v) {
+  // Half of the turn from `base` each direction lies in: 0 for [0, 180), 1 for [180, 360).
+  auto half = [&](IPoint d) {
+    const int c = cross_sign(base, d);
+    if (c != 0) return c > 0 ? 0 : 1;
+    return dot(base.x, base.y, d.x, d.y) > 0 ? 0 : 1;
+  };
+  const int hu = half(u), hv = half(v);
+  if (hu != hv) return hu < hv;
+  return cross_sign(u, v) > 0;
+}
 /// d strictly inside the wedge from r1 counter-clockwise to r2.
 bool strictly_inside_wedge(IPoint d, IPoint r1, IPoint r2);
 

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <thread>
+#include <vector>
 
 namespace navcore::detail {
 
@@ -44,17 +45,39 @@ double pseudo_angle(double dx, double dy) {
 
 void sweep_visible_nodes(const FreeSpace& fs, IPoint p, SweepScratch& scratch, std::vector<std::uint32_t>& out) {
   out.clear();
+  sweep_visible_nodes_in(fs, p, DirectionRange{}, scratch, out);
+}
+
+void tangent_ranges(const FreeSpace& fs, std::uint32_t loc, DirectionRange out[2]) {
+  // Hull from hs counter-clockwise to he (under 180 degrees). The line of
+  // direction d leaves the hull on one side iff d lies in [he, -hs] or in
+  // [-he, hs]: turning d from he to -hs sweeps the side "after" the hull.
+  const Location& L = fs.locations()[loc];
+  const IPoint hs = L.hull_start, he = L.hull_end;
+  out[0] = DirectionRange{he, IPoint{-hs.x, -hs.y}, false};
+  out[1] = DirectionRange{IPoint{-he.x, -he.y}, hs, false};
+}
+
+void sweep_visible_nodes_in(const FreeSpace& fs, IPoint p, const DirectionRange& range, SweepScratch& scratch,
+                            std::vector<std::uint32_t>& out) {
   const auto locs = fs.locations();
   const std::size_t n = locs.size();
   if (n == 0) return;
+  const IPoint base = range.full ? IPoint{1, 0} : range.from;
 
-  // 1. Locations by angle around p, then by distance (exact).
+  // 1. Locations in the range by angle from `base`, then by distance (exact).
+  // The closed range [from, to]: dir is in it iff its angle from `from` does
+  // not exceed that of `to`.
   auto& keyed = scratch.keyed;
   keyed.clear();
-  keyed.reserve(n);
+  const double base_key = pseudo_angle(static_cast<double>(base.x), static_cast<double>(base.y));
   for (std::uint32_t i = 0; i < n; ++i) {
     if (locs[i].p == p) continue;
-    keyed.emplace_back(pseudo_angle(static_cast<double>(locs[i].p.x - p.x), static_cast<double>(locs[i].p.y - p.y)), i);
+    const IPoint d = sub(locs[i].p, p);
+    if (!range.full && angle_less_from(range.from, range.to, d)) continue;
+    double key = pseudo_angle(static_cast<double>(d.x), static_cast<double>(d.y)) - base_key;
+    if (key < 0) key += 4.0;
+    keyed.emplace_back(key, i);
   }
   std::sort(keyed.begin(), keyed.end());
   auto& order = scratch.order;
@@ -62,8 +85,8 @@ void sweep_visible_nodes(const FreeSpace& fs, IPoint p, SweepScratch& scratch, s
   for (std::size_t i = 0; i < keyed.size(); ++i) order[i] = keyed[i].second;
   auto exact_less = [&](std::uint32_t a, std::uint32_t b) {
     const IPoint da = sub(locs[a].p, p), db = sub(locs[b].p, p);
-    if (angle_less(da, db)) return true;
-    if (angle_less(db, da)) return false;
+    if (angle_less_from(base, da, db)) return true;
+    if (angle_less_from(base, db, da)) return false;
     return dist2(p, locs[a].p) < dist2(p, locs[b].p);
   };
   // Insertion sort with the exact order: the rounded keys misplace only
@@ -77,33 +100,39 @@ void sweep_visible_nodes(const FreeSpace& fs, IPoint p, SweepScratch& scratch, s
     }
     order[j] = v;
   }
+  if (order.empty()) return;
 
-  // 2. Initial status: edges crossed by the ray towards +x.
+  // 2. Initial status: edges whose open span strictly contains `base`,
+  // nearest first. The status is a sorted vector: it stays short (the edges
+  // one ray crosses), so shifting beats a tree's allocation and pointer chasing.
   const auto edges = fs.edges();
   auto& in_status = scratch.in_status;
   in_status.assign(edges.size(), 0);
-  std::set<std::uint32_t, NearerAlongRay> status(NearerAlongRay{&fs, p});
+  auto& status = scratch.status;
+  status.clear();
+  const NearerAlongRay nearer{&fs, p};
   for (std::uint32_t e = 0; e < edges.size(); ++e) {
     const IPoint u = fs.edge_from(e), v = fs.edge_to(e);
     const int o = orient(p, u, v);
     if (o == 0) continue;  // along a ray from p (or through p): never strictly spans a direction
-    const IPoint s = o > 0 ? u : v, t = o > 0 ? v : u;  // counter-clockwise from s to t
-    if (s.y < p.y && t.y > p.y) {
-      status.insert(e);
+    const IPoint s = sub(o > 0 ? u : v, p), t = sub(o > 0 ? v : u, p);  // counter-clockwise from s to t
+    if (cross_sign(s, base) > 0 && cross_sign(base, t) > 0) {
+      status.push_back(e);
       in_status[e] = 1;
     }
   }
-
-  // 3. Sweep, one group of locations on the same ray at a time.
-  auto for_edges_at = [&](std::uint32_t w, bool starting, auto&& f) {
-    for (std::uint32_t e : fs.incident_edges(w)) {
-      const BoundaryEdge& E = edges[e];
-      const std::uint32_t other = E.a == w ? E.b : E.a;
-      const int o = orient(p, locs[w].p, locs[other].p);
-      if (o == 0) continue;
-      if ((o > 0) == starting) f(e);
-    }
+  std::sort(status.begin(), status.end(), nearer);
+  auto status_erase = [&](std::uint32_t e) {
+    auto it = std::lower_bound(status.begin(), status.end(), e, nearer);
+    while (it != status.end() && *it != e) ++it;  // equal-keyed neighbours cannot occur; be safe
+    if (it != status.end()) status.erase(it);
   };
+  auto status_insert = [&](std::uint32_t e) { status.insert(std::upper_bound(status.begin(), status.end(), e, nearer), e); };
+
+  // 3. Sweep, one group of locations on the same ray at a time: first the
+  // edges ending on this ray leave the status, then the group's locations are
+  // tested against the nearest remaining edge, then the edges starting here join.
+  auto& starting = scratch.starting;
   std::size_t i = 0;
   while (i < order.size()) {
     std::size_t j = i + 1;
@@ -113,36 +142,43 @@ void sweep_visible_nodes(const FreeSpace& fs, IPoint p, SweepScratch& scratch, s
       if (cross_sign(dir, dj) != 0 || dot(dir.x, dir.y, dj.x, dj.y) <= 0) break;
       ++j;
     }
-    for (std::size_t k = i; k < j; ++k) {
-      for_edges_at(order[k], false, [&](std::uint32_t e) {
-        if (in_status[e]) {
-          status.erase(e);
-          in_status[e] = 0;
-        }
-      });
-    }
-    const bool has_nearest = !status.empty();
-    IPoint na{}, nb{};
-    int p_side = 0;
-    if (has_nearest) {
-      const std::uint32_t ne = *status.begin();
-      na = fs.edge_from(ne);
-      nb = fs.edge_to(ne);
-      p_side = orient(na, nb, p);
-    }
+    starting.clear();
     for (std::size_t k = i; k < j; ++k) {
       const std::uint32_t w = order[k];
-      if (has_nearest && orient(na, nb, locs[w].p) == -p_side) break;  // behind the nearest edge
-      if (locs[w].hull == HullKind::convex) out.push_back(w);
-      if (!fs.passes_through(w, dir)) break;  // nothing further on this ray is clear
-    }
-    for (std::size_t k = i; k < j; ++k) {
-      for_edges_at(order[k], true, [&](std::uint32_t e) {
-        if (!in_status[e]) {
-          status.insert(e);
-          in_status[e] = 1;
+      for (std::uint32_t e : fs.incident_edges(w)) {
+        const BoundaryEdge& E = edges[e];
+        const std::uint32_t other = E.a == w ? E.b : E.a;
+        const int o = orient(p, locs[w].p, locs[other].p);
+        if (o > 0) {
+          starting.push_back(e);
+        } else if (o < 0 && in_status[e]) {
+          status_erase(e);
+          in_status[e] = 0;
         }
-      });
+      }
+    }
+    if (!status.empty()) {
+      const std::uint32_t ne = status.front();
+      const IPoint na = fs.edge_from(ne), nb = fs.edge_to(ne);
+      const int p_side = orient(na, nb, p);
+      for (std::size_t k = i; k < j; ++k) {
+        const std::uint32_t w = order[k];
+        if (orient(na, nb, locs[w].p) == -p_side) break;  // behind the nearest edge
+        if (locs[w].hull == HullKind::convex) out.push_back(w);
+        if (!fs.passes_through(w, dir)) break;  // nothing further on this ray is clear
+      }
+    } else {
+      for (std::size_t k = i; k < j; ++k) {
+        const std::uint32_t w = order[k];
+        if (locs[w].hull == HullKind::convex) out.push_back(w);
+        if (!fs.passes_through(w, dir)) break;
+      }
+    }
+    for (std::uint32_t e : starting) {
+      if (!in_status[e]) {
+        status_insert(e);
+        in_status[e] = 1;
+      }
     }
     i = j;
   }
@@ -161,9 +197,14 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> build_visibility_edges_swee
   auto work = [&](unsigned t) {
     SweepScratch scratch;
     std::vector<std::uint32_t> seen;
+    DirectionRange ranges[2];
     for (std::size_t k = t; k < nodes.size(); k += threads) {
       const std::uint32_t u = nodes[k];
-      sweep_visible_nodes(fs, locs[u].p, scratch, seen);
+      // Only directions in which an edge can be tangent at u need sweeping.
+      seen.clear();
+      tangent_ranges(fs, u, ranges);
+      sweep_visible_nodes_in(fs, locs[u].p, ranges[0], scratch, seen);
+      sweep_visible_nodes_in(fs, locs[u].p, ranges[1], scratch, seen);
       for (std::uint32_t w : seen) {
         if (w <= u) continue;  // each edge once, from its smaller end
         const IPoint d = sub(locs[w].p, locs[u].p);

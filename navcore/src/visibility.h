@@ -16,6 +16,16 @@ struct SweepScratch {
   std::vector<std::pair<double, std::uint32_t>> keyed;
   std::vector<std::uint32_t> order;
   std::vector<std::uint8_t> in_status;
+  std::vector<std::uint32_t> status;  // edge indices, nearest first
+  std::vector<std::uint32_t> starting;
+};
+
+/// A closed range of directions, counter-clockwise from `from` to `to`.
+/// `full` means every direction (from/to are ignored).
+struct DirectionRange {
+  IPoint from{1, 0};
+  IPoint to{1, 0};
+  bool full = true;
 };
 
 /// Every roadmap node w (a convex location) such that the open segment (p, w)
@@ -32,6 +42,15 @@ struct SweepScratch {
 /// clear unless the nearest status edge is closer; each further one also
 /// needs every closer one on the ray to let the ray pass (fact 1 of free_space.h).
 void sweep_visible_nodes(const FreeSpace& fs, IPoint p, SweepScratch& scratch, std::vector<std::uint32_t>& out);
+
+/// The same, only for nodes whose direction from p lies in `range` (the
+/// sweep then only turns through that range). Appends to `out`.
+void sweep_visible_nodes_in(const FreeSpace& fs, IPoint p, const DirectionRange& range, SweepScratch& scratch,
+                            std::vector<std::uint32_t>& out);
+
+/// The directions in which an edge may leave node `loc` with its line tangent
+/// to the node's hull: two closed ranges of 180 degrees minus the hull's angle.
+void tangent_ranges(const FreeSpace& fs, std::uint32_t loc, DirectionRange out[2]);
 
 /// Visibility-graph edges (location index pairs, first < second, sorted):
 /// nodes u, v with a clear open segment, tangent at both ends.
