@@ -208,9 +208,10 @@ TEST(ConeSpanner, EqualsBruteForceTinyAndExtreme) {
   }
 }
 
-/// Integer points of the form (a, b) with a + b·t tiny for t = √3 and √2 − 1...:
-/// directions within about 2^-60 rad of irrational boundaries, which the
-/// double filters cannot decide.
+/// Points placed on every boundary ray and bisector from the origin (up to
+/// rounding to the grid), at radii from 1 to 1e9: directions within about
+/// 2^-60 rad of irrational boundaries, where the double filters give up and
+/// the 256-bit path decides (the sign tests below cover that path directly).
 TEST(ConeSpanner, EqualsBruteForceNearIrrationalBoundaries) {
   std::mt19937_64 rng(5);
   for (int cones : {3, 5, 6, 7, 8, 9, 12, 16, 24}) {
