@@ -1,6 +1,8 @@
 // free_space.cpp: building the exact free-space structure and its predicates.
 #include "free_space.h"
 
+#include "expansion.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -376,6 +378,7 @@ std::size_t FreeSpace::memory_bytes() const {
                       edges_.capacity() * sizeof(BoundaryEdge) + incident_offsets_.capacity() * 4 +
                       incident_.capacity() * 4 + grid_.memory_bytes();
   for (const auto& r : rings_) bytes += r.capacity() * sizeof(IPoint);
+  if (mesh_) bytes += mesh_->memory_bytes();
   return bytes;
 }
 

@@ -24,12 +24,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
 #include "exact.h"
 
 namespace navcore::detail {
+
+class VisibilityMesh;
 
 /// A blocked wedge at a location: directions from r1 counter-clockwise to r2
 /// (both non-zero direction vectors, closed). Its angle lies in (0, 360).
@@ -144,6 +147,11 @@ class FreeSpace {
 
   std::size_t memory_bytes() const;
 
+  /// The constrained triangulation used for fast visibility (expansion.h),
+  /// when it could be built; null otherwise.
+  const VisibilityMesh* mesh() const { return mesh_.get(); }
+  void set_mesh(std::shared_ptr<const VisibilityMesh> mesh) { mesh_ = std::move(mesh); }
+
  private:
   bool edge_blocks_segment(std::uint32_t e, IPoint a, IPoint b) const;
   bool point_blocked_by_parity(IPoint p) const;
@@ -156,6 +164,7 @@ class FreeSpace {
   std::vector<std::uint32_t> incident_;
   std::vector<std::vector<IPoint>> rings_;  // after splitting, for drawing
   EdgeGrid grid_;
+  std::shared_ptr<const VisibilityMesh> mesh_;
 };
 
 /// Angular order relative to a base direction: the counter-clockwise angle from

@@ -134,8 +134,18 @@ PathResult find_path(const Roadmap& roadmap, SearchWorkspace& workspace, const P
   const auto S = static_cast<std::uint32_t>(n), G = static_cast<std::uint32_t>(n + 1);
   const auto locs = fs.locations();
 
+  // The nodes a point sees: by triangular expansion when the free space has
+  // its triangulation (cost of the visible region), else by the sweep.
+  auto visible_from = [&](IPoint q) {
+    ws.visible.clear();
+    if (const detail::VisibilityMesh* mesh = fs.mesh()) {
+      mesh->visible_nodes(fs, q, ws.expansion, ws.visible);
+    } else {
+      detail::sweep_visible_nodes(fs, q, ws.sweep, ws.visible);
+    }
+  };
   // Join the start: nodes it sees, left in a free direction, tangent at the node.
-  detail::sweep_visible_nodes(fs, s, ws.sweep, ws.visible);
+  visible_from(s);
   for (std::uint32_t loc : ws.visible) {
     const IPoint d = detail::sub(locs[loc].p, s);
     if (!fs.direction_free(cs, d) || !fs.passes_through(loc, d)) continue;
@@ -143,7 +153,7 @@ PathResult find_path(const Roadmap& roadmap, SearchWorkspace& workspace, const P
   }
   // Join the goal the same way, as a per-node edge table.
   std::size_t goal_links = 0;
-  detail::sweep_visible_nodes(fs, t, ws.sweep, ws.visible);
+  visible_from(t);
   for (std::uint32_t loc : ws.visible) {
     const IPoint d = detail::sub(locs[loc].p, t);
     if (!fs.direction_free(ct, d) || !fs.passes_through(loc, d)) continue;

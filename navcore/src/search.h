@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "expansion.h"
 #include "free_space.h"
 #include "navcore/world.h"
 #include "roadmap_impl.h"
@@ -18,6 +19,7 @@ struct SearchWorkspace::Impl {
     std::uint32_t node;
   };
   detail::SweepScratch sweep;
+  detail::VisibilityMesh::Scratch expansion;
   std::vector<std::uint32_t> visible;
   // Per node (roadmap nodes, then the virtual start and goal), valid when the
   // node's stamp equals the current query's: no clearing between queries.

@@ -7,6 +7,7 @@
 
 #include <clipper.hpp>
 
+#include "expansion.h"
 #include "free_space.h"
 #include "grid_trace.h"
 #include "roadmap_impl.h"
@@ -226,6 +227,11 @@ std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radiu
     } else {
       fs->build(to_rings(merged, false), false);
     }
+  }
+  {
+    auto mesh = std::make_shared<detail::VisibilityMesh>();
+    mesh->build(*fs);
+    if (mesh->usable()) fs->set_mesh(std::move(mesh));
   }
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   // Keep one free space per radius: drop stale versions.

@@ -1,0 +1,283 @@
+// expansion.cpp: triangular expansion visibility.
+#include "expansion.h"
+
+#include <algorithm>
+
+#include "visibility.h"
+
+namespace navcore::detail {
+
+namespace {
+constexpr double kExactDoubleLimit = 9007199254740992.0;  // 2^53
+}
+
+void VisibilityMesh::build(const FreeSpace& fs) {
+  usable_ = false;
+  const auto locs = fs.locations();
+  if (locs.size() < 3) return;
+  std::vector<Vec2> pts;
+  pts.reserve(locs.size());
+  for (const auto& l : locs) {
+    const double x = static_cast<double>(l.p.x), y = static_cast<double>(l.p.y);
+    if (std::abs(x) >= kExactDoubleLimit || std::abs(y) >= kExactDoubleLimit) return;
+    // Below 2^53 the fixed-point integer is exact as a double, and so is its
+    // world value (a division by 2^31): the triangulation's exact predicates
+    // then see exactly our points.
+    pts.push_back(to_world(l.p));
+  }
+  std::vector<PointIndexPair> segments;
+  segments.reserve(fs.edges().size());
+  for (const auto& e : fs.edges()) segments.emplace_back(std::min(e.a, e.b), std::max(e.a, e.b));
+  std::sort(segments.begin(), segments.end());
+  segments.erase(std::unique(segments.begin(), segments.end()), segments.end());
+  if (!constrained_delaunay(pts, segments, {}, &tri_).is_ok()) return;
+  if (tri_.points.size() != locs.size()) return;  // vertices must be the locations, in order
+  const std::uint32_t T = tri_.triangle_count();
+  if (T == 0) return;
+
+  // Free triangles. A constrained half-edge u -> v that is a boundary edge in
+  // the same direction has the blocked side on its left, where its triangle
+  // is; in the opposite direction its triangle is free. Labels spread across
+  // unconstrained edges; a component with no constrained edge at all is free
+  // (it can only occur without an outer boundary).
+  std::vector<std::uint64_t> directed;
+  directed.reserve(fs.edges().size());
+  for (const auto& e : fs.edges()) directed.push_back((static_cast<std::uint64_t>(e.a) << 32) | e.b);
+  std::sort(directed.begin(), directed.end());
+  auto is_boundary = [&](std::uint32_t u, std::uint32_t v) {
+    return std::binary_search(directed.begin(), directed.end(), (static_cast<std::uint64_t>(u) << 32) | v);
+  };
+  std::vector<std::int8_t> label(T, -1);  // -1 unknown, 0 blocked, 1 free
+  std::vector<std::uint32_t> queue;
+  for (std::uint32_t h = 0; h < 3 * T; ++h) {
+    if (!tri_.constrained[h]) continue;
+    const std::uint32_t u = tri_.triangles[h], v = tri_.triangles[next_half_edge(h)];
+    const std::int8_t l = is_boundary(u, v) ? 0 : is_boundary(v, u) ? 1 : -1;
+    if (l < 0 || label[h / 3] >= 0) continue;
+    label[h / 3] = l;
+    queue.push_back(h / 3);
+  }
+  auto spread = [&]() {
+    while (!queue.empty()) {
+      const std::uint32_t t = queue.back();
+      queue.pop_back();
+      for (std::uint32_t k = 0; k < 3; ++k) {
+        const std::uint32_t h = 3 * t + k;
+        if (tri_.constrained[h] || tri_.twins[h] == kNoIndex) continue;
+        const std::uint32_t n = tri_.twins[h] / 3;
+        if (label[n] < 0) {
+          label[n] = label[t];
+          queue.push_back(n);
+        }
+      }
+    }
+  };
+  spread();
+  for (std::uint32_t t = 0; t < T; ++t) {
+    if (label[t] < 0) {
+      label[t] = 1;
+      queue.push_back(t);
+      spread();
+    }
+  }
+  free_.assign(T, 0);
+  for (std::uint32_t t = 0; t < T; ++t) free_[t] = label[t] == 1 ? 1 : 0;
+
+  vertex_offsets_.assign(locs.size() + 1, 0);
+  for (std::uint32_t h = 0; h < 3 * T; ++h) ++vertex_offsets_[tri_.triangles[h] + 1];
+  for (std::size_t i = 0; i < locs.size(); ++i) vertex_offsets_[i + 1] += vertex_offsets_[i];
+  vertex_triangles_.assign(vertex_offsets_.back(), 0);
+  std::vector<std::uint32_t> fill(vertex_offsets_.begin(), vertex_offsets_.end() - 1);
+  for (std::uint32_t h = 0; h < 3 * T; ++h) vertex_triangles_[fill[tri_.triangles[h]]++] = h;  // half-edge leaving the vertex
+  hull_half_edges_.clear();
+  for (std::uint32_t h = 0; h < 3 * T; ++h) {
+    if (tri_.twins[h] == kNoIndex) hull_half_edges_.push_back(h);
+  }
+  usable_ = true;
+}
+
+std::size_t VisibilityMesh::memory_bytes() const {
+  return tri_.points.capacity() * sizeof(Vec2) + tri_.triangles.capacity() * 4 + tri_.twins.capacity() * 4 +
+         tri_.hull.capacity() * 4 + tri_.constrained.capacity() + tri_.inside.capacity() + free_.capacity() +
+         vertex_offsets_.capacity() * 4 + vertex_triangles_.capacity() * 4 + hull_half_edges_.capacity() * 4;
+}
+
+// The windows are open angular intervals. A sight line through a vertex
+// lies on a window's boundary, where the window's area may be cut off on
+// both sides while the line itself goes on (along a wall, then past a corner
+// touching it from the other side); those lines are followed explicitly by
+// walk_ray from the first vertex on them, so a window never needs to carry
+// its boundary rays.
+template <class Report>
+void VisibilityMesh::walk_ray(const FreeSpace& fs, IPoint q, std::uint32_t v, Report&& report) const {
+  const auto locs = fs.locations();
+  const IPoint d = sub(locs[v].p, q);
+  auto same_dir = [](IPoint a, IPoint b) { return cross_sign(a, b) == 0 && dot(a.x, a.y, b.x, b.y) > 0; };
+  while (true) {
+    // At vertex v on the ray, which lets the ray pass: find where it goes on.
+    const IPoint pv = locs[v].p;
+    std::uint32_t through = kNoIndex;  // half-edge crossed at an interior point
+    std::uint32_t next_vertex = kNoIndex;
+    for (std::uint32_t k = vertex_offsets_[v]; k < vertex_offsets_[v + 1] && next_vertex == kNoIndex && through == kNoIndex; ++k) {
+      const std::uint32_t h = vertex_triangles_[k];  // v -> u in triangle (v, u, w)
+      const std::uint32_t u = tri_.triangles[next_half_edge(h)], w = tri_.triangles[prev_half_edge(h)];
+      const IPoint du = sub(locs[u].p, pv), dw = sub(locs[w].p, pv);
+      if (same_dir(d, du)) {
+        next_vertex = u;  // along a triangle edge (a wall or not): nothing is crossed
+      } else if (same_dir(d, dw)) {
+        next_vertex = w;  // (a hull edge is listed in one triangle only, so look both ways)
+      } else if (cross_sign(du, d) > 0 && cross_sign(d, dw) > 0) {
+        if (!free_[h / 3]) return;
+        through = next_half_edge(h);  // u -> w, opposite v
+      }
+    }
+    while (next_vertex == kNoIndex) {
+      if (through == kNoIndex || tri_.constrained[through] || tri_.twins[through] == kNoIndex) return;
+      const std::uint32_t h = tri_.twins[through];  // x -> y, the new triangle on its left
+      const std::uint32_t c = tri_.triangles[prev_half_edge(h)];
+      const int side = cross_sign(d, sub(locs[c].p, q));
+      if (side == 0) {
+        next_vertex = c;
+      } else {
+        through = side > 0 ? next_half_edge(h) : prev_half_edge(h);
+      }
+    }
+    v = next_vertex;
+    if (!report(v) || !fs.passes_through(v, d)) return;
+  }
+}
+
+void VisibilityMesh::visible_nodes(const FreeSpace& fs, IPoint q, Scratch& scratch, std::vector<std::uint32_t>& out) const {
+  const auto locs = fs.locations();
+  if (std::abs(static_cast<double>(q.x)) >= kExactDoubleLimit || std::abs(static_cast<double>(q.y)) >= kExactDoubleLimit) {
+    // Not exact as a double: fall back to the sweep for this point.
+    std::vector<std::uint32_t> swept;
+    SweepScratch sweep;
+    sweep_visible_nodes(fs, q, sweep, swept);
+    const PointContext ctx = fs.classify(q);
+    for (std::uint32_t w : swept) {
+      if (fs.direction_free(ctx, sub(locs[w].p, q))) out.push_back(w);
+    }
+    return;
+  }
+  if (scratch.stamp.size() < locs.size()) scratch.stamp.assign(locs.size(), 0);
+  if (++scratch.current == 0) {
+    std::fill(scratch.stamp.begin(), scratch.stamp.end(), 0);
+    scratch.current = 1;
+  }
+  const std::uint32_t cur = scratch.current;
+  auto& stack = scratch.stack;
+  stack.clear();
+  auto vertex = [&](std::uint32_t h) { return tri_.triangles[h]; };
+  // Reports v the first time; false when it was already reported.
+  auto mark = [&](std::uint32_t v) {
+    if (scratch.stamp[v] == cur) return false;
+    scratch.stamp[v] = cur;
+    if (locs[v].hull == HullKind::convex) out.push_back(v);
+    return true;
+  };
+  // A vertex seen with a clear open segment: report it, and follow the sight
+  // line beyond it if the location lets it pass.
+  auto seen = [&](std::uint32_t v) {
+    if (!mark(v)) return;
+    if (fs.passes_through(v, sub(locs[v].p, q))) walk_ray(fs, q, v, mark);
+  };
+  // The window of triangle edge u -> v with q on its left: beyond it, q looks
+  // strictly counter-clockwise from u to v.
+  auto open_edge = [&](std::uint32_t h) {
+    const std::uint32_t twin = tri_.twins[h];
+    if (twin == kNoIndex || tri_.constrained[h]) return;  // hull, or a boundary edge: blocked beyond
+    stack.push_back({twin, sub(locs[vertex(h)].p, q), sub(locs[vertex(next_half_edge(h))].p, q)});
+  };
+
+  const TriangleLocation where = locate_point(tri_, to_world(q));
+  switch (where.kind) {
+    case TriangleLocation::Kind::inside: {
+      const std::uint32_t t = where.triangle;
+      if (!free_[t]) return;
+      for (std::uint32_t k = 0; k < 3; ++k) seen(vertex(3 * t + k));
+      for (std::uint32_t k = 0; k < 3; ++k) open_edge(3 * t + k);
+      break;
+    }
+    case TriangleLocation::Kind::on_edge: {
+      const std::uint32_t e = where.edge;
+      if (tri_.twins[e] == kNoIndex) {
+        // On a hull edge: its ends are seen along it, whatever the one triangle is.
+        seen(vertex(e));
+        seen(vertex(next_half_edge(e)));
+      }
+      for (std::uint32_t h : {e, tri_.twins[e]}) {
+        if (h == kNoIndex || !free_[h / 3]) continue;
+        const std::uint32_t t = h / 3;
+        for (std::uint32_t k = 0; k < 3; ++k) seen(vertex(3 * t + k));
+        open_edge(next_half_edge(h));
+        open_edge(prev_half_edge(h));
+      }
+      break;
+    }
+    case TriangleLocation::Kind::on_vertex: {
+      const std::uint32_t v = where.vertex;
+      for (std::uint32_t k = vertex_offsets_[v]; k < vertex_offsets_[v + 1]; ++k) {
+        const std::uint32_t h = vertex_triangles_[k];  // v -> u in triangle (v, u, w)
+        if (!free_[h / 3]) continue;
+        seen(vertex(next_half_edge(h)));
+        seen(vertex(prev_half_edge(h)));
+        open_edge(next_half_edge(h));
+      }
+      // On the hull, the neighbours along hull edges are seen even when the
+      // only triangle there is blocked: the sight line runs along the edge,
+      // with the untriangulated outside (free, without a boundary) beside it.
+      for (std::uint32_t k = vertex_offsets_[v]; k < vertex_offsets_[v + 1]; ++k) {
+        const std::uint32_t h = vertex_triangles_[k];  // v -> u
+        if (tri_.twins[h] == kNoIndex) seen(vertex(next_half_edge(h)));
+        const std::uint32_t back = prev_half_edge(h);  // w -> v
+        if (tri_.twins[back] == kNoIndex) seen(vertex(back));
+      }
+      break;
+    }
+    case TriangleLocation::Kind::outside: {
+      // Outside the triangulated hull there is no obstacle: q sees the hull
+      // edges facing it and looks in through them. A facing edge's end can
+      // still hide behind a collinear hull vertex, so its sight line is
+      // tested exactly (only the few facing hull vertices are).
+      for (std::uint32_t h : hull_half_edges_) {
+        const std::uint32_t x = vertex(h), y = vertex(next_half_edge(h));
+        if (orient(locs[x].p, locs[y].p, q) >= 0) continue;
+        if (fs.segment_interior_clear(q, locs[x].p)) seen(x);
+        if (fs.segment_interior_clear(q, locs[y].p)) seen(y);
+        if (!tri_.constrained[h]) stack.push_back({h, sub(locs[y].p, q), sub(locs[x].p, q)});
+      }
+      break;
+    }
+  }
+
+  while (!stack.empty()) {
+    const auto item = stack.back();
+    stack.pop_back();
+    const std::uint32_t h = item.half_edge;  // x -> y; q looks from its right, y first
+    const std::uint32_t c = vertex(prev_half_edge(h));
+    const IPoint dc = sub(locs[c].p, q);
+    const int sr = cross_sign(item.right, dc), sl = cross_sign(dc, item.left);
+    const std::uint32_t right_edge = next_half_edge(h);  // y -> c
+    const std::uint32_t left_edge = prev_half_edge(h);   // c -> x
+    auto push_across = [&](std::uint32_t edge, IPoint right, IPoint left) {
+      const std::uint32_t twin = tri_.twins[edge];
+      if (twin == kNoIndex || tri_.constrained[edge]) return;
+      stack.push_back({twin, right, left});
+    };
+    if (sr > 0 && sl > 0) {
+      // Strictly inside the window: seen through triangle interiors and
+      // unconstrained edges only.
+      seen(c);
+      push_across(right_edge, item.right, dc);
+      push_across(left_edge, dc, item.left);
+    } else if (sr <= 0 && sl > 0) {
+      // c on or right of the window's right ray: the whole window looks through c -> x.
+      push_across(left_edge, item.right, item.left);
+    } else if (sl <= 0 && sr > 0) {
+      push_across(right_edge, item.right, item.left);
+    }
+  }
+}
+
+}  // namespace navcore::detail

@@ -1,0 +1,60 @@
+// expansion.h (internal): visibility by triangular expansion over a
+// constrained triangulation of the free space (Bungiu, Hemmer, Hershberger,
+// Huang & Kröller, "Efficient computation of visibility polygons", 2014).
+//
+// The triangulation's vertices are the free space's locations and its
+// constrained edges are the boundary edges, so a segment from a query point
+// is clear exactly when it reaches its end through triangle interiors and
+// unconstrained edges, passing through vertices only where the location lets
+// it (fact 1 of free_space.h). Expanding the visible angular window from
+// triangle to triangle costs the size of the visible region, not n log n,
+// which is what makes joining a start and a goal cheap on big maps.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "free_space.h"
+#include "navcore/delaunay.h"
+
+namespace navcore::detail {
+
+class VisibilityMesh {
+ public:
+  /// Builds the constrained triangulation of the free space's locations and
+  /// boundary edges and marks its free triangles. Leaves the mesh unusable
+  /// (callers then use the rotational sweep) when the fixed-point coordinates
+  /// exceed 2^53 (not exact as doubles) or the triangulation cannot be made.
+  void build(const FreeSpace& fs);
+  bool usable() const { return usable_; }
+  std::size_t memory_bytes() const;
+
+  struct Scratch {
+    struct Item {
+      std::uint32_t half_edge;  // entered through this half-edge (its triangle is the new one)
+      IPoint right, left;       // open window: strictly counter-clockwise from right to left
+    };
+    std::vector<Item> stack;
+    std::vector<std::uint32_t> stamp;
+    std::uint32_t current = 0;
+  };
+
+  /// Every roadmap node w whose open segment from q is clear and leaves q in a
+  /// free direction (q itself must not be blocked). Appends nothing twice.
+  void visible_nodes(const FreeSpace& fs, IPoint q, Scratch& scratch, std::vector<std::uint32_t>& out) const;
+
+ private:
+  // Follows the ray from q through vertex v onwards, reporting the vertices on
+  // it while each one lets the ray pass and no boundary edge is crossed.
+  template <class Report>
+  void walk_ray(const FreeSpace& fs, IPoint q, std::uint32_t v, Report&& report) const;
+
+  bool usable_ = false;
+  Triangulation tri_;
+  std::vector<std::uint8_t> free_;                // per triangle
+  std::vector<std::uint32_t> vertex_offsets_;     // incident triangles per vertex (CSR)
+  std::vector<std::uint32_t> vertex_triangles_;
+  std::vector<std::uint32_t> hull_half_edges_;    // half-edges without a twin
+};
+
+}  // namespace navcore::detail
