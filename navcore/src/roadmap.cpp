@@ -124,8 +124,9 @@ Status build_roadmap(std::shared_ptr<const FreeSpace> space, const RoadmapOption
     impl->node_world.push_back(to_world(locs[i].p));
   }
   const auto t0 = std::chrono::steady_clock::now();
-  const auto loc_edges = options.method == BuildMethod::naive ? build_visibility_edges_naive(fs)
-                                                              : build_visibility_edges_sweep(fs, threads);
+  const auto loc_edges = options.method == BuildMethod::naive       ? build_visibility_edges_naive(fs)
+                         : options.method == BuildMethod::expansion ? build_visibility_edges_expansion(fs, threads)
+                                                                    : build_visibility_edges_sweep(fs, threads);
   const auto t1 = std::chrono::steady_clock::now();
   const std::size_t n = impl->node_location.size();
   impl->offsets.assign(n + 1, 0);

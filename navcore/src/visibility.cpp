@@ -1,6 +1,8 @@
 // visibility.cpp: the rotational sweep and the visibility-graph builders.
 #include "visibility.h"
 
+#include "expansion.h"
+
 #include <algorithm>
 #include <thread>
 #include <vector>
@@ -184,8 +186,13 @@ void sweep_visible_nodes_in(const FreeSpace& fs, IPoint p, const DirectionRange&
   }
 }
 
-std::vector<std::pair<std::uint32_t, std::uint32_t>> build_visibility_edges_sweep(const FreeSpace& fs,
-                                                                                  unsigned threads) {
+namespace {
+
+// Runs visible(u, scratch, out) for every node u on `threads` threads and
+// keeps the pairs (u, w), u < w, tangent at both ends.
+template <class Scratch, class Visible>
+std::vector<std::pair<std::uint32_t, std::uint32_t>> edges_from_every_node(const FreeSpace& fs, unsigned threads,
+                                                                           Visible&& visible) {
   const auto locs = fs.locations();
   std::vector<std::uint32_t> nodes;
   for (std::uint32_t i = 0; i < locs.size(); ++i) {
@@ -195,16 +202,12 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> build_visibility_edges_swee
   threads = std::min<unsigned>(threads, static_cast<unsigned>(std::max<std::size_t>(1, nodes.size() / 64)));
   std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> parts(threads);
   auto work = [&](unsigned t) {
-    SweepScratch scratch;
+    Scratch scratch;
     std::vector<std::uint32_t> seen;
-    DirectionRange ranges[2];
     for (std::size_t k = t; k < nodes.size(); k += threads) {
       const std::uint32_t u = nodes[k];
-      // Only directions in which an edge can be tangent at u need sweeping.
       seen.clear();
-      tangent_ranges(fs, u, ranges);
-      sweep_visible_nodes_in(fs, locs[u].p, ranges[0], scratch, seen);
-      sweep_visible_nodes_in(fs, locs[u].p, ranges[1], scratch, seen);
+      visible(u, scratch, seen);
       for (std::uint32_t w : seen) {
         if (w <= u) continue;  // each edge once, from its smaller end
         const IPoint d = sub(locs[w].p, locs[u].p);
@@ -222,7 +225,32 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> build_visibility_edges_swee
   std::vector<std::pair<std::uint32_t, std::uint32_t>> all;
   for (auto& part : parts) all.insert(all.end(), part.begin(), part.end());
   std::sort(all.begin(), all.end());
+  all.erase(std::unique(all.begin(), all.end()), all.end());
   return all;
+}
+
+}  // namespace
+
+std::vector<std::pair<std::uint32_t, std::uint32_t>> build_visibility_edges_sweep(const FreeSpace& fs,
+                                                                                  unsigned threads) {
+  return edges_from_every_node<SweepScratch>(fs, threads, [&](std::uint32_t u, SweepScratch& scratch, auto& seen) {
+    // Only directions in which an edge can be tangent at u need sweeping.
+    DirectionRange ranges[2];
+    tangent_ranges(fs, u, ranges);
+    const IPoint p = fs.locations()[u].p;
+    sweep_visible_nodes_in(fs, p, ranges[0], scratch, seen);
+    sweep_visible_nodes_in(fs, p, ranges[1], scratch, seen);
+  });
+}
+
+std::vector<std::pair<std::uint32_t, std::uint32_t>> build_visibility_edges_expansion(const FreeSpace& fs,
+                                                                                      unsigned threads) {
+  const VisibilityMesh* mesh = fs.mesh();
+  if (!mesh) return build_visibility_edges_sweep(fs, threads);
+  return edges_from_every_node<VisibilityMesh::Scratch>(
+      fs, threads, [&](std::uint32_t u, VisibilityMesh::Scratch& scratch, auto& seen) {
+        mesh->visible_nodes(fs, fs.locations()[u].p, scratch, seen);
+      });
 }
 
 std::vector<std::pair<std::uint32_t, std::uint32_t>> build_visibility_edges_naive(const FreeSpace& fs) {

@@ -56,6 +56,9 @@ void tangent_ranges(const FreeSpace& fs, std::uint32_t loc, DirectionRange out[2
 /// nodes u, v with a clear open segment, tangent at both ends.
 std::vector<std::pair<std::uint32_t, std::uint32_t>> build_visibility_edges_sweep(const FreeSpace& fs,
                                                                                   unsigned threads);
+/// The same by triangular expansion from every node (expansion.h).
+std::vector<std::pair<std::uint32_t, std::uint32_t>> build_visibility_edges_expansion(const FreeSpace& fs,
+                                                                                      unsigned threads);
 /// The same by testing every pair against every edge: O(n^3), the tests' reference.
 std::vector<std::pair<std::uint32_t, std::uint32_t>> build_visibility_edges_naive(const FreeSpace& fs);
 

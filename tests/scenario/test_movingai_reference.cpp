@@ -102,7 +102,8 @@ INSTANTIATE_TEST_SUITE_P(Maps, MovingAiReference,
                                            MapCase{"dao/brc202d.map", "brc202d.csv", true},
                                            MapCase{"dao/orz100d.map", "orz100d.csv", true, {373, 1996, 2211, 2216}},
                                            MapCase{"sc1/Caldera.map", "Caldera.csv", true},
-                                           MapCase{"gppc-maze/maze-400-4.map", "maze-400-4.csv", true}),
+                                           MapCase{"gppc-maze/maze-400-4.map", "maze-400-4.csv", true},
+                                           MapCase{"sc1/Aurora.map", "Aurora.csv", true}),
                          [](const ::testing::TestParamInfo<MapCase>& p) {
                            std::string name = std::filesystem::path(p.param.map).stem().string();
                            for (char& ch : name) {
@@ -110,5 +111,30 @@ INSTANTIATE_TEST_SUITE_P(Maps, MovingAiReference,
                            }
                            return name;
                          });
+
+}  // namespace
+
+namespace {
+
+// The three builders agree edge for edge on real maps too (the naive one is
+// too slow here; it is held equal to both on random scenes in the unit tests).
+TEST(MovingAiBuilders, SweepAndExpansionGiveTheSameGraph) {
+  for (const char* map : {"dao/arena2.map", "dao/den520d.map"}) {
+    const std::string path = navcore::test::movingai_dir() + "/" + map;
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << "no Moving AI data";
+    navcore::GridMap grid;
+    ASSERT_TRUE(navcore::io::load_movingai_map(path, &grid).is_ok());
+    navcore::NavWorld world;
+    ASSERT_TRUE(world.set_grid(grid).is_ok());
+    navcore::RoadmapOptions sweep, expansion;
+    sweep.method = navcore::BuildMethod::sweep;
+    expansion.method = navcore::BuildMethod::expansion;
+    std::shared_ptr<const navcore::Roadmap> a, b;
+    ASSERT_TRUE(world.roadmap(sweep, &a).is_ok());
+    ASSERT_TRUE(world.roadmap(expansion, &b).is_ok());
+    EXPECT_EQ(a->edge_list(), b->edge_list()) << map;
+    EXPECT_GT(a->edge_list().size(), 1000u);
+  }
+}
 
 }  // namespace

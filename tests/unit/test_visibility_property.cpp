@@ -27,6 +27,8 @@ void expect_sweep_equals_naive(NavWorld& world, const std::string& what, double 
   const Edges sweep = edges_of(world, BuildMethod::sweep, radius);
   const Edges naive = edges_of(world, BuildMethod::naive, radius);
   ASSERT_EQ(sweep, naive) << what << ": sweep " << sweep.size() << " edges, naive " << naive.size();
+  const Edges expansion = edges_of(world, BuildMethod::expansion, radius);
+  ASSERT_EQ(expansion, naive) << what << ": expansion " << expansion.size() << " edges, naive " << naive.size();
 }
 
 GridMap random_grid(std::mt19937& rng, int w, int h, double density) {

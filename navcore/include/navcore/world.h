@@ -46,14 +46,23 @@ struct GraphSpec {
 Status parse_graph_spec(std::string_view text, GraphSpec* out);
 std::string to_string(const GraphSpec& spec);
 
-/// How a roadmap is built. `sweep` is the production builder (angular sweep,
-/// O(n^2 log n)); `naive` is the O(n^3) reference kept for tests.
-enum class BuildMethod : std::uint8_t { sweep, naive };
+/// How a visibility roadmap is built; all three give the same edges
+/// (randomized property tests hold them equal).
+///  - `sweep`: the angular (rotational) sweep of the seed lecture from every
+///    node, O(n^2 log n).
+///  - `expansion` (the default): triangular expansion over a constrained
+///    triangulation of the free space from every node, in the cost of each
+///    node's visible region: on game maps two to three orders of magnitude
+///    faster than the sweep (Aurora, 17k corners: about 1.3 s against many
+///    minutes). Falls back to the sweep where the triangulation is
+///    unavailable (fixed-point coordinates beyond 2^53, i.e. |world| > 4e6).
+///  - `naive`: every pair against every edge, O(n^3): the tests' reference.
+enum class BuildMethod : std::uint8_t { sweep, naive, expansion };
 
 struct RoadmapOptions {
   GraphSpec graph{};
   double radius = 0.0;  ///< agent radius [Units: world] [Limit: 0 <= r <= 1e9]
-  BuildMethod method = BuildMethod::sweep;
+  BuildMethod method = BuildMethod::expansion;
 };
 
 /// Settings of a world. Every field has a working default.
