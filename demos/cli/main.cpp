@@ -22,7 +22,10 @@
 
 #include <CLI/CLI.hpp>
 
+#include "navcore/cone_spanner.h"
+#include "navcore/delaunay.h"
 #include "navcore/io/movingai.h"
+#include "navcore/io/points_json.h"
 #include "navcore/io/scene_json.h"
 #include "navcore/navcore.h"
 
@@ -91,6 +94,7 @@ struct PathOptions {
   bool no_path = false;
   std::string algorithm = "astar";
   bool snap = false;
+  std::string build = "expansion";
 };
 
 CLI::App* add_path_command(CLI::App& app, PathOptions* o) {
@@ -110,6 +114,9 @@ CLI::App* add_path_command(CLI::App& app, PathOptions* o) {
       ->check(CLI::IsMember({"astar", "dijkstra"}))
       ->capture_default_str();
   cmd->add_flag("--snap", o->snap, "Move a blocked start or goal to the nearest free point");
+  cmd->add_option("--build", o->build, "Visibility-graph builder: expansion, sweep or naive (same graph)")
+      ->check(CLI::IsMember({"expansion", "sweep", "naive"}))
+      ->capture_default_str();
   return cmd;
 }
 
@@ -211,6 +218,9 @@ int run_path(const PathOptions& o) {
     return input_error("--radius: must be a finite number from 0 to 1e9");
   }
   options.radius = o.radius;
+  options.method = o.build == "sweep"   ? navcore::BuildMethod::sweep
+                   : o.build == "naive" ? navcore::BuildMethod::naive
+                                        : navcore::BuildMethod::expansion;
   const navcore::SearchAlgorithm algorithm =
       o.algorithm == "dijkstra" ? navcore::SearchAlgorithm::dijkstra : navcore::SearchAlgorithm::astar;
 
@@ -246,6 +256,53 @@ int run_path(const PathOptions& o) {
   return kExitOk;
 }
 
+// ---- graph (CONTRACT.md §6) ---------------------------------------------
+
+struct GraphOptions {
+  std::string points;
+  std::string kind;
+};
+
+CLI::App* add_graph_command(CLI::App& app, GraphOptions* o) {
+  CLI::App* cmd = app.add_subcommand("graph", "A geometric graph of a bare point set: theta:M, yao:M, delaunay, gabriel, rng");
+  cmd->add_option("--points", o->points, "Point-set file: {\"points\": [[x, y], ...]}")->required();
+  cmd->add_option("--kind", o->kind, "theta:M, yao:M (M >= 2), delaunay, gabriel or rng")->required();
+  return cmd;
+}
+
+int run_graph(const GraphOptions& o) {
+  std::vector<navcore::Vec2> points;
+  if (navcore::Status s = navcore::io::load_points_file(o.points, &points); !s) return input_error(s.message);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
+  navcore::Status built;
+  if (o.kind == "delaunay") {
+    built = navcore::delaunay_edges(points, &edges);
+  } else if (o.kind == "gabriel") {
+    built = navcore::gabriel_edges(points, &edges);
+  } else if (o.kind == "rng") {
+    built = navcore::rng_edges(points, &edges);
+  } else {
+    navcore::GraphSpec spec;
+    if (navcore::Status s = navcore::parse_graph_spec(o.kind, &spec); !s || spec.kind == navcore::GraphKind::visibility) {
+      return input_error("--kind: \"" + o.kind + "\" is not one of theta:M, yao:M, delaunay, gabriel, rng");
+    }
+    built = spec.kind == navcore::GraphKind::theta ? navcore::theta_graph_edges(points, spec.cones, &edges)
+                                                   : navcore::yao_graph_edges(points, spec.cones, &edges);
+  }
+  if (!built) return input_error(o.points + ": " + built.message);
+  std::string out = "{\"edges\": [";
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    if (i) out += ", ";
+    out += "[" + std::to_string(edges[i].first) + ", " + std::to_string(edges[i].second) + "]";
+  }
+  out += "]}\n";
+  if (!write_out(out) || std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    std::fprintf(stderr, "navcore: cannot write the output\n");
+    return kExitFailure;
+  }
+  return kExitOk;
+}
+
 // ---- main ---------------------------------------------------------------
 
 int run(int argc, char** argv) {
@@ -253,6 +310,8 @@ int run(int argc, char** argv) {
   app.require_subcommand(1);
   PathOptions path_options;
   CLI::App* path_cmd = add_path_command(app, &path_options);
+  GraphOptions graph_options;
+  CLI::App* graph_cmd = add_graph_command(app, &graph_options);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -260,6 +319,7 @@ int run(int argc, char** argv) {
     return input_error(e.what());
   }
   if (path_cmd->parsed()) return run_path(path_options);
+  if (graph_cmd->parsed()) return run_graph(graph_options);
   return input_error("no subcommand (try --help)");
 }
 

@@ -98,3 +98,22 @@ navcore_cli_test(NAME usage.scene_and_map EXIT 2 ARGS path --scene ${rooms} --ma
   --scen ${cli_data}/small.map.scen)
 navcore_cli_test(NAME usage.map_without_scen EXIT 2 ARGS path --map ${cli_data}/small.map)
 navcore_cli_test(NAME usage.unknown_option EXIT 2 ARGS path --scene ${rooms} --fast)
+
+# ---- navcore graph (CONTRACT.md §6) ----------------------------------------
+# Five points: a unit square and an inner point near its centre. Delaunay:
+# the four sides and the four spokes (the inner point is not cocircular);
+# Gabriel drops the side (0,1) whose diametral disk holds (0.5, 0.4); RNG
+# keeps just the spokes.
+navcore_cli_test(NAME graph.delaunay EXIT 0 ARGS graph --points ${cli_data}/points5.json --kind delaunay
+                 STDOUT "^\\{\"edges\": \\[\\[0, 1\\], \\[0, 2\\], \\[0, 4\\], \\[1, 3\\], \\[1, 4\\], \\[2, 3\\], \\[2, 4\\], \\[3, 4\\]\\]\\}")
+navcore_cli_test(NAME graph.gabriel EXIT 0 ARGS graph --points ${cli_data}/points5.json --kind gabriel
+                 STDOUT "^\\{\"edges\": \\[\\[0, 2\\], \\[0, 4\\], \\[1, 3\\], \\[1, 4\\], \\[2, 3\\], \\[2, 4\\], \\[3, 4\\]\\]\\}")
+navcore_cli_test(NAME graph.rng EXIT 0 ARGS graph --points ${cli_data}/points5.json --kind rng
+                 STDOUT "^\\{\"edges\": \\[\\[0, 4\\], \\[1, 4\\], \\[2, 4\\], \\[3, 4\\]\\]\\}")
+navcore_cli_test(NAME graph.theta EXIT 0 ARGS graph --points ${cli_data}/points5.json --kind theta:8 STDOUT "^\\{\"edges\": \\[")
+navcore_cli_test(NAME graph.yao EXIT 0 ARGS graph --points ${cli_data}/points5.json --kind yao:8 STDOUT "^\\{\"edges\": \\[")
+navcore_cli_test(NAME graph.bad_kind EXIT 2 ARGS graph --points ${cli_data}/points5.json --kind theta:1 STDERR "kind")
+navcore_cli_test(NAME graph.duplicate EXIT 2 ARGS graph --points ${cli_data}/points_duplicate.json --kind delaunay STDERR "points_duplicate")
+navcore_cli_test(NAME graph.not_json EXIT 2 ARGS graph --points ${cli_data}/garbage.bin --kind rng STDERR "garbage")
+navcore_cli_test(NAME path.sweep_builder EXIT 0 ARGS path --scene ${PROJECT_SOURCE_DIR}/assets/scenes/rooms.json --build sweep
+                 SCENE ${PROJECT_SOURCE_DIR}/assets/scenes/rooms.json)
