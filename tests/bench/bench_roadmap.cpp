@@ -6,6 +6,10 @@
 // the search). Prints a Markdown table, and with --csv FILE the raw per-query
 // rows.
 //
+// Query times are wall time (p50, p99) and this thread's CPU time (cpu p50,
+// cpu p99): on a loaded machine the wall-time tail shows the scheduler, the
+// CPU time shows the query. Build times are wall time.
+//
 //   bench_roadmap [--movingai DIR] [--maps a,b,...] [--max-queries N] [--generated] [--csv FILE] [--threads T]
 #include <algorithm>
 #include <chrono>
@@ -17,6 +21,8 @@
 #include <string>
 #include <vector>
 
+#include <time.h>
+
 #include "navcore/io/movingai.h"
 #include "navcore/world.h"
 
@@ -25,10 +31,18 @@ namespace {
 using namespace navcore;
 using Clock = std::chrono::steady_clock;
 
+// This thread's CPU time in microseconds: immune to the time the scheduler
+// gives other processes on a shared machine, unlike wall time.
+double thread_cpu_us() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) / 1e3;
+}
+
 struct Row {
   std::string name;
   std::size_t ring_vertices = 0, nodes = 0, edges = 0, memory = 0, queries = 0, found = 0;
-  double free_space_ms = 0, graph_ms = 0, p50 = 0, p99 = 0, mean = 0, mean_expanded = 0;
+  double free_space_ms = 0, graph_ms = 0, p50 = 0, p99 = 0, mean = 0, mean_expanded = 0, cpu_p50 = 0, cpu_p99 = 0;
 };
 
 double percentile(std::vector<double> v, double q) {
@@ -59,13 +73,15 @@ Row run(const std::string& name, NavWorld& world, const std::vector<std::pair<Ve
   row.free_space_ms = s.free_space_ms;
   row.graph_ms = s.graph_ms;
   SearchWorkspace ws;
-  std::vector<double> micros;
+  std::vector<double> micros, cpu;
   double expanded = 0;
   for (std::size_t i = 0; i < queries.size(); ++i) {
     PathQuery q{queries[i].first, queries[i].second};
+    const double c0 = thread_cpu_us();
     const auto a = Clock::now();
     const PathResult r = find_path(*rm, ws, q);
     const double us = std::chrono::duration<double, std::micro>(Clock::now() - a).count();
+    cpu.push_back(thread_cpu_us() - c0);
     micros.push_back(us);
     expanded += static_cast<double>(r.expanded);
     if (r.status == StatusCode::ok) ++row.found;
@@ -74,6 +90,8 @@ Row run(const std::string& name, NavWorld& world, const std::vector<std::pair<Ve
   row.queries = queries.size();
   row.p50 = percentile(micros, 0.5);
   row.p99 = percentile(micros, 0.99);
+  row.cpu_p50 = percentile(cpu, 0.5);
+  row.cpu_p99 = percentile(cpu, 0.99);
   double sum = 0;
   for (double m : micros) sum += m;
   row.mean = micros.empty() ? 0 : sum / static_cast<double>(micros.size());
@@ -82,9 +100,10 @@ Row run(const std::string& name, NavWorld& world, const std::vector<std::pair<Ve
 }
 
 void print_row(const Row& r) {
-  std::printf("| %-16s | %7zu | %6zu | %9zu | %9.1f | %9.1f | %8.2f | %6zu | %9.1f | %9.1f | %8.0f |\n", r.name.c_str(),
-              r.ring_vertices, r.nodes, r.edges, r.free_space_ms, r.graph_ms,
-              static_cast<double>(r.memory) / (1024.0 * 1024.0), r.queries, r.p50, r.p99, r.mean_expanded);
+  std::printf("| %-12s | %7zu | %6zu | %9zu | %8.1f | %9.1f | %7.2f | %7zu | %8.1f | %8.1f | %8.1f | %8.1f | %8.0f |\n",
+              r.name.c_str(), r.ring_vertices, r.nodes, r.edges, r.free_space_ms, r.graph_ms,
+              static_cast<double>(r.memory) / (1024.0 * 1024.0), r.queries, r.p50, r.p99, r.cpu_p50, r.cpu_p99,
+              r.mean_expanded);
   std::fflush(stdout);
 }
 
@@ -143,8 +162,8 @@ int main(int argc, char** argv) {
     csv.open(csv_path);
     csv << "scene,query,status,length,expanded,micros\n";
   }
-  std::printf("| scene            | ring vx |  nodes |     edges | space ms  | graph ms  | mem MiB  | queries | p50 us    | p99 us    | expanded |\n");
-  std::printf("|------------------|---------|--------|-----------|-----------|-----------|----------|---------|-----------|-----------|----------|\n");
+  std::printf("| scene        | ring vx |  nodes |     edges | space ms |  graph ms | mem MiB | queries |   p50 us |   p99 us | cpu p50  | cpu p99  | expanded |\n");
+  std::printf("|--------------|---------|--------|-----------|----------|-----------|---------|---------|----------|----------|----------|----------|----------|\n");
   WorldDef def;
   def.build_threads = threads;
   if (!only_generated) {
