@@ -264,7 +264,8 @@ struct GraphOptions {
 };
 
 CLI::App* add_graph_command(CLI::App& app, GraphOptions* o) {
-  CLI::App* cmd = app.add_subcommand("graph", "A geometric graph of a bare point set: theta:M, yao:M, delaunay, gabriel, rng");
+  CLI::App* cmd = app.add_subcommand(
+      "graph", "A geometric graph of a bare point set: theta:M, yao:M, delaunay, gabriel, rng");
   cmd->add_option("--points", o->points, "Point-set file: {\"points\": [[x, y], ...]}")->required();
   cmd->add_option("--kind", o->kind, "theta:M, yao:M (M >= 2), delaunay, gabriel or rng")->required();
   return cmd;
@@ -283,7 +284,8 @@ int run_graph(const GraphOptions& o) {
     built = navcore::rng_edges(points, &edges);
   } else {
     navcore::GraphSpec spec;
-    if (navcore::Status s = navcore::parse_graph_spec(o.kind, &spec); !s || spec.kind == navcore::GraphKind::visibility) {
+    if (navcore::Status s = navcore::parse_graph_spec(o.kind, &spec);
+        !s || spec.kind == navcore::GraphKind::visibility) {
       return input_error("--kind: \"" + o.kind + "\" is not one of theta:M, yao:M, delaunay, gabriel, rng");
     }
     built = spec.kind == navcore::GraphKind::theta ? navcore::theta_graph_edges(points, spec.cones, &edges)

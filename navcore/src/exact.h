@@ -35,15 +35,21 @@ inline Vec2 to_world(IPoint p) { return {to_world(p.x), to_world(p.y)}; }
 inline int sign(i128 v) { return (v > 0) - (v < 0); }
 
 /// Cross product of the vectors a and b (exact).
-inline i128 cross(i64 ax, i64 ay, i64 bx, i64 by) { return static_cast<i128>(ax) * by - static_cast<i128>(ay) * bx; }
+inline i128 cross(i64 ax, i64 ay, i64 bx, i64 by) {
+  return static_cast<i128>(ax) * by - static_cast<i128>(ay) * bx;
+}
 
 /// Sign of the turn a -> b -> c: +1 counter-clockwise (c left of a->b), -1 clockwise, 0 collinear.
-inline int orient(IPoint a, IPoint b, IPoint c) { return sign(cross(b.x - a.x, b.y - a.y, c.x - a.x, c.y - a.y)); }
+inline int orient(IPoint a, IPoint b, IPoint c) {
+  return sign(cross(b.x - a.x, b.y - a.y, c.x - a.x, c.y - a.y));
+}
 
 /// Sign of the cross product of the directions u and v (as vectors).
 inline int cross_sign(IPoint u, IPoint v) { return sign(cross(u.x, u.y, v.x, v.y)); }
 
-inline i128 dot(i64 ax, i64 ay, i64 bx, i64 by) { return static_cast<i128>(ax) * bx + static_cast<i128>(ay) * by; }
+inline i128 dot(i64 ax, i64 ay, i64 bx, i64 by) {
+  return static_cast<i128>(ax) * bx + static_cast<i128>(ay) * by;
+}
 
 inline IPoint sub(IPoint a, IPoint b) { return {a.x - b.x, a.y - b.y}; }
 
@@ -61,13 +67,15 @@ inline double world_distance(IPoint a, IPoint b) {
 
 /// True when c lies strictly between a and b on the segment ab (assumes orient(a,b,c) == 0).
 inline bool strictly_between(IPoint a, IPoint b, IPoint c) {
-  return dot(c.x - a.x, c.y - a.y, b.x - a.x, b.y - a.y) > 0 && dot(c.x - b.x, c.y - b.y, a.x - b.x, a.y - b.y) > 0;
+  return dot(c.x - a.x, c.y - a.y, b.x - a.x, b.y - a.y) > 0 &&
+         dot(c.x - b.x, c.y - b.y, a.x - b.x, a.y - b.y) > 0;
 }
 
 /// True when c lies on the closed segment ab (exact).
 inline bool on_segment(IPoint a, IPoint b, IPoint c) {
   if (orient(a, b, c) != 0) return false;
-  return dot(c.x - a.x, c.y - a.y, b.x - a.x, b.y - a.y) >= 0 && dot(c.x - b.x, c.y - b.y, a.x - b.x, a.y - b.y) >= 0;
+  return dot(c.x - a.x, c.y - a.y, b.x - a.x, b.y - a.y) >= 0 &&
+         dot(c.x - b.x, c.y - b.y, a.x - b.x, a.y - b.y) >= 0;
 }
 
 /// True when the open segments ab and cd cross at a single interior point of both

@@ -88,7 +88,8 @@ void VisibilityMesh::build(const FreeSpace& fs) {
   for (std::size_t i = 0; i < locs.size(); ++i) vertex_offsets_[i + 1] += vertex_offsets_[i];
   vertex_triangles_.assign(vertex_offsets_.back(), 0);
   std::vector<std::uint32_t> fill(vertex_offsets_.begin(), vertex_offsets_.end() - 1);
-  for (std::uint32_t h = 0; h < 3 * T; ++h) vertex_triangles_[fill[tri_.triangles[h]]++] = h;  // half-edge leaving the vertex
+  for (std::uint32_t h = 0; h < 3 * T; ++h)
+    vertex_triangles_[fill[tri_.triangles[h]]++] = h;  // half-edge leaving the vertex
   hull_half_edges_.clear();
   for (std::uint32_t h = 0; h < 3 * T; ++h) {
     if (tri_.twins[h] == kNoIndex) hull_half_edges_.push_back(h);
@@ -118,7 +119,8 @@ void VisibilityMesh::walk_ray(const FreeSpace& fs, IPoint q, std::uint32_t v, Re
     const IPoint pv = locs[v].p;
     std::uint32_t through = kNoIndex;  // half-edge crossed at an interior point
     std::uint32_t next_vertex = kNoIndex;
-    for (std::uint32_t k = vertex_offsets_[v]; k < vertex_offsets_[v + 1] && next_vertex == kNoIndex && through == kNoIndex; ++k) {
+    for (std::uint32_t k = vertex_offsets_[v];
+         k < vertex_offsets_[v + 1] && next_vertex == kNoIndex && through == kNoIndex; ++k) {
       const std::uint32_t h = vertex_triangles_[k];  // v -> u in triangle (v, u, w)
       const std::uint32_t u = tri_.triangles[next_half_edge(h)], w = tri_.triangles[prev_half_edge(h)];
       const IPoint du = sub(locs[u].p, pv), dw = sub(locs[w].p, pv);
@@ -147,9 +149,11 @@ void VisibilityMesh::walk_ray(const FreeSpace& fs, IPoint q, std::uint32_t v, Re
   }
 }
 
-void VisibilityMesh::visible_nodes(const FreeSpace& fs, IPoint q, Scratch& scratch, std::vector<std::uint32_t>& out) const {
+void VisibilityMesh::visible_nodes(const FreeSpace& fs, IPoint q, Scratch& scratch,
+                                   std::vector<std::uint32_t>& out) const {
   const auto locs = fs.locations();
-  if (std::abs(static_cast<double>(q.x)) >= kExactDoubleLimit || std::abs(static_cast<double>(q.y)) >= kExactDoubleLimit) {
+  if (std::abs(static_cast<double>(q.x)) >= kExactDoubleLimit ||
+      std::abs(static_cast<double>(q.y)) >= kExactDoubleLimit) {
     // Not exact as a double: fall back to the sweep for this point.
     std::vector<std::uint32_t> swept;
     SweepScratch sweep;

@@ -51,10 +51,10 @@ class VisibilityMesh {
 
   bool usable_ = false;
   Triangulation tri_;
-  std::vector<std::uint8_t> free_;                // per triangle
-  std::vector<std::uint32_t> vertex_offsets_;     // incident triangles per vertex (CSR)
+  std::vector<std::uint8_t> free_;             // per triangle
+  std::vector<std::uint32_t> vertex_offsets_;  // incident triangles per vertex (CSR)
   std::vector<std::uint32_t> vertex_triangles_;
-  std::vector<std::uint32_t> hull_half_edges_;    // half-edges without a twin
+  std::vector<std::uint32_t> hull_half_edges_;  // half-edges without a twin
 };
 
 }  // namespace navcore::detail

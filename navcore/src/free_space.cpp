@@ -20,7 +20,9 @@ bool gap_at_least_half_turn(IPoint u, IPoint v) {
   if (c > 0) return false;
   return dot(u.x, u.y, v.x, v.y) < 0;
 }
-bool gap_exactly_half_turn(IPoint u, IPoint v) { return cross_sign(u, v) == 0 && dot(u.x, u.y, v.x, v.y) < 0; }
+bool gap_exactly_half_turn(IPoint u, IPoint v) {
+  return cross_sign(u, v) == 0 && dot(u.x, u.y, v.x, v.y) < 0;
+}
 
 // Removes repeated points, straight-through vertices and zero-width spikes.
 void simplify_ring(std::vector<IPoint>& ring) {
@@ -94,9 +96,10 @@ void EdgeGrid::build(std::span<const IPoint> points, std::span<const BoundaryEdg
   const std::size_t cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
   std::vector<std::uint32_t> counts(cells + 1, 0);
   auto walk = [&](const BoundaryEdge& e, auto&& visit) {
-    for_cells_of_segment(static_cast<double>(points[e.a].x - origin_x_), static_cast<double>(points[e.a].y - origin_y_),
-                         static_cast<double>(points[e.b].x - origin_x_), static_cast<double>(points[e.b].y - origin_y_),
-                         visit);
+    for_cells_of_segment(static_cast<double>(points[e.a].x - origin_x_),
+                         static_cast<double>(points[e.a].y - origin_y_),
+                         static_cast<double>(points[e.b].x - origin_x_),
+                         static_cast<double>(points[e.b].y - origin_y_), visit);
   };
   for (const auto& e : edges) {
     walk(e, [&](std::size_t c) {
@@ -121,7 +124,8 @@ void EdgeGrid::build(std::span<const IPoint> points, std::span<const BoundaryEdg
 void FreeSpace::build(std::vector<std::vector<IPoint>> rings, bool bounded) {
   bounded_ = bounded;
   for (auto& r : rings) simplify_ring(r);
-  rings.erase(std::remove_if(rings.begin(), rings.end(), [](const auto& r) { return r.empty(); }), rings.end());
+  rings.erase(std::remove_if(rings.begin(), rings.end(), [](const auto& r) { return r.empty(); }),
+              rings.end());
 
   // 1. Unique locations.
   std::vector<IPoint> pts;
@@ -157,7 +161,8 @@ void FreeSpace::build(std::vector<std::vector<IPoint>> rings, bool bounded) {
         if (hits.empty()) continue;
         std::sort(hits.begin(), hits.end());
         hits.erase(std::unique(hits.begin(), hits.end()), hits.end());
-        std::sort(hits.begin(), hits.end(), [&](std::uint32_t u, std::uint32_t v) { return dist2(a, pts[u]) < dist2(a, pts[v]); });
+        std::sort(hits.begin(), hits.end(),
+                  [&](std::uint32_t u, std::uint32_t v) { return dist2(a, pts[u]) < dist2(a, pts[v]); });
         for (std::uint32_t k : hits) out.push_back(pts[k]);
       }
       ring.swap(out);

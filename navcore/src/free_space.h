@@ -208,7 +208,8 @@ void EdgeGrid::for_cells_of_segment(double ax, double ay, double bx, double by, 
     std::swap(ay, by);
   }
   const double total_w = cell_ * nx_, total_h = cell_ * ny_;
-  if (bx < -pad_ || ax > total_w + pad_ || std::max(ay, by) < -pad_ || std::min(ay, by) > total_h + pad_) return;
+  if (bx < -pad_ || ax > total_w + pad_ || std::max(ay, by) < -pad_ || std::min(ay, by) > total_h + pad_)
+    return;
   int c0 = std::max(0, col_of(ax - pad_));
   int c1 = std::min(nx_ - 1, col_of(bx + pad_));
   const double dx = bx - ax;
@@ -229,7 +230,8 @@ void EdgeGrid::for_cells_of_segment(double ax, double ay, double bx, double by, 
     int r0 = std::max(0, row_of(y_lo - pad_));
     int r1 = std::min(ny_ - 1, row_of(y_hi + pad_));
     for (int r = r0; r <= r1; ++r) {
-      if (!f(static_cast<std::size_t>(r) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(c))) return;
+      if (!f(static_cast<std::size_t>(r) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(c)))
+        return;
     }
   }
 }
@@ -260,7 +262,8 @@ void EdgeGrid::for_each_right_of(IPoint p, F&& f) const {
   const int c0 = std::max(0, col_of(px - pad_));
   for (int r = r0; r <= r1; ++r) {
     for (int c = c0; c < nx_; ++c) {
-      const std::size_t cell = static_cast<std::size_t>(r) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(c);
+      const std::size_t cell =
+          static_cast<std::size_t>(r) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(c);
       for (std::uint32_t k = offsets_[cell]; k < offsets_[cell + 1]; ++k) f(items_[k]);
     }
   }
@@ -274,7 +277,8 @@ void EdgeGrid::for_each_near_point(IPoint p, F&& f) const {
   const int c0 = std::max(0, col_of(px - pad_)), c1 = std::min(nx_ - 1, col_of(px + pad_));
   for (int r = r0; r <= r1; ++r) {
     for (int c = c0; c <= c1; ++c) {
-      const std::size_t cell = static_cast<std::size_t>(r) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(c);
+      const std::size_t cell =
+          static_cast<std::size_t>(r) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(c);
       for (std::uint32_t k = offsets_[cell]; k < offsets_[cell + 1]; ++k) f(items_[k]);
     }
   }

@@ -14,13 +14,15 @@ Status parse_graph_spec(std::string_view text, GraphSpec* out) {
   const auto colon = text.find(':');
   const std::string_view kind = text.substr(0, colon);
   if (colon == std::string_view::npos || (kind != "theta" && kind != "yao")) {
-    return Status::invalid("unknown graph \"" + std::string(text) + "\": expected visibility, theta:M or yao:M");
+    return Status::invalid("unknown graph \"" + std::string(text) +
+                           "\": expected visibility, theta:M or yao:M");
   }
   const std::string_view digits = text.substr(colon + 1);
   int m = 0;
   const auto [ptr, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), m);
   if (ec != std::errc() || ptr != digits.data() + digits.size() || m < 2 || m > 1024) {
-    return Status::invalid("graph \"" + std::string(text) + "\": the cone count M must be an integer from 2 to 1024");
+    return Status::invalid("graph \"" + std::string(text) +
+                           "\": the cone count M must be an integer from 2 to 1024");
   }
   *out = {kind == "theta" ? GraphKind::theta : GraphKind::yao, m};
   return Status::success();

@@ -8,11 +8,13 @@
 namespace navcore {
 namespace detail {
 
-std::vector<std::vector<IPoint>> trace_grid_rings(const GridMap& grid, bool outside_blocked, i64 unit, IPoint origin) {
+std::vector<std::vector<IPoint>> trace_grid_rings(const GridMap& grid, bool outside_blocked, i64 unit,
+                                                  IPoint origin) {
   const int W = grid.width, H = grid.height;
   auto blocked = [&](int x, int y) {
     if (x < 0 || y < 0 || x >= W || y >= H) return outside_blocked;
-    return grid.blocked[static_cast<std::size_t>(y) * static_cast<std::size_t>(W) + static_cast<std::size_t>(x)] != 0;
+    return grid.blocked[static_cast<std::size_t>(y) * static_cast<std::size_t>(W) +
+                        static_cast<std::size_t>(x)] != 0;
   };
   // Lattice vertices (x, y), 0 <= x <= W, 0 <= y <= H. Each unit edge between a
   // blocked and a free cell is directed so that the blocked cell is on its
@@ -40,10 +42,14 @@ std::vector<std::vector<IPoint>> trace_grid_rings(const GridMap& grid, bool outs
     }
   }
   auto step = [](std::uint8_t dir, int& x, int& y) {
-    if (dir == E) ++x;
-    else if (dir == N) ++y;
-    else if (dir == Wd) --x;
-    else --y;
+    if (dir == E)
+      ++x;
+    else if (dir == N)
+      ++y;
+    else if (dir == Wd)
+      --x;
+    else
+      --y;
   };
   // Preference at a vertex with two ways out: turn left first, so the ring
   // keeps hugging the same blocked cell and rings only touch at pinches.

@@ -11,6 +11,7 @@ namespace navcore::detail {
 /// Rings of the boundary between blocked and free cells, blocked on the left,
 /// one vertex per turn. Lattice point (x, y) maps to origin + unit * (x, y).
 /// `outside_blocked`: cells beyond the grid count as blocked.
-std::vector<std::vector<IPoint>> trace_grid_rings(const GridMap& grid, bool outside_blocked, i64 unit, IPoint origin);
+std::vector<std::vector<IPoint>> trace_grid_rings(const GridMap& grid, bool outside_blocked, i64 unit,
+                                                  IPoint origin);
 
 }  // namespace navcore::detail

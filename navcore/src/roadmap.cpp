@@ -34,7 +34,8 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> Roadmap::edge_list() const 
 }
 
 bool Roadmap::is_blocked(Vec2 p) const {
-  if (!std::isfinite(p.x) || !std::isfinite(p.y) || std::abs(p.x) > kMaxCoordinate || std::abs(p.y) > kMaxCoordinate) {
+  if (!std::isfinite(p.x) || !std::isfinite(p.y) || std::abs(p.x) > kMaxCoordinate ||
+      std::abs(p.y) > kMaxCoordinate) {
     return true;
   }
   return impl_->space->classify(detail::to_fixed(p)).kind == detail::PointContext::Kind::blocked;
@@ -58,7 +59,9 @@ bool Roadmap::path_valid(std::span<const Vec2> path) const {
   for (std::size_t i = 1; i + 1 < path.size(); ++i) {
     const detail::IPoint p = detail::to_fixed(path[i]);
     const auto ctx = fs.classify(p);
-    if (ctx.kind != detail::PointContext::Kind::on_location && ctx.kind != detail::PointContext::Kind::on_edge) continue;
+    if (ctx.kind != detail::PointContext::Kind::on_location &&
+        ctx.kind != detail::PointContext::Kind::on_edge)
+      continue;
     const detail::IPoint in = detail::sub(detail::to_fixed(path[i - 1]), p);
     const detail::IPoint out = detail::sub(detail::to_fixed(path[i + 1]), p);
     if (in == detail::IPoint{} || out == detail::IPoint{}) continue;
@@ -69,7 +72,8 @@ bool Roadmap::path_valid(std::span<const Vec2> path) const {
       return detail::cross_sign(u, v) == 0 && detail::dot(u.x, u.y, v.x, v.y) > 0;
     };
     auto overlaps = [&](detail::IPoint a1, detail::IPoint a2, detail::IPoint b1, detail::IPoint b2) {
-      return detail::strictly_inside_wedge(a1, b1, b2) || detail::strictly_inside_wedge(b1, a1, a2) || same_dir(a1, b1);
+      return detail::strictly_inside_wedge(a1, b1, b2) || detail::strictly_inside_wedge(b1, a1, a2) ||
+             same_dir(a1, b1);
     };
     bool a_blocked = false, b_blocked = false;
     auto mark = [&](detail::IPoint r1, detail::IPoint r2) {
@@ -104,8 +108,8 @@ std::vector<Ring> Roadmap::boundary_rings() const {
 
 namespace detail {
 
-Status build_roadmap(std::shared_ptr<const FreeSpace> space, const RoadmapOptions& options, std::uint64_t world_version,
-                     unsigned threads, std::unique_ptr<Roadmap::Impl>* out) {
+Status build_roadmap(std::shared_ptr<const FreeSpace> space, const RoadmapOptions& options,
+                     std::uint64_t world_version, unsigned threads, std::unique_ptr<Roadmap::Impl>* out) {
   if (options.graph.kind != GraphKind::visibility) {
     return Status::invalid("graph \"" + to_string(options.graph) +
                            "\" is not available in this build: only \"visibility\" roadmaps are");
@@ -124,9 +128,10 @@ Status build_roadmap(std::shared_ptr<const FreeSpace> space, const RoadmapOption
     impl->node_world.push_back(to_world(locs[i].p));
   }
   const auto t0 = std::chrono::steady_clock::now();
-  const auto loc_edges = options.method == BuildMethod::naive       ? build_visibility_edges_naive(fs)
-                         : options.method == BuildMethod::expansion ? build_visibility_edges_expansion(fs, threads)
-                                                                    : build_visibility_edges_sweep(fs, threads);
+  const auto loc_edges = options.method == BuildMethod::naive ? build_visibility_edges_naive(fs)
+                         : options.method == BuildMethod::expansion
+                             ? build_visibility_edges_expansion(fs, threads)
+                             : build_visibility_edges_sweep(fs, threads);
   const auto t1 = std::chrono::steady_clock::now();
   const std::size_t n = impl->node_location.size();
   impl->offsets.assign(n + 1, 0);
@@ -164,10 +169,10 @@ Status build_roadmap(std::shared_ptr<const FreeSpace> space, const RoadmapOption
   impl->stats.nodes = n;
   impl->stats.edges = loc_edges.size();
   impl->stats.graph_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
-  impl->stats.memory_bytes = fs.memory_bytes() + impl->offsets.capacity() * 4 + impl->targets.capacity() * 4 +
-                             impl->lengths.capacity() * 8 + impl->node_location.capacity() * 4 +
-                             impl->location_node.capacity() * 4 + impl->node_point.capacity() * sizeof(IPoint) +
-                             impl->node_world.capacity() * sizeof(Vec2);
+  impl->stats.memory_bytes =
+      fs.memory_bytes() + impl->offsets.capacity() * 4 + impl->targets.capacity() * 4 +
+      impl->lengths.capacity() * 8 + impl->node_location.capacity() * 4 + impl->location_node.capacity() * 4 +
+      impl->node_point.capacity() * sizeof(IPoint) + impl->node_world.capacity() * sizeof(Vec2);
   impl->space = std::move(space);
   *out = std::move(impl);
   return Status::success();

@@ -29,8 +29,8 @@ struct Roadmap::Impl {
 namespace detail {
 
 /// Builds a roadmap of the given kind over a free space.
-Status build_roadmap(std::shared_ptr<const FreeSpace> space, const RoadmapOptions& options, std::uint64_t world_version,
-                     unsigned threads, std::unique_ptr<Roadmap::Impl>* out);
+Status build_roadmap(std::shared_ptr<const FreeSpace> space, const RoadmapOptions& options,
+                     std::uint64_t world_version, unsigned threads, std::unique_ptr<Roadmap::Impl>* out);
 
 }  // namespace detail
 }  // namespace navcore

@@ -61,7 +61,8 @@ IPoint snap_to_boundary(const detail::FreeSpace& fs, IPoint p) {
     const double d = qx * qx + qy * qy;
     if (d < best) {
       best = d;
-      IPoint q{a.x + static_cast<detail::i64>(std::llround(dx * t)), a.y + static_cast<detail::i64>(std::llround(dy * t))};
+      IPoint q{a.x + static_cast<detail::i64>(std::llround(dx * t)),
+               a.y + static_cast<detail::i64>(std::llround(dy * t))};
       if (fs.classify(q).kind == PointContext::Kind::blocked) q = (t < 0.5) ? a : b;
       best_point = q;
     }
@@ -149,7 +150,8 @@ PathResult find_path(const Roadmap& roadmap, SearchWorkspace& workspace, const P
   for (std::uint32_t loc : ws.visible) {
     const IPoint d = detail::sub(locs[loc].p, s);
     if (!fs.direction_free(cs, d) || !fs.passes_through(loc, d)) continue;
-    ws.start_edges.emplace_back(static_cast<std::uint32_t>(rm.location_node[loc]), detail::world_distance(s, locs[loc].p));
+    ws.start_edges.emplace_back(static_cast<std::uint32_t>(rm.location_node[loc]),
+                                detail::world_distance(s, locs[loc].p));
   }
   // Join the goal the same way, as a per-node edge table.
   std::size_t goal_links = 0;

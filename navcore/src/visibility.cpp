@@ -45,7 +45,8 @@ double pseudo_angle(double dx, double dy) {
 
 }  // namespace
 
-void sweep_visible_nodes(const FreeSpace& fs, IPoint p, SweepScratch& scratch, std::vector<std::uint32_t>& out) {
+void sweep_visible_nodes(const FreeSpace& fs, IPoint p, SweepScratch& scratch,
+                         std::vector<std::uint32_t>& out) {
   out.clear();
   sweep_visible_nodes_in(fs, p, DirectionRange{}, scratch, out);
 }
@@ -129,7 +130,9 @@ void sweep_visible_nodes_in(const FreeSpace& fs, IPoint p, const DirectionRange&
     while (it != status.end() && *it != e) ++it;  // equal-keyed neighbours cannot occur; be safe
     if (it != status.end()) status.erase(it);
   };
-  auto status_insert = [&](std::uint32_t e) { status.insert(std::upper_bound(status.begin(), status.end(), e, nearer), e); };
+  auto status_insert = [&](std::uint32_t e) {
+    status.insert(std::upper_bound(status.begin(), status.end(), e, nearer), e);
+  };
 
   // 3. Sweep, one group of locations on the same ray at a time: first the
   // edges ending on this ray leave the status, then the group's locations are
@@ -191,7 +194,8 @@ namespace {
 // Runs visible(u, scratch, out) for every node u on `threads` threads and
 // keeps the pairs (u, w), u < w, tangent at both ends.
 template <class Scratch, class Visible>
-std::vector<std::pair<std::uint32_t, std::uint32_t>> edges_from_every_node(const FreeSpace& fs, unsigned threads,
+std::vector<std::pair<std::uint32_t, std::uint32_t>> edges_from_every_node(const FreeSpace& fs,
+                                                                           unsigned threads,
                                                                            Visible&& visible) {
   const auto locs = fs.locations();
   std::vector<std::uint32_t> nodes;
@@ -233,14 +237,16 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> edges_from_every_node(const
 
 std::vector<std::pair<std::uint32_t, std::uint32_t>> build_visibility_edges_sweep(const FreeSpace& fs,
                                                                                   unsigned threads) {
-  return edges_from_every_node<SweepScratch>(fs, threads, [&](std::uint32_t u, SweepScratch& scratch, auto& seen) {
-    // Only directions in which an edge can be tangent at u need sweeping.
-    DirectionRange ranges[2];
-    tangent_ranges(fs, u, ranges);
-    const IPoint p = fs.locations()[u].p;
-    sweep_visible_nodes_in(fs, p, ranges[0], scratch, seen);
-    sweep_visible_nodes_in(fs, p, ranges[1], scratch, seen);
-  });
+  return edges_from_every_node<SweepScratch>(fs, threads,
+                                             [&](std::uint32_t u, SweepScratch& scratch, auto& seen) {
+                                               // Only directions in which an edge can be tangent at u need
+                                               // sweeping.
+                                               DirectionRange ranges[2];
+                                               tangent_ranges(fs, u, ranges);
+                                               const IPoint p = fs.locations()[u].p;
+                                               sweep_visible_nodes_in(fs, p, ranges[0], scratch, seen);
+                                               sweep_visible_nodes_in(fs, p, ranges[1], scratch, seen);
+                                             });
 }
 
 std::vector<std::pair<std::uint32_t, std::uint32_t>> build_visibility_edges_expansion(const FreeSpace& fs,

@@ -41,7 +41,8 @@ struct DirectionRange {
 /// Locations on the ray are handled in order of distance: the first one is
 /// clear unless the nearest status edge is closer; each further one also
 /// needs every closer one on the ray to let the ray pass (fact 1 of free_space.h).
-void sweep_visible_nodes(const FreeSpace& fs, IPoint p, SweepScratch& scratch, std::vector<std::uint32_t>& out);
+void sweep_visible_nodes(const FreeSpace& fs, IPoint p, SweepScratch& scratch,
+                         std::vector<std::uint32_t>& out);
 
 /// The same, only for nodes whose direction from p lies in `range` (the
 /// sweep then only turns through that range). Appends to `out`.

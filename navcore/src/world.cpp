@@ -120,9 +120,7 @@ struct NavWorld::Impl {
     if (!s.alive || s.generation != id.generation()) return nullptr;
     return &s;
   }
-  void changed() {
-    ++version;
-  }
+  void changed() { ++version; }
   std::shared_ptr<const detail::FreeSpace> free_space(double radius, double* build_ms);
 };
 
@@ -235,8 +233,9 @@ std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radiu
   }
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   // Keep one free space per radius: drop stale versions.
-  spaces.erase(std::remove_if(spaces.begin(), spaces.end(), [&](const SpaceEntry& e) { return e.radius == radius; }),
-               spaces.end());
+  spaces.erase(
+      std::remove_if(spaces.begin(), spaces.end(), [&](const SpaceEntry& e) { return e.radius == radius; }),
+      spaces.end());
   spaces.push_back({radius, version, fs, ms});
   *build_ms = ms;
   return fs;
@@ -285,10 +284,12 @@ Status NavWorld::set_grid(GridMap grid) {
     return Status::invalid("grid: width and height must be in 1..65536");
   }
   if (grid.blocked.size() != static_cast<std::size_t>(grid.width) * static_cast<std::size_t>(grid.height)) {
-    return Status::invalid("grid: blocked has " + std::to_string(grid.blocked.size()) + " cells, expected width*height");
+    return Status::invalid("grid: blocked has " + std::to_string(grid.blocked.size()) +
+                           " cells, expected width*height");
   }
-  if (!is_valid_coordinate(grid.origin.x) || !is_valid_coordinate(grid.origin.y) || !std::isfinite(grid.cell_size) ||
-      grid.cell_size <= 0 || !is_valid_coordinate(grid.origin.x + grid.cell_size * grid.width) ||
+  if (!is_valid_coordinate(grid.origin.x) || !is_valid_coordinate(grid.origin.y) ||
+      !std::isfinite(grid.cell_size) || grid.cell_size <= 0 ||
+      !is_valid_coordinate(grid.origin.x + grid.cell_size * grid.width) ||
       !is_valid_coordinate(grid.origin.y + grid.cell_size * grid.height)) {
     return Status::invalid("grid: origin and extent must be finite and within 1e9, cell_size > 0");
   }
@@ -323,7 +324,9 @@ Status NavWorld::add_obstacle(ObstacleDef obstacle, ObstacleId* out) {
 
 Status NavWorld::remove_obstacle(ObstacleId id) {
   Slot* s = impl_->slot_of(id);
-  if (!s) return Status::error(StatusCode::not_found, "obstacle handle " + std::to_string(id.value) + " is not live");
+  if (!s)
+    return Status::error(StatusCode::not_found,
+                         "obstacle handle " + std::to_string(id.value) + " is not live");
   s->alive = false;
   s->def = ObstacleDef{};
   ++s->generation;  // old handles stay invalid for ever
@@ -334,7 +337,9 @@ Status NavWorld::remove_obstacle(ObstacleId id) {
 
 Status NavWorld::move_obstacle(ObstacleId id, ObstacleDef new_shape) {
   Slot* s = impl_->slot_of(id);
-  if (!s) return Status::error(StatusCode::not_found, "obstacle handle " + std::to_string(id.value) + " is not live");
+  if (!s)
+    return Status::error(StatusCode::not_found,
+                         "obstacle handle " + std::to_string(id.value) + " is not live");
   if (new_shape.id.empty()) new_shape.id = s->def.id;
   if (Status st = validate_obstacle(new_shape, id.index()); !st) return st;
   s->def = std::move(new_shape);
@@ -369,7 +374,8 @@ std::vector<ObstacleId> NavWorld::obstacle_ids() const {
   std::vector<std::pair<std::uint64_t, ObstacleId>> live;
   for (std::uint32_t i = 0; i < impl_->slots.size(); ++i) {
     const Slot& s = impl_->slots[i];
-    if (s.alive) live.push_back({s.sequence, ObstacleId{(static_cast<std::uint64_t>(s.generation) << 32) | (i + 1u)}});
+    if (s.alive)
+      live.push_back({s.sequence, ObstacleId{(static_cast<std::uint64_t>(s.generation) << 32) | (i + 1u)}});
   }
   std::sort(live.begin(), live.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<ObstacleId> out;
@@ -388,8 +394,8 @@ Status NavWorld::roadmap(const RoadmapOptions& options, std::shared_ptr<const Ro
     return Status::invalid("graph " + to_string(options.graph) + ": the cone count must be at least 2");
   }
   for (const auto& e : impl_->roadmaps) {
-    if (e.options.graph == options.graph && e.options.radius == options.radius && e.options.method == options.method &&
-        e.roadmap->world_version() == impl_->version) {
+    if (e.options.graph == options.graph && e.options.radius == options.radius &&
+        e.options.method == options.method && e.roadmap->world_version() == impl_->version) {
       *out = e.roadmap;
       return Status::success();
     }
@@ -397,7 +403,8 @@ Status NavWorld::roadmap(const RoadmapOptions& options, std::shared_ptr<const Ro
   double space_ms = 0.0;
   auto space = impl_->free_space(options.radius, &space_ms);
   std::unique_ptr<Roadmap::Impl> rm;
-  if (Status st = detail::build_roadmap(space, options, impl_->version, impl_->def.build_threads, &rm); !st) return st;
+  if (Status st = detail::build_roadmap(space, options, impl_->version, impl_->def.build_threads, &rm); !st)
+    return st;
   rm->stats.free_space_ms = space_ms;
   auto roadmap = std::make_shared<const Roadmap>(std::move(rm));
   auto& list = impl_->roadmaps;

@@ -10,7 +10,8 @@
 // cpu p99): on a loaded machine the wall-time tail shows the scheduler, the
 // CPU time shows the query. Build times are wall time.
 //
-//   bench_roadmap [--movingai DIR] [--maps a,b,...] [--max-queries N] [--generated] [--csv FILE] [--threads T]
+//   bench_roadmap [--movingai DIR] [--maps a,b,...] [--max-queries N] [--generated] [--csv FILE] [--threads
+//   T]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -42,17 +43,20 @@ double thread_cpu_us() {
 struct Row {
   std::string name;
   std::size_t ring_vertices = 0, nodes = 0, edges = 0, memory = 0, queries = 0, found = 0;
-  double free_space_ms = 0, graph_ms = 0, p50 = 0, p99 = 0, mean = 0, mean_expanded = 0, cpu_p50 = 0, cpu_p99 = 0;
+  double free_space_ms = 0, graph_ms = 0, p50 = 0, p99 = 0, mean = 0, mean_expanded = 0, cpu_p50 = 0,
+         cpu_p99 = 0;
 };
 
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
-  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5));
+  const std::size_t k =
+      std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5));
   return v[k];
 }
 
-Row run(const std::string& name, NavWorld& world, const std::vector<std::pair<Vec2, Vec2>>& queries, std::ofstream* csv) {
+Row run(const std::string& name, NavWorld& world, const std::vector<std::pair<Vec2, Vec2>>& queries,
+        std::ofstream* csv) {
   Row row;
   row.name = name;
   std::shared_ptr<const Roadmap> rm;
@@ -85,7 +89,9 @@ Row run(const std::string& name, NavWorld& world, const std::vector<std::pair<Ve
     micros.push_back(us);
     expanded += static_cast<double>(r.expanded);
     if (r.status == StatusCode::ok) ++row.found;
-    if (csv) *csv << name << ',' << i << ',' << to_string(r.status) << ',' << r.length << ',' << r.expanded << ',' << us << '\n';
+    if (csv)
+      *csv << name << ',' << i << ',' << to_string(r.status) << ',' << r.length << ',' << r.expanded << ','
+           << us << '\n';
   }
   row.queries = queries.size();
   row.p50 = percentile(micros, 0.5);
@@ -100,16 +106,19 @@ Row run(const std::string& name, NavWorld& world, const std::vector<std::pair<Ve
 }
 
 void print_row(const Row& r) {
-  std::printf("| %-12s | %7zu | %6zu | %9zu | %8.1f | %9.1f | %7.2f | %7zu | %8.1f | %8.1f | %8.1f | %8.1f | %8.0f |\n",
-              r.name.c_str(), r.ring_vertices, r.nodes, r.edges, r.free_space_ms, r.graph_ms,
-              static_cast<double>(r.memory) / (1024.0 * 1024.0), r.queries, r.p50, r.p99, r.cpu_p50, r.cpu_p99,
-              r.mean_expanded);
+  std::printf(
+      "| %-12s | %7zu | %6zu | %9zu | %8.1f | %9.1f | %7.2f | %7zu | %8.1f | %8.1f | %8.1f | %8.1f | %8.0f "
+      "|\n",
+      r.name.c_str(), r.ring_vertices, r.nodes, r.edges, r.free_space_ms, r.graph_ms,
+      static_cast<double>(r.memory) / (1024.0 * 1024.0), r.queries, r.p50, r.p99, r.cpu_p50, r.cpu_p99,
+      r.mean_expanded);
   std::fflush(stdout);
 }
 
 // A square world of side L with k random axis-aligned rectangles and rotated
 // triangles (overlaps allowed: they are merged), queries between random free points.
-void generated_scene(int k, std::uint32_t seed, NavWorld& world, std::vector<std::pair<Vec2, Vec2>>& queries) {
+void generated_scene(int k, std::uint32_t seed, NavWorld& world,
+                     std::vector<std::pair<Vec2, Vec2>>& queries) {
   std::mt19937 rng(seed);
   const double L = 20.0 * std::sqrt(static_cast<double>(k));
   std::uniform_real_distribution<double> pos(0.0, L), size(1.0, 6.0), ang(0.0, 6.283185307179586);
@@ -119,7 +128,8 @@ void generated_scene(int k, std::uint32_t seed, NavWorld& world, std::vector<std
     if (i % 3 == 2) {
       const double a = ang(rng);
       world.add_obstacle(ObstacleDef::make_polygon(
-          "t", {{x, y}, {x + w * std::cos(a), y + w * std::sin(a)}, {x - h * std::sin(a), y + h * std::cos(a)}}));
+          "t",
+          {{x, y}, {x + w * std::cos(a), y + w * std::sin(a)}, {x - h * std::sin(a), y + h * std::cos(a)}}));
     } else {
       world.add_obstacle(ObstacleDef::make_polygon("r", {{x, y}, {x + w, y}, {x + w, y + h}, {x, y + h}}));
     }
@@ -137,7 +147,9 @@ void generated_scene(int k, std::uint32_t seed, NavWorld& world, std::vector<std
 int main(int argc, char** argv) {
   std::string dir = NAVCORE_MOVINGAI_DIR;
   if (const char* env = std::getenv("NAVCORE_MOVINGAI_DIR"); env && *env) dir = env;
-  std::string maps = "dao/arena,dao/arena2,dao/den520d,dao/hrt201n,dao/lak303d,dao/brc202d,dao/orz100d,bgmaps/AR0011SR,rooms/32room_000,sc1/Caldera,gppc-maze/maze-400-4,sc1/Aurora";
+  std::string maps =
+      "dao/arena,dao/arena2,dao/den520d,dao/hrt201n,dao/lak303d,dao/brc202d,dao/orz100d,bgmaps/"
+      "AR0011SR,rooms/32room_000,sc1/Caldera,gppc-maze/maze-400-4,sc1/Aurora";
   std::size_t max_queries = 1u << 30;
   bool generated = false, only_generated = false;
   std::string csv_path;
@@ -145,15 +157,25 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string { return i + 1 < argc ? argv[++i] : ""; };
-    if (a == "--movingai") dir = next();
-    else if (a == "--maps") maps = next();
-    else if (a == "--max-queries") max_queries = std::stoul(next());
-    else if (a == "--generated") generated = true;
-    else if (a == "--only-generated") generated = only_generated = true;
-    else if (a == "--csv") csv_path = next();
-    else if (a == "--threads") threads = static_cast<unsigned>(std::stoul(next()));
+    if (a == "--movingai")
+      dir = next();
+    else if (a == "--maps")
+      maps = next();
+    else if (a == "--max-queries")
+      max_queries = std::stoul(next());
+    else if (a == "--generated")
+      generated = true;
+    else if (a == "--only-generated")
+      generated = only_generated = true;
+    else if (a == "--csv")
+      csv_path = next();
+    else if (a == "--threads")
+      threads = static_cast<unsigned>(std::stoul(next()));
     else {
-      std::fprintf(stderr, "usage: %s [--movingai DIR] [--maps a,b] [--max-queries N] [--generated|--only-generated] [--csv FILE] [--threads T]\n", argv[0]);
+      std::fprintf(stderr,
+                   "usage: %s [--movingai DIR] [--maps a,b] [--max-queries N] [--generated|--only-generated] "
+                   "[--csv FILE] [--threads T]\n",
+                   argv[0]);
       return 2;
     }
   }
@@ -162,8 +184,12 @@ int main(int argc, char** argv) {
     csv.open(csv_path);
     csv << "scene,query,status,length,expanded,micros\n";
   }
-  std::printf("| scene        | ring vx |  nodes |     edges | space ms |  graph ms | mem MiB | queries |   p50 us |   p99 us | cpu p50  | cpu p99  | expanded |\n");
-  std::printf("|--------------|---------|--------|-----------|----------|-----------|---------|---------|----------|----------|----------|----------|----------|\n");
+  std::printf(
+      "| scene        | ring vx |  nodes |     edges | space ms |  graph ms | mem MiB | queries |   p50 us | "
+      "  p99 us | cpu p50  | cpu p99  | expanded |\n");
+  std::printf(
+      "|--------------|---------|--------|-----------|----------|-----------|---------|---------|----------|-"
+      "---------|----------|----------|----------|\n");
   WorldDef def;
   def.build_threads = threads;
   if (!only_generated) {

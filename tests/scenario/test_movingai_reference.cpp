@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "grid_path_check.h"
 #include "navcore/io/movingai.h"
 #include "navcore/world.h"
-#include "grid_path_check.h"
 #include "test_data.h"
 
 namespace {
@@ -77,7 +77,8 @@ TEST_P(MovingAiReference, VisibilityLengthsEqualPolyanyaOptimum) {
     const std::string invalid = test::check_lattice_path(grid, r.path);
     EXPECT_EQ(invalid, "") << c.map << " scenario " << i;
     const double rel = std::abs(r.length - reference[i]) / std::max(1.0, reference[i]);
-    const bool known = std::find(c.reference_longer.begin(), c.reference_longer.end(), i) != c.reference_longer.end();
+    const bool known =
+        std::find(c.reference_longer.begin(), c.reference_longer.end(), i) != c.reference_longer.end();
     if (known) {
       EXPECT_LT(r.length, reference[i]) << c.map << " scenario " << i << " no longer beats the reference";
       continue;
@@ -91,26 +92,27 @@ TEST_P(MovingAiReference, VisibilityLengthsEqualPolyanyaOptimum) {
   EXPECT_EQ(mismatches, 0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Maps, MovingAiReference,
-                         ::testing::Values(MapCase{"dao/arena.map", "arena.csv", false},
-                                           MapCase{"dao/arena2.map", "arena2.csv", false},
-                                           MapCase{"dao/den520d.map", "den520d.csv", false},
-                                           MapCase{"dao/hrt201n.map", "hrt201n.csv", false},
-                                           MapCase{"dao/lak303d.map", "lak303d.csv", false},
-                                           MapCase{"bgmaps/AR0011SR.map", "AR0011SR.csv", false},
-                                           MapCase{"rooms/32room_000.map", "32room_000.csv", false},
-                                           MapCase{"dao/brc202d.map", "brc202d.csv", true},
-                                           MapCase{"dao/orz100d.map", "orz100d.csv", true, {373, 1996, 2211, 2216}},
-                                           MapCase{"sc1/Caldera.map", "Caldera.csv", true},
-                                           MapCase{"gppc-maze/maze-400-4.map", "maze-400-4.csv", true},
-                                           MapCase{"sc1/Aurora.map", "Aurora.csv", true}),
-                         [](const ::testing::TestParamInfo<MapCase>& p) {
-                           std::string name = std::filesystem::path(p.param.map).stem().string();
-                           for (char& ch : name) {
-                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-                           }
-                           return name;
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    Maps, MovingAiReference,
+    ::testing::Values(MapCase{"dao/arena.map", "arena.csv", false},
+                      MapCase{"dao/arena2.map", "arena2.csv", false},
+                      MapCase{"dao/den520d.map", "den520d.csv", false},
+                      MapCase{"dao/hrt201n.map", "hrt201n.csv", false},
+                      MapCase{"dao/lak303d.map", "lak303d.csv", false},
+                      MapCase{"bgmaps/AR0011SR.map", "AR0011SR.csv", false},
+                      MapCase{"rooms/32room_000.map", "32room_000.csv", false},
+                      MapCase{"dao/brc202d.map", "brc202d.csv", true},
+                      MapCase{"dao/orz100d.map", "orz100d.csv", true, {373, 1996, 2211, 2216}},
+                      MapCase{"sc1/Caldera.map", "Caldera.csv", true},
+                      MapCase{"gppc-maze/maze-400-4.map", "maze-400-4.csv", true},
+                      MapCase{"sc1/Aurora.map", "Aurora.csv", true}),
+    [](const ::testing::TestParamInfo<MapCase>& p) {
+      std::string name = std::filesystem::path(p.param.map).stem().string();
+      for (char& ch : name) {
+        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+      }
+      return name;
+    });
 
 }  // namespace
 

@@ -54,7 +54,8 @@ TEST(Scenes, EveryBundledSceneMatchesItsHandDerivedAnswers) {
         // Exact answers to 1e-9; circles (approximated by circumscribed
         // polygons) state their own tolerance, and are never shorter.
         const double tol = want.value("tolerance", 1e-9);
-        EXPECT_NEAR(r.length, want["length"].get<double>(), tol) << file << " " << q.id << ": " << want.value("why", "");
+        EXPECT_NEAR(r.length, want["length"].get<double>(), tol)
+            << file << " " << q.id << ": " << want.value("why", "");
         if (want.contains("tolerance")) {
           EXPECT_GE(r.length, want["length"].get<double>() - 1e-9);
         }

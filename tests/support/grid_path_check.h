@@ -47,7 +47,9 @@ inline std::string check_lattice_path(const GridMap& grid, const std::vector<Vec
     if (v.x != std::floor(v.x) || v.y != std::floor(v.y)) return "vertex not on the lattice";
     pts.push_back({static_cast<std::int64_t>(v.x), static_cast<std::int64_t>(v.y)});
   }
-  auto blocked = [&](std::int64_t x, std::int64_t y) { return grid.is_blocked(static_cast<int>(x), static_cast<int>(y)); };
+  auto blocked = [&](std::int64_t x, std::int64_t y) {
+    return grid.is_blocked(static_cast<int>(x), static_cast<int>(y));
+  };
   for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
     const LatticePoint a = pts[i], b = pts[i + 1];
     const LatticePoint d{b.x - a.x, b.y - a.y};
@@ -104,7 +106,8 @@ inline std::string check_lattice_path(const GridMap& grid, const std::vector<Vec
   // Bends: the blocked cells around a bend must all be on one side of it.
   for (std::size_t i = 1; i + 1 < pts.size(); ++i) {
     const LatticePoint p = pts[i];
-    const LatticePoint in{pts[i - 1].x - p.x, pts[i - 1].y - p.y}, out{pts[i + 1].x - p.x, pts[i + 1].y - p.y};
+    const LatticePoint in{pts[i - 1].x - p.x, pts[i - 1].y - p.y},
+        out{pts[i + 1].x - p.x, pts[i + 1].y - p.y};
     std::int64_t cells[4][2];
     cells_around(p, cells);
     // Side A: counter-clockwise from out to in. A centre c is in A iff it is
@@ -117,13 +120,18 @@ inline std::string check_lattice_path(const GridMap& grid, const std::vector<Vec
       const std::int64_t qx = 2 * c[0] + 1 - 2 * p.x, qy = 2 * c[1] + 1 - 2 * p.y;
       const std::int64_t c1 = cross(out, qx, qy), c2 = cross(in, qx, qy);
       bool a;
-      if (turn > 0) a = c1 > 0 && c2 < 0;
-      else if (turn < 0) a = !(c1 <= 0 && c2 >= 0);
-      else a = c1 > 0;  // straight or reversing: A is the left half-plane of out
+      if (turn > 0)
+        a = c1 > 0 && c2 < 0;
+      else if (turn < 0)
+        a = !(c1 <= 0 && c2 >= 0);
+      else
+        a = c1 > 0;  // straight or reversing: A is the left half-plane of out
       const bool on_ray = (c1 == 0 && out.x * qx + out.y * qy > 0) || (c2 == 0 && in.x * qx + in.y * qy > 0);
       if (on_ray) return "a bend ray runs through a blocked cell";
-      if (a) in_a = true;
-      else in_b = true;
+      if (a)
+        in_a = true;
+      else
+        in_b = true;
     }
     if (in_a && in_b) return "bends at a lattice point with blocked cells on both sides";
   }

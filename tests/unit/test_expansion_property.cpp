@@ -36,10 +36,12 @@ void compare_at(const FreeSpace& fs, IPoint q, const std::string& what) {
   std::vector<std::uint32_t> a, b;
   sweep_visible_nodes(fs, q, sweep, a);
   fs.mesh()->visible_nodes(fs, q, scratch, b);
-  ASSERT_EQ(filtered(fs, q, a), filtered(fs, q, b)) << what << " at (" << to_world(q).x << ", " << to_world(q).y << ")";
+  ASSERT_EQ(filtered(fs, q, a), filtered(fs, q, b))
+      << what << " at (" << to_world(q).x << ", " << to_world(q).y << ")";
 }
 
-void check_world(NavWorld& world, std::mt19937& rng, double lo, double hi, bool lattice, const std::string& what) {
+void check_world(NavWorld& world, std::mt19937& rng, double lo, double hi, bool lattice,
+                 const std::string& what) {
   std::shared_ptr<const Roadmap> rm;
   ASSERT_TRUE(world.roadmap({}, &rm).is_ok());
   const FreeSpace& fs = *rm->impl().space;
@@ -69,7 +71,8 @@ TEST(ExpansionProperty, GridScenesMatchTheSweep) {
     for (auto& c : g.blocked) c = (rng() % 100) < density ? 1 : 0;
     NavWorld world;
     ASSERT_TRUE(world.set_grid(g).is_ok());
-    check_world(world, rng, 0, std::max(g.width, g.height), iter % 2 == 0, "grid scene " + std::to_string(iter));
+    check_world(world, rng, 0, std::max(g.width, g.height), iter % 2 == 0,
+                "grid scene " + std::to_string(iter));
     if (HasFatalFailure()) return;
   }
 }
@@ -84,9 +87,15 @@ TEST(ExpansionProperty, PolygonScenesMatchTheSweep) {
       const double x = std::floor(coord(rng)), y = std::floor(coord(rng));
       if (k % 2 == 0) {
         const double w = std::floor(size(rng)), h = std::floor(size(rng));
-        ASSERT_TRUE(world.add_obstacle(ObstacleDef::make_polygon("r", {{x, y}, {x + w, y}, {x + w, y + h}, {x, y + h}})).is_ok());
+        ASSERT_TRUE(world
+                        .add_obstacle(
+                            ObstacleDef::make_polygon("r", {{x, y}, {x + w, y}, {x + w, y + h}, {x, y + h}}))
+                        .is_ok());
       } else {
-        ASSERT_TRUE(world.add_obstacle(ObstacleDef::make_polygon("t", {{x, y}, {x + size(rng), y + 1.5}, {x + 2, y + size(rng)}})).is_ok());
+        ASSERT_TRUE(world
+                        .add_obstacle(ObstacleDef::make_polygon(
+                            "t", {{x, y}, {x + size(rng), y + 1.5}, {x + 2, y + size(rng)}}))
+                        .is_ok());
       }
     }
     if (iter % 2 == 0) {

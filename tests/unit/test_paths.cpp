@@ -95,7 +95,8 @@ TEST(Paths, RandomPolygonQueriesAreOptimalAndValid) {
     NavWorld world;
     for (int k = 0; k < 6; ++k) {
       const double x = coord(rng), y = coord(rng);
-      ASSERT_TRUE(world.add_obstacle(ObstacleDef::make_polygon("t", {{x, y}, {x + 8, y + 1}, {x + 3, y + 7}})).is_ok());
+      ASSERT_TRUE(world.add_obstacle(ObstacleDef::make_polygon("t", {{x, y}, {x + 8, y + 1}, {x + 3, y + 7}}))
+                      .is_ok());
     }
     ASSERT_TRUE(world.add_obstacle(ObstacleDef::make_circle("c", {coord(rng), coord(rng)}, 3.0)).is_ok());
     std::shared_ptr<const Roadmap> rm;
@@ -180,7 +181,8 @@ TEST(Paths, StatusesAndBoundaryCases) {
 
 TEST(Paths, StraightLineWhenVisibleAndAroundWhenNot) {
   NavWorld world;
-  ASSERT_TRUE(world.add_obstacle(ObstacleDef::make_polygon("box", {{10, 10}, {14, 10}, {14, 13}, {10, 13}})).is_ok());
+  ASSERT_TRUE(
+      world.add_obstacle(ObstacleDef::make_polygon("box", {{10, 10}, {14, 10}, {14, 13}, {10, 13}})).is_ok());
   const PathResult direct = world.find_path({{0, 0}, {20, 0}});
   ASSERT_EQ(direct.status, StatusCode::ok);
   EXPECT_EQ(direct.path.size(), 2u);
@@ -195,7 +197,8 @@ TEST(Paths, StraightLineWhenVisibleAndAroundWhenNot) {
 
 TEST(Paths, AgentRadiusKeepsClearance) {
   NavWorld world;
-  ASSERT_TRUE(world.add_obstacle(ObstacleDef::make_polygon("box", {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}})).is_ok());
+  ASSERT_TRUE(
+      world.add_obstacle(ObstacleDef::make_polygon("box", {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}})).is_ok());
   RoadmapOptions opt;
   opt.radius = 0.5;
   const PathResult r = world.find_path({{-3, 0}, {3, 0}}, opt);

@@ -28,7 +28,8 @@ void expect_sweep_equals_naive(NavWorld& world, const std::string& what, double 
   const Edges naive = edges_of(world, BuildMethod::naive, radius);
   ASSERT_EQ(sweep, naive) << what << ": sweep " << sweep.size() << " edges, naive " << naive.size();
   const Edges expansion = edges_of(world, BuildMethod::expansion, radius);
-  ASSERT_EQ(expansion, naive) << what << ": expansion " << expansion.size() << " edges, naive " << naive.size();
+  ASSERT_EQ(expansion, naive) << what << ": expansion " << expansion.size() << " edges, naive "
+                              << naive.size();
 }
 
 GridMap random_grid(std::mt19937& rng, int w, int h, double density) {
@@ -62,7 +63,9 @@ TEST(VisibilityProperty, RectangleScenesSweepEqualsNaive) {
     for (int k = 0; k < count; ++k) {
       const double x = static_cast<double>(rng() % 12), y = static_cast<double>(rng() % 12);
       const double w = 1 + static_cast<double>(rng() % 5), h = 1 + static_cast<double>(rng() % 5);
-      ASSERT_TRUE(world.add_obstacle(ObstacleDef::make_polygon("r", {{x, y}, {x + w, y}, {x + w, y + h}, {x, y + h}})).is_ok());
+      ASSERT_TRUE(
+          world.add_obstacle(ObstacleDef::make_polygon("r", {{x, y}, {x + w, y}, {x + w, y + h}, {x, y + h}}))
+              .is_ok());
     }
     if (iter % 2 == 0) {
       ASSERT_TRUE(world.set_boundary({{-1, -1}, {18, -1}, {18, 18}, {-1, 18}}).is_ok());
@@ -91,7 +94,8 @@ TEST(VisibilityProperty, ConvexPolygonScenesSweepEqualsNaive) {
       }
     }
     if (iter % 3 == 0) {
-      ASSERT_TRUE(world.add_obstacle(ObstacleDef::make_circle("c", {coord(rng), coord(rng)}, radius(rng))).is_ok());
+      ASSERT_TRUE(
+          world.add_obstacle(ObstacleDef::make_circle("c", {coord(rng), coord(rng)}, radius(rng))).is_ok());
     }
     if (iter % 2 == 1) {
       ASSERT_TRUE(world.set_boundary({{-10, -10}, {110, -10}, {110, 110}, {-10, 110}}).is_ok());

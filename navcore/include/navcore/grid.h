@@ -23,7 +23,8 @@ struct GridMap {
 
   bool is_blocked(int x, int y) const {
     if (x < 0 || y < 0 || x >= width || y >= height) return true;
-    return blocked[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)] != 0;
+    return blocked[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
+                   static_cast<std::size_t>(x)] != 0;
   }
 };
 

@@ -14,15 +14,15 @@ namespace navcore {
 
 /// What happened. Path-query outcomes use the contract's names (§4).
 enum class StatusCode : std::uint8_t {
-  ok = 0,          ///< success (for a path query: "found")
-  invalid_input,   ///< bad data given to the call; `message` names the item
-  unreachable,     ///< start and goal are free but not connected
-  start_blocked,   ///< the start lies in the blocked region (or outside the boundary)
-  goal_blocked,    ///< the goal lies in the blocked region (or outside the boundary)
-  cancelled,       ///< the request was cancelled before it finished
-  in_progress,     ///< a sliced search that has not finished yet
-  out_of_budget,   ///< a search stopped by its own limit (partial results only)
-  not_found,       ///< a handle or id that does not name a live object
+  ok = 0,         ///< success (for a path query: "found")
+  invalid_input,  ///< bad data given to the call; `message` names the item
+  unreachable,    ///< start and goal are free but not connected
+  start_blocked,  ///< the start lies in the blocked region (or outside the boundary)
+  goal_blocked,   ///< the goal lies in the blocked region (or outside the boundary)
+  cancelled,      ///< the request was cancelled before it finished
+  in_progress,    ///< a sliced search that has not finished yet
+  out_of_budget,  ///< a search stopped by its own limit (partial results only)
+  not_found,      ///< a handle or id that does not name a live object
 };
 
 /// The contract's spelling of a status: "found", "unreachable", "start_blocked", ...

@@ -107,12 +107,12 @@ struct PathQuery {
 struct PathResult {
   /// ok ("found"), unreachable, start_blocked, goal_blocked, invalid_input.
   StatusCode status = StatusCode::invalid_input;
-  std::string message;             ///< why, when status is not ok
-  double length = 0.0;             ///< Euclidean length of `path` [Units: world]
-  std::vector<Vec2> path;          ///< start, bends..., goal (start == goal: one point)
-  std::uint64_t expanded = 0;      ///< search node expansions
-  Vec2 start_used;                 ///< the start after snapping (== start otherwise)
-  Vec2 goal_used;                  ///< the goal after snapping
+  std::string message;                ///< why, when status is not ok
+  double length = 0.0;                ///< Euclidean length of `path` [Units: world]
+  std::vector<Vec2> path;             ///< start, bends..., goal (start == goal: one point)
+  std::uint64_t expanded = 0;         ///< search node expansions
+  Vec2 start_used;                    ///< the start after snapping (== start otherwise)
+  Vec2 goal_used;                     ///< the goal after snapping
   std::uint64_t roadmap_version = 0;  ///< the world version the roadmap was built from
 };
 
@@ -120,13 +120,13 @@ struct PathResult {
 class Roadmap {
  public:
   struct Stats {
-    std::size_t ring_vertices = 0;   ///< vertices of the blocked region's boundary
-    std::size_t ring_edges = 0;      ///< edges of the blocked region's boundary
-    std::size_t nodes = 0;           ///< roadmap vertices (convex corners)
-    std::size_t edges = 0;           ///< undirected roadmap edges
-    double free_space_ms = 0.0;      ///< union / inflation / indexing time
-    double graph_ms = 0.0;           ///< roadmap edge construction time
-    std::size_t memory_bytes = 0;    ///< geometry + index + graph
+    std::size_t ring_vertices = 0;  ///< vertices of the blocked region's boundary
+    std::size_t ring_edges = 0;     ///< edges of the blocked region's boundary
+    std::size_t nodes = 0;          ///< roadmap vertices (convex corners)
+    std::size_t edges = 0;          ///< undirected roadmap edges
+    double free_space_ms = 0.0;     ///< union / inflation / indexing time
+    double graph_ms = 0.0;          ///< roadmap edge construction time
+    std::size_t memory_bytes = 0;   ///< geometry + index + graph
   };
 
   ~Roadmap();

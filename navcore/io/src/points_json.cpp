@@ -27,7 +27,8 @@ Status parse_points_json(std::string_view text, std::string_view source, std::ve
       }
       const Vec2 v{p[0].get<double>(), p[1].get<double>()};
       if (!is_valid_coordinate(v.x) || !is_valid_coordinate(v.y)) {
-        return Status::invalid(where + ": point " + std::to_string(i) + ": coordinate not finite or beyond 1e9");
+        return Status::invalid(where + ": point " + std::to_string(i) +
+                               ": coordinate not finite or beyond 1e9");
       }
       points.push_back(v);
     }
