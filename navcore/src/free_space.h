@@ -167,6 +167,13 @@ class FreeSpace {
   std::shared_ptr<const VisibilityMesh> mesh_;
 };
 
+/// For a convex location and a line of direction d through it that is tangent
+/// to its hull: +1 when the hull lies to the left of d, -1 to the right.
+inline int hull_side(const Location& L, IPoint d) {
+  const int c = cross_sign(d, L.hull_start);
+  return c != 0 ? c : cross_sign(d, L.hull_end);
+}
+
 /// Angular order relative to a base direction: the counter-clockwise angle from
 /// `base` to u is smaller than to v (angles in [0, 360)).
 inline bool angle_less_from(IPoint base, IPoint u, IPoint v) {

@@ -164,6 +164,17 @@ Status build_roadmap(std::shared_ptr<const FreeSpace> space, const RoadmapOption
       impl->lengths[k] = row[k - b].second;
     }
   }
+  impl->depart_side.assign(impl->offsets[n], 0);
+  impl->arrive_side.assign(impl->offsets[n], 0);
+  for (std::size_t u = 0; u < n; ++u) {
+    const Location& from = locs[impl->node_location[u]];
+    for (std::uint32_t k = impl->offsets[u]; k < impl->offsets[u + 1]; ++k) {
+      const Location& to = locs[impl->node_location[impl->targets[k]]];
+      const IPoint d = sub(to.p, from.p);
+      impl->depart_side[k] = static_cast<std::int8_t>(hull_side(from, d));
+      impl->arrive_side[k] = static_cast<std::int8_t>(hull_side(to, d));
+    }
+  }
   impl->stats.ring_vertices = locs.size();
   impl->stats.ring_edges = fs.edges().size();
   impl->stats.nodes = n;
@@ -172,7 +183,8 @@ Status build_roadmap(std::shared_ptr<const FreeSpace> space, const RoadmapOption
   impl->stats.memory_bytes =
       fs.memory_bytes() + impl->offsets.capacity() * 4 + impl->targets.capacity() * 4 +
       impl->lengths.capacity() * 8 + impl->node_location.capacity() * 4 + impl->location_node.capacity() * 4 +
-      impl->node_point.capacity() * sizeof(IPoint) + impl->node_world.capacity() * sizeof(Vec2);
+      impl->node_point.capacity() * sizeof(IPoint) + impl->node_world.capacity() * sizeof(Vec2) +
+      impl->depart_side.capacity() + impl->arrive_side.capacity();
   impl->space = std::move(space);
   *out = std::move(impl);
   return Status::success();

@@ -24,6 +24,12 @@ struct Roadmap::Impl {
   std::vector<std::uint32_t> offsets;
   std::vector<std::uint32_t> targets;
   std::vector<double> lengths;
+  // Per adjacency entry u -> w: the side (+1 left, -1 right) of the directed
+  // line u -> w on which u's hull lies, and on which w's hull lies. A shortest
+  // path arriving at u and leaving it wraps around u's hull, so it keeps the
+  // hull on the same side and turns towards it (search.cpp prunes the rest).
+  std::vector<std::int8_t> depart_side;
+  std::vector<std::int8_t> arrive_side;
 };
 
 namespace detail {

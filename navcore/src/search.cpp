@@ -24,6 +24,7 @@ void SearchWorkspace::Impl::prepare(std::size_t n) {
   if (g.size() < total) {
     g.resize(total);
     parent.resize(total);
+    arrive_side.resize(total);
     seen_stamp.resize(total, 0);
     closed_stamp.resize(total, 0);
     goal_length.resize(total);
@@ -185,13 +186,14 @@ PathResult find_path(const Roadmap& roadmap, SearchWorkspace& workspace, const P
     if (a.g != b.g) return a.g < b.g;
     return a.node > b.node;
   };
-  auto relax = [&](std::uint32_t from, std::uint32_t to, double len) {
+  auto relax = [&](std::uint32_t from, std::uint32_t to, double len, std::int8_t side) {
     if (ws.closed_stamp[to] == stamp) return;
     const double g = ws.g[from] + len;
     if (ws.seen_stamp[to] == stamp && ws.g[to] <= g) return;
     ws.seen_stamp[to] = stamp;
     ws.g[to] = g;
     ws.parent[to] = from;
+    ws.arrive_side[to] = side;
     ws.heap.push_back({g + heuristic(to), g, to});
     std::push_heap(ws.heap.begin(), ws.heap.end(), heap_greater);
   };
@@ -213,12 +215,28 @@ PathResult find_path(const Roadmap& roadmap, SearchWorkspace& workspace, const P
     }
     ++expanded;
     if (u == S) {
-      for (const auto& [v, len] : ws.start_edges) relax(S, v, len);
+      for (const auto& [v, len] : ws.start_edges) {
+        relax(S, v, len, static_cast<std::int8_t>(detail::hull_side(locs[rm.node_location[v]], detail::sub(rm.node_point[v], s))));
+      }
       continue;
     }
+    // Taut successors only: a shortest path bends at u around u's hull, so it
+    // leaves with the hull on the side it arrived with, turning towards it. A
+    // successor w failing this has d(w) < g(u) + |uw| (the bend at u can be
+    // cut), so it is never on a shortest path through u, whichever of u's
+    // optimal parents was recorded: pruning it keeps A* exact.
+    const std::int8_t side = ws.arrive_side[u];
+    const std::uint32_t p = ws.parent[u];
+    const IPoint from = p == S ? s : rm.node_point[p];
+    const IPoint at = rm.node_point[u];
     const std::uint32_t b = rm.offsets[u], e = rm.offsets[u + 1];
-    for (std::uint32_t k = b; k < e; ++k) relax(u, rm.targets[k], rm.lengths[k]);
-    if (ws.goal_stamp[u] == stamp) relax(u, G, ws.goal_length[u]);
+    for (std::uint32_t k = b; k < e; ++k) {
+      if (rm.depart_side[k] != side) continue;
+      const std::uint32_t w = rm.targets[k];
+      if (detail::orient(from, at, rm.node_point[w]) * side < 0) continue;
+      relax(u, w, rm.lengths[k], rm.arrive_side[k]);
+    }
+    if (ws.goal_stamp[u] == stamp) relax(u, G, ws.goal_length[u], 0);
   }
   result.expanded = expanded;
   if (!found) {

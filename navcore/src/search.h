@@ -25,6 +25,7 @@ struct SearchWorkspace::Impl {
   // node's stamp equals the current query's: no clearing between queries.
   std::vector<double> g;
   std::vector<std::uint32_t> parent;
+  std::vector<std::int8_t> arrive_side;  // side of the node's hull on the line it was reached along
   std::vector<std::uint32_t> seen_stamp;
   std::vector<std::uint32_t> closed_stamp;
   std::vector<double> goal_length;  // length of the edge node -> goal, when goal_stamp matches
