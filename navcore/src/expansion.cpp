@@ -2,6 +2,7 @@
 #include "expansion.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "visibility.h"
 
@@ -90,6 +91,34 @@ void VisibilityMesh::build(const FreeSpace& fs) {
   std::vector<std::uint32_t> fill(vertex_offsets_.begin(), vertex_offsets_.end() - 1);
   for (std::uint32_t h = 0; h < 3 * T; ++h)
     vertex_triangles_[fill[tri_.triangles[h]]++] = h;  // half-edge leaving the vertex
+  // Hint grid: about four vertices per cell, at most 512 cells a side.
+  {
+    i64 x0 = locs[0].p.x, x1 = x0, y0 = locs[0].p.y, y1 = y0;
+    for (const auto& l : locs) {
+      x0 = std::min(x0, l.p.x);
+      x1 = std::max(x1, l.p.x);
+      y0 = std::min(y0, l.p.y);
+      y1 = std::max(y1, l.p.y);
+    }
+    const double w = static_cast<double>(x1 - x0) + 1.0, h = static_cast<double>(y1 - y0) + 1.0;
+    const double cells = std::clamp(static_cast<double>(locs.size()) / 4.0, 1.0, 512.0 * 512.0);
+    hint_cell_ = std::max({std::sqrt(w * h / cells), w / 512.0, h / 512.0, 1.0});
+    hint_x0_ = x0;
+    hint_y0_ = y0;
+    hint_nx_ = std::max(1, static_cast<int>(w / hint_cell_) + 1);
+    hint_ny_ = std::max(1, static_cast<int>(h / hint_cell_) + 1);
+    hint_triangle_.assign(static_cast<std::size_t>(hint_nx_) * static_cast<std::size_t>(hint_ny_), kNoIndex);
+    for (std::uint32_t v = 0; v < locs.size(); ++v) {
+      if (vertex_offsets_[v] == vertex_offsets_[v + 1]) continue;
+      const int cx =
+          std::min(hint_nx_ - 1, static_cast<int>(static_cast<double>(locs[v].p.x - x0) / hint_cell_));
+      const int cy =
+          std::min(hint_ny_ - 1, static_cast<int>(static_cast<double>(locs[v].p.y - y0) / hint_cell_));
+      auto& slot = hint_triangle_[static_cast<std::size_t>(cy) * static_cast<std::size_t>(hint_nx_) +
+                                  static_cast<std::size_t>(cx)];
+      if (slot == kNoIndex) slot = vertex_triangles_[vertex_offsets_[v]] / 3;
+    }
+  }
   hull_half_edges_.clear();
   for (std::uint32_t h = 0; h < 3 * T; ++h) {
     if (tri_.twins[h] == kNoIndex) hull_half_edges_.push_back(h);
@@ -97,10 +126,30 @@ void VisibilityMesh::build(const FreeSpace& fs) {
   usable_ = true;
 }
 
+std::uint32_t VisibilityMesh::hint_for(IPoint q) const {
+  // Any triangle is a correct start (the walk always ends); a near one is a short walk.
+  const double fx = static_cast<double>(q.x - hint_x0_) / hint_cell_,
+               fy = static_cast<double>(q.y - hint_y0_) / hint_cell_;
+  const int cx = static_cast<int>(std::clamp(fx, 0.0, static_cast<double>(hint_nx_ - 1)));
+  const int cy = static_cast<int>(std::clamp(fy, 0.0, static_cast<double>(hint_ny_ - 1)));
+  for (int r = 0; r <= 2; ++r) {
+    for (int y = std::max(0, cy - r); y <= std::min(hint_ny_ - 1, cy + r); ++y) {
+      for (int x = std::max(0, cx - r); x <= std::min(hint_nx_ - 1, cx + r); ++x) {
+        const std::uint32_t t =
+            hint_triangle_[static_cast<std::size_t>(y) * static_cast<std::size_t>(hint_nx_) +
+                           static_cast<std::size_t>(x)];
+        if (t != kNoIndex) return t;
+      }
+    }
+  }
+  return 0;
+}
+
 std::size_t VisibilityMesh::memory_bytes() const {
   return tri_.points.capacity() * sizeof(Vec2) + tri_.triangles.capacity() * 4 + tri_.twins.capacity() * 4 +
          tri_.hull.capacity() * 4 + tri_.constrained.capacity() + tri_.inside.capacity() + free_.capacity() +
-         vertex_offsets_.capacity() * 4 + vertex_triangles_.capacity() * 4 + hull_half_edges_.capacity() * 4;
+         vertex_offsets_.capacity() * 4 + vertex_triangles_.capacity() * 4 + hull_half_edges_.capacity() * 4 +
+         hint_triangle_.capacity() * 4;
 }
 
 // The windows are open angular intervals. A sight line through a vertex
@@ -194,7 +243,7 @@ void VisibilityMesh::visible_nodes(const FreeSpace& fs, IPoint q, Scratch& scrat
     stack.push_back({twin, sub(locs[vertex(h)].p, q), sub(locs[vertex(next_half_edge(h))].p, q)});
   };
 
-  const TriangleLocation where = locate_point(tri_, to_world(q));
+  const TriangleLocation where = locate_point(tri_, to_world(q), hint_for(q));
   switch (where.kind) {
     case TriangleLocation::Kind::inside: {
       const std::uint32_t t = where.triangle;

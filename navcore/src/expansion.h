@@ -55,6 +55,13 @@ class VisibilityMesh {
   std::vector<std::uint32_t> vertex_offsets_;  // incident triangles per vertex (CSR)
   std::vector<std::uint32_t> vertex_triangles_;
   std::vector<std::uint32_t> hull_half_edges_;  // half-edges without a twin
+  // Point-location hints: a coarse grid over the vertices, each cell holding
+  // a triangle at one of its vertices, so the locating walk starts nearby.
+  std::uint32_t hint_for(IPoint q) const;
+  i64 hint_x0_ = 0, hint_y0_ = 0;
+  double hint_cell_ = 1.0;
+  int hint_nx_ = 0, hint_ny_ = 0;
+  std::vector<std::uint32_t> hint_triangle_;
 };
 
 }  // namespace navcore::detail
