@@ -30,6 +30,7 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> Roadmap::edge_list() const 
       if (u < v) out.emplace_back(u, v);
     }
   }
+  std::sort(out.begin(), out.end());
   return out;
 }
 
@@ -152,16 +153,40 @@ Status build_roadmap(std::shared_ptr<const FreeSpace> space, const RoadmapOption
     impl->targets[fill[v]] = u;
     impl->lengths[fill[v]++] = len;
   }
-  // Neighbours sorted by index: deterministic expansion order.
+  // Each node's neighbours in two groups, by the side of the node's hull
+  // (right, then left of the edge), each group in counter-clockwise order
+  // from the start of its tangent range (ties by distance). A taut successor
+  // must be in the group of the side the path arrived with, and within that
+  // group the taut ones are a prefix or a suffix (search.cpp bisects for it).
   for (std::size_t u = 0; u < n; ++u) {
+    const Location& L = locs[impl->node_location[u]];
     const std::uint32_t b = impl->offsets[u], e = impl->offsets[u + 1];
-    std::vector<std::pair<std::uint32_t, double>> row;
+    struct Entry {
+      std::uint32_t target;
+      double length;
+      int side;
+      IPoint d;
+    };
+    std::vector<Entry> row;
     row.reserve(e - b);
-    for (std::uint32_t k = b; k < e; ++k) row.emplace_back(impl->targets[k], impl->lengths[k]);
-    std::sort(row.begin(), row.end());
     for (std::uint32_t k = b; k < e; ++k) {
-      impl->targets[k] = row[k - b].first;
-      impl->lengths[k] = row[k - b].second;
+      const IPoint d = sub(impl->node_point[impl->targets[k]], L.p);
+      row.push_back({impl->targets[k], impl->lengths[k], hull_side(L, d), d});
+    }
+    // The tangent ranges (visibility.cpp, tangent_ranges): with the hull on
+    // the right (-1) directions run from hull_end to -hull_start, on the left
+    // (+1) from -hull_end to hull_start.
+    const IPoint start_right = L.hull_end, start_left{-L.hull_end.x, -L.hull_end.y};
+    std::sort(row.begin(), row.end(), [&](const Entry& x, const Entry& y) {
+      if (x.side != y.side) return x.side < y.side;
+      const IPoint base = x.side < 0 ? start_right : start_left;
+      if (angle_less_from(base, x.d, y.d)) return true;
+      if (angle_less_from(base, y.d, x.d)) return false;
+      return dot(x.d.x, x.d.y, x.d.x, x.d.y) < dot(y.d.x, y.d.y, y.d.x, y.d.y);
+    });
+    for (std::uint32_t k = b; k < e; ++k) {
+      impl->targets[k] = row[k - b].target;
+      impl->lengths[k] = row[k - b].length;
     }
   }
   impl->depart_side.assign(impl->offsets[n], 0);

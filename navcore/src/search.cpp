@@ -216,7 +216,9 @@ PathResult find_path(const Roadmap& roadmap, SearchWorkspace& workspace, const P
     ++expanded;
     if (u == S) {
       for (const auto& [v, len] : ws.start_edges) {
-        relax(S, v, len, static_cast<std::int8_t>(detail::hull_side(locs[rm.node_location[v]], detail::sub(rm.node_point[v], s))));
+        relax(S, v, len,
+              static_cast<std::int8_t>(
+                  detail::hull_side(locs[rm.node_location[v]], detail::sub(rm.node_point[v], s))));
       }
       continue;
     }
@@ -229,13 +231,35 @@ PathResult find_path(const Roadmap& roadmap, SearchWorkspace& workspace, const P
     const std::uint32_t p = ws.parent[u];
     const IPoint from = p == S ? s : rm.node_point[p];
     const IPoint at = rm.node_point[u];
-    const std::uint32_t b = rm.offsets[u], e = rm.offsets[u + 1];
-    for (std::uint32_t k = b; k < e; ++k) {
-      if (rm.depart_side[k] != side) continue;
-      const std::uint32_t w = rm.targets[k];
-      if (detail::orient(from, at, rm.node_point[w]) * side < 0) continue;
-      relax(u, w, rm.lengths[k], rm.arrive_side[k]);
+    // The neighbours of the arrival side form one group, and in it the taut
+    // ones a prefix or a suffix (roadmap.cpp): find its bounds by bisection.
+    std::uint32_t b = rm.offsets[u], e = rm.offsets[u + 1];
+    if (side > 0) {
+      while (b < e && rm.depart_side[b] < 0) ++b;  // the right group comes first
+    } else {
+      while (e > b && rm.depart_side[e - 1] > 0) --e;
     }
+    auto taut = [&](std::uint32_t k) {
+      return detail::orient(from, at, rm.node_point[rm.targets[k]]) * side >= 0;
+    };
+    if (b < e) {
+      const bool first = taut(b), last = taut(e - 1);
+      if (!first && !last) {
+        b = e;
+      } else if (first != last) {
+        std::uint32_t lo = b, hi = e - 1;  // taut(lo) == first, taut(hi) == last
+        while (hi - lo > 1) {
+          const std::uint32_t mid = lo + (hi - lo) / 2;
+          (taut(mid) == first ? lo : hi) = mid;
+        }
+        if (first) {
+          e = hi;
+        } else {
+          b = hi;
+        }
+      }
+    }
+    for (std::uint32_t k = b; k < e; ++k) relax(u, rm.targets[k], rm.lengths[k], rm.arrive_side[k]);
     if (ws.goal_stamp[u] == stamp) relax(u, G, ws.goal_length[u], 0);
   }
   result.expanded = expanded;
