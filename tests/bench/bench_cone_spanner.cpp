@@ -13,33 +13,14 @@
 #include <utility>
 #include <vector>
 
+#include "bench_support.h"
 #include "navcore/cone_spanner.h"
 
 namespace {
 
 using navcore::Vec2;
 
-double snap(double v) { return std::nearbyint(v * 0x1p31) * 0x1p-31; }
-
-/// 0: uniform in [0, 1000]^2. 1: Gaussian clusters (σ = 2) of about 100
-/// points around uniform centres.
-std::vector<Vec2> make_points(int distribution, std::size_t n, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(0.0, 1000.0);
-  std::normal_distribution<double> g(0.0, 2.0);
-  std::vector<Vec2> centres(n / 100 + 1);
-  for (auto& c : centres) c = {u(rng), u(rng)};
-  std::vector<Vec2> pts(n);
-  for (auto& p : pts) {
-    if (distribution == 0) {
-      p = {snap(u(rng)), snap(u(rng))};
-    } else {
-      const Vec2 c = centres[rng() % centres.size()];
-      p = {snap(c.x + g(rng)), snap(c.y + g(rng))};
-    }
-  }
-  return pts;
-}
+using navcore::bench::make_points;
 
 void run(benchmark::State& state, bool theta) {
   const auto pts =

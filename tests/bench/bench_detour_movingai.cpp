@@ -75,6 +75,7 @@
 #include <utility>
 #include <vector>
 
+#include "bench_support.h"
 #include "navcore/io/movingai.h"
 #include "navcore/world.h"
 
@@ -769,11 +770,8 @@ std::vector<std::string> split(const std::string& text) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string dir = NAVCORE_MOVINGAI_DIR;
-  if (const char* env = std::getenv("NAVCORE_MOVINGAI_DIR"); env && *env) dir = env;
-  std::string maps =
-      "dao/arena,dao/arena2,dao/den520d,dao/hrt201n,dao/lak303d,dao/brc202d,dao/orz100d,bgmaps/AR0011SR,"
-      "rooms/32room_000,sc1/Caldera,gppc-maze/maze-400-4,sc1/Aurora";
+  std::string dir = navcore::bench::movingai_dir();
+  std::string maps = navcore::bench::kAllMaps;
   std::string systems = "navcore,detour,detour-anyangle";
   std::size_t max_queries = static_cast<std::size_t>(-1);
   std::string csv_path;

@@ -24,6 +24,7 @@
 
 #include <time.h>
 
+#include "bench_support.h"
 #include "navcore/io/movingai.h"
 #include "navcore/world.h"
 
@@ -145,11 +146,8 @@ void generated_scene(int k, std::uint32_t seed, NavWorld& world,
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string dir = NAVCORE_MOVINGAI_DIR;
-  if (const char* env = std::getenv("NAVCORE_MOVINGAI_DIR"); env && *env) dir = env;
-  std::string maps =
-      "dao/arena,dao/arena2,dao/den520d,dao/hrt201n,dao/lak303d,dao/brc202d,dao/orz100d,bgmaps/"
-      "AR0011SR,rooms/32room_000,sc1/Caldera,gppc-maze/maze-400-4,sc1/Aurora";
+  std::string dir = navcore::bench::movingai_dir();
+  std::string maps = navcore::bench::kAllMaps;
   std::size_t max_queries = 1u << 30;
   bool generated = false, only_generated = false;
   std::string csv_path;

@@ -1,0 +1,51 @@
+// bench_support.h: what the benchmark drivers share: where the Moving AI maps
+// are, the default map list, and the point-set generators.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "navcore/types.h"
+
+namespace navcore::bench {
+
+/// The Moving AI folder: NAVCORE_MOVINGAI_DIR from the environment, else the configured one.
+inline std::string movingai_dir() {
+  if (const char* env = std::getenv("NAVCORE_MOVINGAI_DIR"); env && *env) return env;
+  return NAVCORE_MOVINGAI_DIR;
+}
+
+/// Every shared map, smallest suites first.
+inline constexpr const char* kAllMaps =
+    "dao/arena,dao/arena2,dao/den520d,dao/hrt201n,dao/lak303d,dao/brc202d,dao/orz100d,bgmaps/AR0011SR,"
+    "rooms/32room_000,sc1/Caldera,gppc-maze/maze-400-4,sc1/Aurora";
+
+/// A coordinate on navcore's fixed-point grid (2^-31), so that every system
+/// sees exactly the same points.
+inline double snap_to_grid(double v) { return std::nearbyint(v * 0x1p31) * 0x1p-31; }
+
+/// Point sets: distribution 0 uniform in [0, 1000]^2, 1 Gaussian clusters
+/// (sigma = 2) of about 100 points each; coordinates on navcore's grid.
+inline std::vector<Vec2> make_points(int distribution, std::size_t n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1000.0);
+  std::normal_distribution<double> g(0.0, 2.0);
+  std::vector<Vec2> centres(n / 100 + 1);
+  for (auto& c : centres) c = {u(rng), u(rng)};
+  std::vector<Vec2> pts(n);
+  for (auto& p : pts) {
+    if (distribution == 0) {
+      p = {snap_to_grid(u(rng)), snap_to_grid(u(rng))};
+    } else {
+      const Vec2 c = centres[rng() % centres.size()];
+      p = {snap_to_grid(c.x + g(rng)), snap_to_grid(c.y + g(rng))};
+    }
+  }
+  return pts;
+}
+
+}  // namespace navcore::bench
