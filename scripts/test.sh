@@ -3,7 +3,7 @@
 #  1. release build with -Werror, every test (ctest);
 #  2. AddressSanitizer + UndefinedBehaviorSanitizer build, every test;
 #  3. each parser's libFuzzer target for a short while (FUZZ_SECONDS, default 20);
-#  4. the install tree consumed by another CMake project via find_package(navcore);
+#  4. another CMake project using navcore via find_package (install tree) and add_subdirectory;
 #  5. clang-format check of every source file.
 # .ci/run calls this. Set NAVCORE_SKIP_ASAN=1 / NAVCORE_SKIP_FUZZ=1 to skip steps locally.
 set -euo pipefail
@@ -40,6 +40,11 @@ cmake --install build/ci --prefix build/install >/dev/null
 cmake -S tests/consumer -B build/consumer -G Ninja -DCMAKE_PREFIX_PATH="$root/build/install" >/dev/null
 cmake --build build/consumer
 ./build/consumer/navcore_consumer
+step "add_subdirectory(navcore) from another project"
+rm -rf build/consumer-subdir
+cmake -S tests/consumer -B build/consumer-subdir -G Ninja -DNAVCORE_SOURCE_DIR="$root" >/dev/null
+cmake --build build/consumer-subdir
+./build/consumer-subdir/navcore_consumer
 
 step "clang-format check"
 git ls-files '*.cpp' '*.h' | xargs clang-format-14 --dry-run --Werror
