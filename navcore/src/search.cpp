@@ -11,9 +11,6 @@
 
 namespace navcore {
 
-using detail::IPoint;
-using detail::PointContext;
-
 SearchWorkspace::SearchWorkspace() : impl_(std::make_unique<Impl>()) {}
 SearchWorkspace::~SearchWorkspace() = default;
 SearchWorkspace::SearchWorkspace(SearchWorkspace&&) noexcept = default;
@@ -40,6 +37,7 @@ void SearchWorkspace::Impl::prepare(std::size_t n) {
   start_edges.clear();
 }
 
+namespace detail {
 namespace {
 
 bool valid_point(Vec2 p) {
@@ -72,153 +70,167 @@ IPoint snap_to_boundary(const detail::FreeSpace& fs, IPoint p) {
 }
 
 }  // namespace
+}  // namespace detail
 
-PathResult find_path(const Roadmap& roadmap, SearchWorkspace& workspace, const PathQuery& query) {
-  PathResult result;
-  result.roadmap_version = roadmap.world_version();
-  result.start_used = query.start;
-  result.goal_used = query.goal;
-  if (!valid_point(query.start)) {
-    result.status = StatusCode::invalid_input;
-    result.message = "start coordinate is not finite or beyond 1e9";
-    return result;
-  }
-  if (!valid_point(query.goal)) {
-    result.status = StatusCode::invalid_input;
-    result.message = "goal coordinate is not finite or beyond 1e9";
-    return result;
-  }
-  const Roadmap::Impl& rm = roadmap.impl();
-  const detail::FreeSpace& fs = *rm.space;
-  SearchWorkspace::Impl& ws = workspace.impl();
+namespace detail {
 
-  IPoint s = detail::to_fixed(query.start), t = detail::to_fixed(query.goal);
-  PointContext cs = fs.classify(s), ct = fs.classify(t);
+void SlicedSearch::finish(StatusCode code, const char* message) {
+  result_.status = code;
+  if (message) result_.message = message;
+  result_.expanded = expanded_;
+  finished_ = true;
+}
+
+void SlicedSearch::begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspace, const PathQuery& query) {
+  result_ = PathResult{};
+  result_.roadmap_version = roadmap.world_version();
+  result_.start_used = query.start;
+  result_.goal_used = query.goal;
+  expanded_ = 0;
+  finished_ = false;
+  rm_ = &roadmap.impl();
+  fs_ = rm_->space.get();
+  ws_ = &workspace;
+  if (!valid_point(query.start))
+    return finish(StatusCode::invalid_input, "start coordinate is not finite or beyond 1e9");
+  if (!valid_point(query.goal))
+    return finish(StatusCode::invalid_input, "goal coordinate is not finite or beyond 1e9");
+  const FreeSpace& fs = *fs_;
+  SearchWorkspace::Impl& ws = *ws_;
+
+  s_ = to_fixed(query.start);
+  t_ = to_fixed(query.goal);
+  PointContext cs = fs.classify(s_), ct = fs.classify(t_);
   if (cs.kind == PointContext::Kind::blocked) {
     if (!query.snap_to_free || fs.edges().empty()) {
-      result.status = StatusCode::start_blocked;
-      result.message = "the start lies inside the blocked region";
-      return result;
+      return finish(StatusCode::start_blocked, "the start lies inside the blocked region");
     }
-    s = snap_to_boundary(fs, s);
-    cs = fs.classify(s);
+    s_ = snap_to_boundary(fs, s_);
+    cs = fs.classify(s_);
   }
   if (ct.kind == PointContext::Kind::blocked) {
     if (!query.snap_to_free || fs.edges().empty()) {
-      result.status = StatusCode::goal_blocked;
-      result.message = "the goal lies inside the blocked region";
-      return result;
+      return finish(StatusCode::goal_blocked, "the goal lies inside the blocked region");
     }
-    t = snap_to_boundary(fs, t);
-    ct = fs.classify(t);
+    t_ = snap_to_boundary(fs, t_);
+    ct = fs.classify(t_);
   }
-  result.start_used = detail::to_world(s);
-  result.goal_used = detail::to_world(t);
   // Exact positions as the fixed-point grid holds them; equal to the input
   // unless it had detail below 2^-31 units or was snapped.
-  if (s == t) {
-    result.status = StatusCode::ok;
-    result.path = {result.start_used};
-    return result;
+  result_.start_used = to_world(s_);
+  result_.goal_used = to_world(t_);
+  if (s_ == t_) {
+    result_.path = {result_.start_used};
+    return finish(StatusCode::ok, nullptr);
   }
   // Direct line of sight: the straight segment is the shortest path.
-  if (fs.direction_free(cs, detail::sub(t, s)) && fs.direction_free(ct, detail::sub(s, t)) &&
-      fs.segment_interior_clear(s, t)) {
-    result.status = StatusCode::ok;
-    result.path = {result.start_used, result.goal_used};
-    result.length = detail::world_distance(s, t);
-    return result;
+  if (fs.direction_free(cs, sub(t_, s_)) && fs.direction_free(ct, sub(s_, t_)) &&
+      fs.segment_interior_clear(s_, t_)) {
+    result_.path = {result_.start_used, result_.goal_used};
+    result_.length = world_distance(s_, t_);
+    return finish(StatusCode::ok, nullptr);
   }
 
-  const std::size_t n = rm.node_location.size();
+  const std::size_t n = rm_->node_location.size();
   ws.prepare(n);
-  const std::uint32_t stamp = ws.stamp;
-  const auto S = static_cast<std::uint32_t>(n), G = static_cast<std::uint32_t>(n + 1);
+  stamp_ = ws.stamp;
+  S_ = static_cast<std::uint32_t>(n);
+  G_ = static_cast<std::uint32_t>(n + 1);
   const auto locs = fs.locations();
 
   // The nodes a point sees: by triangular expansion when the free space has
   // its triangulation (cost of the visible region), else by the sweep.
   auto visible_from = [&](IPoint q) {
     ws.visible.clear();
-    if (const detail::VisibilityMesh* mesh = fs.mesh()) {
+    if (const VisibilityMesh* mesh = fs.mesh()) {
       mesh->visible_nodes(fs, q, ws.expansion, ws.visible);
     } else {
-      detail::sweep_visible_nodes(fs, q, ws.sweep, ws.visible);
+      sweep_visible_nodes(fs, q, ws.sweep, ws.visible);
     }
   };
   // Join the start: nodes it sees, left in a free direction, tangent at the node.
-  visible_from(s);
+  visible_from(s_);
   for (std::uint32_t loc : ws.visible) {
-    const IPoint d = detail::sub(locs[loc].p, s);
+    const IPoint d = sub(locs[loc].p, s_);
     if (!fs.direction_free(cs, d) || !fs.passes_through(loc, d)) continue;
-    ws.start_edges.emplace_back(static_cast<std::uint32_t>(rm.location_node[loc]),
-                                detail::world_distance(s, locs[loc].p));
+    ws.start_edges.emplace_back(static_cast<std::uint32_t>(rm_->location_node[loc]),
+                                world_distance(s_, locs[loc].p));
   }
   // Join the goal the same way, as a per-node edge table.
   std::size_t goal_links = 0;
-  visible_from(t);
+  visible_from(t_);
   for (std::uint32_t loc : ws.visible) {
-    const IPoint d = detail::sub(locs[loc].p, t);
+    const IPoint d = sub(locs[loc].p, t_);
     if (!fs.direction_free(ct, d) || !fs.passes_through(loc, d)) continue;
-    const auto node = static_cast<std::uint32_t>(rm.location_node[loc]);
-    ws.goal_length[node] = detail::world_distance(t, locs[loc].p);
-    ws.goal_stamp[node] = stamp;
+    const auto node = static_cast<std::uint32_t>(rm_->location_node[loc]);
+    ws.goal_length[node] = world_distance(t_, locs[loc].p);
+    ws.goal_stamp[node] = stamp_;
     ++goal_links;
   }
   if (ws.start_edges.empty() || goal_links == 0) {
-    result.status = StatusCode::unreachable;
-    result.message = "no path joins the start and the goal";
-    return result;
+    return finish(StatusCode::unreachable, "no path joins the start and the goal");
   }
+  astar_ = query.algorithm == SearchAlgorithm::astar;
+  ws.g[S_] = 0.0;
+  ws.seen_stamp[S_] = stamp_;
+  ws.heap.push_back({heuristic(S_), 0.0, S_});
+}
 
-  const bool astar = query.algorithm == SearchAlgorithm::astar;
-  const Vec2 goal_world = result.goal_used;
-  auto heuristic = [&](std::uint32_t v) -> double {
-    if (!astar) return 0.0;
-    if (v == G || v == S) return 0.0;  // the virtual nodes have no roadmap position
-    const Vec2 p = rm.node_world[v];
-    return std::hypot(p.x - goal_world.x, p.y - goal_world.y);
-  };
-  // Min-heap on f, ties to the larger g (deeper first), then the smaller node
-  // index: a total order, so results do not depend on the heap's internals.
-  auto heap_greater = [](const SearchWorkspace::Impl::HeapItem& a, const SearchWorkspace::Impl::HeapItem& b) {
-    if (a.f != b.f) return a.f > b.f;
-    if (a.g != b.g) return a.g < b.g;
-    return a.node > b.node;
-  };
-  auto relax = [&](std::uint32_t from, std::uint32_t to, double len, std::int8_t side) {
-    if (ws.closed_stamp[to] == stamp) return;
-    const double g = ws.g[from] + len;
-    if (ws.seen_stamp[to] == stamp && ws.g[to] <= g) return;
-    ws.seen_stamp[to] = stamp;
-    ws.g[to] = g;
-    ws.parent[to] = from;
-    ws.arrive_side[to] = side;
-    ws.heap.push_back({g + heuristic(to), g, to});
-    std::push_heap(ws.heap.begin(), ws.heap.end(), heap_greater);
-  };
-  ws.g[S] = 0.0;
-  ws.seen_stamp[S] = stamp;
-  ws.heap.push_back({heuristic(S), 0.0, S});
-  std::uint64_t expanded = 0;
-  bool found = false;
-  while (!ws.heap.empty()) {
+double SlicedSearch::heuristic(std::uint32_t v) const {
+  if (!astar_ || v == G_ || v == S_) return 0.0;  // the virtual nodes have no roadmap position
+  const Vec2 p = rm_->node_world[v];
+  return std::hypot(p.x - result_.goal_used.x, p.y - result_.goal_used.y);
+}
+
+// Min-heap on f, ties to the larger g (deeper first), then the smaller node
+// index: a total order, so results do not depend on the heap's internals.
+bool SlicedSearch::heap_greater(const SearchWorkspace::Impl::HeapItem& a,
+                                const SearchWorkspace::Impl::HeapItem& b) {
+  if (a.f != b.f) return a.f > b.f;
+  if (a.g != b.g) return a.g < b.g;
+  return a.node > b.node;
+}
+
+void SlicedSearch::relax(std::uint32_t from, std::uint32_t to, double len, std::int8_t side) {
+  SearchWorkspace::Impl& ws = *ws_;
+  if (ws.closed_stamp[to] == stamp_) return;
+  const double g = ws.g[from] + len;
+  if (ws.seen_stamp[to] == stamp_ && ws.g[to] <= g) return;
+  ws.seen_stamp[to] = stamp_;
+  ws.g[to] = g;
+  ws.parent[to] = from;
+  ws.arrive_side[to] = side;
+  ws.heap.push_back({g + heuristic(to), g, to});
+  std::push_heap(ws.heap.begin(), ws.heap.end(), heap_greater);
+}
+
+std::uint64_t SlicedSearch::step(std::uint64_t max_expansions) {
+  if (finished_) return 0;
+  const Roadmap::Impl& rm = *rm_;
+  SearchWorkspace::Impl& ws = *ws_;
+  const auto locs = fs_->locations();
+  std::uint64_t done = 0;
+  while (done < max_expansions) {
+    if (ws.heap.empty()) {
+      finish(StatusCode::unreachable, "no path joins the start and the goal");
+      return done;
+    }
     std::pop_heap(ws.heap.begin(), ws.heap.end(), heap_greater);
     const auto item = ws.heap.back();
     ws.heap.pop_back();
     const std::uint32_t u = item.node;
-    if (ws.closed_stamp[u] == stamp || item.g > ws.g[u]) continue;  // stale entry
-    ws.closed_stamp[u] = stamp;
-    if (u == G) {
-      found = true;
-      break;
+    if (ws.closed_stamp[u] == stamp_ || item.g > ws.g[u]) continue;  // stale entry
+    ws.closed_stamp[u] = stamp_;
+    if (u == G_) {
+      finish_found();
+      return done;
     }
-    ++expanded;
-    if (u == S) {
+    ++done;
+    ++expanded_;
+    if (u == S_) {
       for (const auto& [v, len] : ws.start_edges) {
-        relax(S, v, len,
-              static_cast<std::int8_t>(
-                  detail::hull_side(locs[rm.node_location[v]], detail::sub(rm.node_point[v], s))));
+        relax(S_, v, len,
+              static_cast<std::int8_t>(hull_side(locs[rm.node_location[v]], sub(rm.node_point[v], s_))));
       }
       continue;
     }
@@ -229,7 +241,7 @@ PathResult find_path(const Roadmap& roadmap, SearchWorkspace& workspace, const P
     // optimal parents was recorded: pruning it keeps A* exact.
     const std::int8_t side = ws.arrive_side[u];
     const std::uint32_t p = ws.parent[u];
-    const IPoint from = p == S ? s : rm.node_point[p];
+    const IPoint from = p == S_ ? s_ : rm.node_point[p];
     const IPoint at = rm.node_point[u];
     // The neighbours of the arrival side form one group, and in it the taut
     // ones a prefix or a suffix (roadmap.cpp): find its bounds by bisection.
@@ -239,9 +251,7 @@ PathResult find_path(const Roadmap& roadmap, SearchWorkspace& workspace, const P
     } else {
       while (e > b && rm.depart_side[e - 1] > 0) --e;
     }
-    auto taut = [&](std::uint32_t k) {
-      return detail::orient(from, at, rm.node_point[rm.targets[k]]) * side >= 0;
-    };
+    auto taut = [&](std::uint32_t k) { return orient(from, at, rm.node_point[rm.targets[k]]) * side >= 0; };
     if (b < e) {
       const bool first = taut(b), last = taut(e - 1);
       if (!first && !last) {
@@ -260,23 +270,30 @@ PathResult find_path(const Roadmap& roadmap, SearchWorkspace& workspace, const P
       }
     }
     for (std::uint32_t k = b; k < e; ++k) relax(u, rm.targets[k], rm.lengths[k], rm.arrive_side[k]);
-    if (ws.goal_stamp[u] == stamp) relax(u, G, ws.goal_length[u], 0);
+    if (ws.goal_stamp[u] == stamp_) relax(u, G_, ws.goal_length[u], 0);
   }
-  result.expanded = expanded;
-  if (!found) {
-    result.status = StatusCode::unreachable;
-    result.message = "no path joins the start and the goal";
-    return result;
-  }
+  return done;
+}
+
+void SlicedSearch::finish_found() {
+  const SearchWorkspace::Impl& ws = *ws_;
   std::vector<Vec2> reversed;
-  for (std::uint32_t v = G;; v = ws.parent[v]) {
-    reversed.push_back(v == G ? result.goal_used : v == S ? result.start_used : rm.node_world[v]);
-    if (v == S) break;
+  for (std::uint32_t v = G_;; v = ws.parent[v]) {
+    reversed.push_back(v == G_ ? result_.goal_used : v == S_ ? result_.start_used : rm_->node_world[v]);
+    if (v == S_) break;
   }
-  result.path.assign(reversed.rbegin(), reversed.rend());
-  result.length = ws.g[G];
-  result.status = StatusCode::ok;
-  return result;
+  result_.path.assign(reversed.rbegin(), reversed.rend());
+  result_.length = ws.g[G_];
+  finish(StatusCode::ok, nullptr);
+}
+
+}  // namespace detail
+
+PathResult find_path(const Roadmap& roadmap, SearchWorkspace& workspace, const PathQuery& query) {
+  detail::SlicedSearch search;
+  search.begin(roadmap, workspace.impl(), query);
+  while (!search.finished()) search.step(std::numeric_limits<std::uint64_t>::max());
+  return search.take_result();
 }
 
 }  // namespace navcore
