@@ -1,0 +1,190 @@
+// The budgeted query service: budgets are respected, slicing never changes a
+// result, priorities and ageing order the work, cancellation, determinism,
+// and world changes restart searches on the new roadmap.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "navcore/query_service.h"
+#include "navcore/world.h"
+
+namespace {
+
+using namespace navcore;
+
+GridMap random_grid(std::uint32_t seed, int size = 24, unsigned percent = 30) {
+  std::mt19937 rng(seed);
+  GridMap g;
+  g.width = g.height = size;
+  g.blocked.resize(static_cast<std::size_t>(size * size));
+  for (auto& c : g.blocked) c = (rng() % 100) < percent ? 1 : 0;
+  return g;
+}
+
+std::vector<std::pair<Vec2, Vec2>> random_queries(std::uint32_t seed, int count, int size = 24) {
+  std::mt19937 rng(seed);
+  std::vector<std::pair<Vec2, Vec2>> out;
+  for (int i = 0; i < count; ++i) {
+    out.push_back({{static_cast<double>(rng() % (size + 1)), static_cast<double>(rng() % (size + 1))},
+                   {static_cast<double>(rng() % (size + 1)), static_cast<double>(rng() % (size + 1))}});
+  }
+  return out;
+}
+
+TEST(QueryService, BudgetsHoldAndResultsEqualUnslicedSearches) {
+  NavWorld world;
+  ASSERT_TRUE(world.set_grid(random_grid(7)).is_ok());
+  const auto queries = random_queries(8, 40);
+  for (std::uint64_t budget : {1u, 3u, 17u, 1000u}) {
+    QueryServiceDef def;
+    def.max_active = 4;
+    QueryService service(world, def);
+    std::vector<RequestId> ids;
+    for (const auto& [a, b] : queries) ids.push_back(service.request(a, b));
+    int ticks = 0;
+    while (service.pending() > 0) {
+      const TickReport rep = service.tick(TickBudget{budget});
+      ASSERT_LE(rep.expansions, budget);
+      ASSERT_LT(++ticks, 200000);
+    }
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+      const PathResult* r = service.result(ids[i]);
+      ASSERT_NE(r, nullptr);
+      const PathResult whole = world.find_path({queries[i].first, queries[i].second});
+      EXPECT_EQ(r->status, whole.status) << "budget " << budget << " request " << i;
+      EXPECT_EQ(r->length, whole.length) << "budget " << budget << " request " << i;
+      EXPECT_EQ(r->path, whole.path) << "budget " << budget << " request " << i;
+    }
+  }
+}
+
+TEST(QueryService, TimeBudgetOverrunsByAtMostOneUnit) {
+  NavWorld world;
+  ASSERT_TRUE(world.set_grid(random_grid(11, 40, 25)).is_ok());
+  std::shared_ptr<const Roadmap> warm;
+  ASSERT_TRUE(world.roadmap({}, &warm).is_ok());
+  // An injected clock that advances one microsecond per unit of work: each
+  // read is made between units, so a budget of B microseconds allows B units.
+  double fake = 0.0;
+  QueryServiceDef def;
+  def.clock = [&] { return fake += 1.0; };
+  QueryService service(world, def);
+  for (const auto& [a, b] : random_queries(12, 30, 40)) service.request(a, b);
+  int ticks = 0;
+  while (service.pending() > 0 && ticks < 100000) {
+    const TickReport rep = service.tick(TickBudget{std::numeric_limits<std::uint64_t>::max(), 20.0});
+    // The clock is read once at the start, then before every unit: at most
+    // 20 units fit, and the last one read may start just before the limit.
+    EXPECT_LE(rep.expansions, 21u);
+    ++ticks;
+  }
+  EXPECT_EQ(service.pending(), 0u);
+}
+
+TEST(QueryService, PriorityFirstAndAgeingPreventsStarvation) {
+  NavWorld world;
+  ASSERT_TRUE(world.set_grid(random_grid(21, 32, 30)).is_ok());
+  const auto queries = random_queries(22, 200, 32);
+  QueryServiceDef def;
+  def.max_active = 1;  // one search at a time: the order is all that matters
+  def.ageing_ticks = 4;
+  QueryService service(world, def);
+  RequestOptions low;
+  low.priority = 0;
+  const RequestId starving = service.request(queries[0].first, queries[0].second, low);
+  std::size_t next = 1;
+  int ticks = 0;
+  // A stream of higher-priority requests, one new each tick.
+  while (service.status(starving) == StatusCode::in_progress && ticks < 5000) {
+    RequestOptions high;
+    high.priority = 5;
+    if (next < queries.size()) {
+      service.request(queries[next].first, queries[next].second, high);
+      ++next;
+    }
+    service.tick(TickBudget{4});
+    ++ticks;
+  }
+  EXPECT_NE(service.status(starving), StatusCode::in_progress) << "the low-priority request starved";
+  // With ageing every 4 ticks it overtakes the priority-5 stream after about
+  // 20 ticks plus its own work.
+  EXPECT_LT(ticks, 400);
+}
+
+TEST(QueryService, CancelAndCallbacks) {
+  NavWorld world;
+  ASSERT_TRUE(world.set_grid(random_grid(31)).is_ok());
+  QueryService service(world);
+  int called = 0;
+  RequestOptions opts;
+  opts.on_done = [&](RequestId, const PathResult&) { ++called; };
+  const auto q = random_queries(32, 3);
+  const RequestId a = service.request(q[0].first, q[0].second, opts);
+  const RequestId b = service.request(q[1].first, q[1].second, opts);
+  EXPECT_EQ(service.status(a), StatusCode::in_progress);
+  ASSERT_TRUE(service.cancel(b).is_ok());
+  EXPECT_EQ(service.status(b), StatusCode::cancelled);
+  while (service.pending() > 0) service.tick(TickBudget{2});
+  EXPECT_EQ(called, 1);
+  EXPECT_NE(service.status(a), StatusCode::in_progress);
+  ASSERT_TRUE(service.release(a).is_ok());
+  EXPECT_EQ(service.status(a), StatusCode::not_found);
+  EXPECT_EQ(service.cancel(a).code, StatusCode::not_found);
+  // A bad request finishes with its error instead of failing the call.
+  const RequestId bad = service.request({NAN, 0}, {1, 1});
+  service.tick({});
+  EXPECT_EQ(service.status(bad), StatusCode::invalid_input);
+}
+
+TEST(QueryService, DeterministicTickByTick) {
+  NavWorld world;
+  ASSERT_TRUE(world.set_grid(random_grid(41, 32, 28)).is_ok());
+  const auto queries = random_queries(42, 60, 32);
+  auto run = [&] {
+    QueryServiceDef def;
+    def.max_active = 3;
+    QueryService service(world, def);
+    std::vector<std::pair<int, std::size_t>> finished;  // (tick, request)
+    int tick = 0;
+    std::vector<RequestId> ids;
+    for (std::size_t i = 0; i < queries.size(); ++i) {
+      RequestOptions o;
+      o.priority = static_cast<int>(i % 3);
+      o.on_done = [&finished, &tick, i](RequestId, const PathResult&) { finished.emplace_back(tick, i); };
+      ids.push_back(service.request(queries[i].first, queries[i].second, o));
+    }
+    while (service.pending() > 0) {
+      service.tick(TickBudget{7});
+      ++tick;
+    }
+    return finished;
+  };
+  EXPECT_EQ(run(), run());
+}
+
+TEST(QueryService, WorldChangesRestartSearchesOnTheNewRoadmap) {
+  NavWorld world;
+  ASSERT_TRUE(world.set_boundary({{0, 0}, {40, 0}, {40, 20}, {0, 20}}).is_ok());
+  ASSERT_TRUE(world.add_obstacle(ObstacleDef::make_polygon("pillar", {{18, 6}, {22, 6}, {22, 14}, {18, 14}}))
+                  .is_ok());
+  QueryService service(world);
+  const RequestId id = service.request({2, 10}, {38, 10});
+  service.tick(TickBudget{1});  // started on the old roadmap
+  // A wall appears across the lower way round, and one across the upper way.
+  ASSERT_TRUE(
+      world.add_obstacle(ObstacleDef::make_polygon("door", {{19, 0}, {21, 0}, {21, 6}, {19, 6}})).is_ok());
+  while (service.pending() > 0) service.tick(TickBudget{1});
+  const PathResult* r = service.result(id);
+  ASSERT_NE(r, nullptr);
+  const PathResult fresh = world.find_path({{2, 10}, {38, 10}});
+  EXPECT_EQ(r->status, fresh.status);
+  EXPECT_EQ(r->path, fresh.path);
+  EXPECT_EQ(r->roadmap_version, world.version());
+  std::shared_ptr<const Roadmap> rm;
+  ASSERT_TRUE(world.roadmap({}, &rm).is_ok());
+  EXPECT_TRUE(rm->path_valid(r->path));
+}
+
+}  // namespace
