@@ -15,7 +15,7 @@ jobs=${FUZZ_BUILD_JOBS:-2}
 movingai=${NAVCORE_MOVINGAI_DIR:-$root/../shared/movingai}
 build=$root/build/fuzz
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(fuzz_scene_json fuzz_movingai_map fuzz_movingai_scen)
+[ ${#targets[@]} -gt 0 ] || targets=(fuzz_scene_json fuzz_movingai_map fuzz_movingai_scen fuzz_script_json)
 
 cd "$root"
 cmake --preset fuzz >/dev/null
@@ -24,8 +24,9 @@ cmake --build --preset fuzz --parallel "$jobs" --target "${targets[@]}"
 # Seeds: copies of small files only (large maps slow libFuzzer down).
 seed_dir=$build/seeds
 rm -rf "$seed_dir"
-mkdir -p "$seed_dir"/{fuzz_scene_json,fuzz_movingai_map,fuzz_movingai_scen}
+mkdir -p "$seed_dir"/{fuzz_scene_json,fuzz_movingai_map,fuzz_movingai_scen,fuzz_script_json}
 cp "$root"/assets/scenes/*.json "$root"/tests/cli/data/*.json "$seed_dir/fuzz_scene_json/"
+cp "$root"/assets/scripts/*.json "$seed_dir/fuzz_script_json/"
 cp "$root"/tests/cli/data/*.map "$seed_dir/fuzz_movingai_map/"
 cp "$root"/tests/cli/data/*.scen "$seed_dir/fuzz_movingai_scen/"
 if [ -d "$movingai" ]; then
@@ -44,7 +45,7 @@ for t in "${targets[@]}"; do
   artifacts=$build/artifacts/$t
   mkdir -p "$corpus" "$artifacts"
   case $t in
-    fuzz_scene_json) dict=$root/tests/fuzz/scene_json.dict ;;
+    fuzz_scene_json | fuzz_script_json) dict=$root/tests/fuzz/scene_json.dict ;;
     *) dict=$root/tests/fuzz/movingai.dict ;;
   esac
   echo "== $t: ${seconds}s"

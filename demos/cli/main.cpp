@@ -27,6 +27,7 @@
 #include "navcore/io/movingai.h"
 #include "navcore/io/points_json.h"
 #include "navcore/io/scene_json.h"
+#include "navcore/io/script.h"
 #include "navcore/navcore.h"
 
 namespace {
@@ -305,6 +306,37 @@ int run_graph(const GraphOptions& o) {
   return kExitOk;
 }
 
+// ---- run (CONTRACT.md §5) ------------------------------------------------
+
+struct RunOptions {
+  std::string script;
+  bool no_path = false;
+};
+
+CLI::App* add_run_command(CLI::App& app, RunOptions* o) {
+  CLI::App* cmd =
+      app.add_subcommand("run", "Play a navcore.script/1 timeline of edits and requests, tick by tick");
+  cmd->add_option("script", o->script, "Script file (navcore.script/1 JSON)")->required();
+  cmd->add_flag("--no-path", o->no_path, "Leave the \"path\" members out");
+  return cmd;
+}
+
+int run_run(const RunOptions& o) {
+  navcore::io::Script script;
+  if (navcore::Status s = navcore::io::load_script_file(o.script, &script); !s) return input_error(s.message);
+  bool write_failed = false;
+  const navcore::Status played = navcore::io::play_script(script, [&](const navcore::io::TickLine& line) {
+    if (!write_failed && !write_out(navcore::io::tick_line_json(line, !o.no_path) + "\n"))
+      write_failed = true;
+  });
+  if (!played) return input_error(o.script + ": " + played.message);
+  if (write_failed || std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    std::fprintf(stderr, "navcore: cannot write the output\n");
+    return kExitFailure;
+  }
+  return kExitOk;
+}
+
 // ---- main ---------------------------------------------------------------
 
 int run(int argc, char** argv) {
@@ -314,6 +346,8 @@ int run(int argc, char** argv) {
   CLI::App* path_cmd = add_path_command(app, &path_options);
   GraphOptions graph_options;
   CLI::App* graph_cmd = add_graph_command(app, &graph_options);
+  RunOptions run_options;
+  CLI::App* run_cmd = add_run_command(app, &run_options);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -322,6 +356,7 @@ int run(int argc, char** argv) {
   }
   if (path_cmd->parsed()) return run_path(path_options);
   if (graph_cmd->parsed()) return run_graph(graph_options);
+  if (run_cmd->parsed()) return run_run(run_options);
   return input_error("no subcommand (try --help)");
 }
 

@@ -117,3 +117,13 @@ navcore_cli_test(NAME graph.duplicate EXIT 2 ARGS graph --points ${cli_data}/poi
 navcore_cli_test(NAME graph.not_json EXIT 2 ARGS graph --points ${cli_data}/garbage.bin --kind rng STDERR "garbage")
 navcore_cli_test(NAME path.sweep_builder EXIT 0 ARGS path --scene ${PROJECT_SOURCE_DIR}/assets/scenes/rooms.json --build sweep
                  SCENE ${PROJECT_SOURCE_DIR}/assets/scenes/rooms.json)
+
+# ---- navcore run (CONTRACT.md §5) ------------------------------------------
+file(GLOB scripts CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/assets/scripts/*.json)
+foreach(script IN LISTS scripts)
+  get_filename_component(name ${script} NAME_WE)
+  navcore_cli_test(NAME run.${name} EXIT 0 ARGS run ${script} STDOUT "^\\{\"tick\":[0-9]+,\"version\":[0-9]+,\"expansions\":")
+endforeach()
+navcore_cli_test(NAME run.not_json EXIT 2 ARGS run ${cli_data}/garbage.bin STDERR "garbage")
+navcore_cli_test(NAME run.scene_not_script EXIT 2 ARGS run ${PROJECT_SOURCE_DIR}/assets/scenes/rooms.json STDERR "navcore.script/1")
+navcore_cli_test(NAME run.missing EXIT 2 ARGS run ${cli_data}/no_such_script.json STDERR "no_such_script")

@@ -10,7 +10,7 @@ foreach(lib navcore navcore_io)
   target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link ${navcore_fuzz_sanitizers})
 endforeach()
 
-foreach(name fuzz_scene_json fuzz_movingai_map fuzz_movingai_scen)
+foreach(name fuzz_scene_json fuzz_movingai_map fuzz_movingai_scen fuzz_script_json)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE navcore::io)
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer ${navcore_fuzz_sanitizers})
