@@ -24,6 +24,7 @@
 
 #include "navcore/cone_spanner.h"
 #include "navcore/delaunay.h"
+#include "navcore/io/json_write.h"
 #include "navcore/io/movingai.h"
 #include "navcore/io/points_json.h"
 #include "navcore/io/scene_json.h"
@@ -49,15 +50,7 @@ int input_error(std::string_view message) {
 // ---- JSON output ----------------------------------------------------------
 
 /// Shortest text that reads back as the same double; null for a non-finite one.
-void append_number(std::string* out, double v) {
-  if (!std::isfinite(v)) {
-    *out += "null";
-    return;
-  }
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  out->append(buf, r.ptr);
-}
+void append_number(std::string* out, double v) { navcore::io::append_json_number(out, v); }
 
 void append_string(std::string* out, std::string_view s) {
   static const char hex[] = "0123456789abcdef";

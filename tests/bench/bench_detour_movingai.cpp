@@ -125,13 +125,7 @@ double timer_overhead_us() {
   return v[500];
 }
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const std::size_t k =
-      std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5));
-  return v[k];
-}
+using navcore::bench::percentile;
 
 double mean(const std::vector<double>& v) {
   double s = 0;

@@ -48,13 +48,7 @@ struct Row {
          cpu_p99 = 0;
 };
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const std::size_t k =
-      std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5));
-  return v[k];
-}
+using navcore::bench::percentile;
 
 Row run(const std::string& name, NavWorld& world, const std::vector<std::pair<Vec2, Vec2>>& queries,
         std::ofstream* csv) {

@@ -2,6 +2,7 @@
 // are, the default map list, and the point-set generators.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -46,6 +47,15 @@ inline std::vector<Vec2> make_points(int distribution, std::size_t n, std::uint6
     }
   }
   return pts;
+}
+
+/// The q-quantile (0 <= q <= 1) by nearest rank; 0 for no values.
+inline double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const std::size_t k =
+      std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5));
+  return v[k];
 }
 
 }  // namespace navcore::bench

@@ -8,6 +8,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "navcore/io/json_write.h"
 #include "navcore/io/scene_json.h"
 #include "text_file.h"
 
@@ -37,16 +38,6 @@ Status read_obstacle(const json& j, const std::string& what, ObstacleDef* out) {
   if (Status s = parse_scene_json(scene.dump(), what, &parsed); !s) return s;
   *out = std::move(parsed.obstacles.at(0));
   return Status::success();
-}
-
-void append_number(std::string* out, double v) {
-  if (!std::isfinite(v)) {
-    *out += "null";
-    return;
-  }
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  out->append(buf, r.ptr);
 }
 
 }  // namespace
@@ -269,7 +260,7 @@ std::string tick_line_json(const TickLine& line, bool with_paths) {
   std::string out = "{\"tick\":" + std::to_string(line.tick) +
                     ",\"version\":" + std::to_string(line.version) +
                     ",\"expansions\":" + std::to_string(line.report.expansions) + ",\"micros\":";
-  append_number(&out, line.report.micros);
+  append_json_number(&out, line.report.micros);
   out += ",\"done\":[";
   for (std::size_t i = 0; i < line.done.size(); ++i) {
     const auto& d = line.done[i];
@@ -278,15 +269,15 @@ std::string tick_line_json(const TickLine& line, bool with_paths) {
            to_string(d.result.status) + "\"";
     if (d.result.status == StatusCode::ok) {
       out += ",\"length\":";
-      append_number(&out, d.result.length);
+      append_json_number(&out, d.result.length);
       if (with_paths) {
         out += ",\"path\":[";
         for (std::size_t k = 0; k < d.result.path.size(); ++k) {
           if (k) out += ',';
           out += '[';
-          append_number(&out, d.result.path[k].x);
+          append_json_number(&out, d.result.path[k].x);
           out += ',';
-          append_number(&out, d.result.path[k].y);
+          append_json_number(&out, d.result.path[k].y);
           out += ']';
         }
         out += ']';
