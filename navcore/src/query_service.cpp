@@ -43,6 +43,7 @@ struct QueryService::Impl {
   std::vector<Slot> slots;
   std::uint64_t ticks = 0;
   std::uint64_t next_sequence = 1;
+  std::vector<std::uint32_t> order;  // active slots in service order, reused by every tick
 
   Request* find(RequestId id) {
     if (id.is_null()) return nullptr;
@@ -198,7 +199,7 @@ TickReport QueryService::tick(const TickBudget& budget) {
   const bool timed = budget.micros < std::numeric_limits<double>::infinity();
   auto out_of_time = [&]() { return timed && m.now() - t0 >= budget.micros; };
   std::uint64_t remaining = budget.expansions;
-  std::vector<std::uint32_t> order;
+  std::vector<std::uint32_t>& order = m.order;
   bool stop = false;
   while (!stop && remaining > 0) {
     m.admit();
