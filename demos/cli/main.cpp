@@ -1,6 +1,6 @@
 // The `navcore` command line (CONTRACT.md §4).
 //
-//   navcore path --scene FILE [--graph visibility|theta:M|yao:M] [--radius R]
+//   navcore path --scene FILE [--graph visibility|theta:M|yao:M|clearance|gabriel|rng] [--radius R]
 //   navcore path --map FILE.map --scen FILE.scen [--lattice] [...]
 //
 // prints one JSON object a line, one per query, in input order. Exit status:
@@ -101,7 +101,10 @@ CLI::App* add_path_command(CLI::App& app, PathOptions* o) {
   scen->needs(map);
   scene->excludes(map)->excludes(scen);
   cmd->add_flag("--lattice", o->lattice, "Read scenario endpoints as grid points (x, y), not cell centres");
-  cmd->add_option("--graph", o->graph, "Roadmap: visibility, theta:M or yao:M")->capture_default_str();
+  cmd->add_option("--graph", o->graph,
+                  "Roadmap: visibility, theta:M, yao:M, clearance (medial axis), gabriel or rng (over the "
+                  "scene's waypoints)")
+      ->capture_default_str();
   cmd->add_option("--radius", o->radius, "Agent radius (world units)")->capture_default_str();
   cmd->add_flag("--no-path", o->no_path, "Leave the \"path\" member out");
   cmd->add_option("--algorithm", o->algorithm, "Search: astar or dijkstra")
@@ -278,8 +281,7 @@ int run_graph(const GraphOptions& o) {
     built = navcore::rng_edges(points, &edges);
   } else {
     navcore::GraphSpec spec;
-    if (navcore::Status s = navcore::parse_graph_spec(o.kind, &spec);
-        !s || spec.kind == navcore::GraphKind::visibility) {
+    if (navcore::Status s = navcore::parse_graph_spec(o.kind, &spec); !s || !navcore::uses_cones(spec.kind)) {
       return input_error("--kind: \"" + o.kind + "\" is not one of theta:M, yao:M, delaunay, gabriel, rng");
     }
     built = spec.kind == navcore::GraphKind::theta ? navcore::theta_graph_edges(points, spec.cones, &edges)

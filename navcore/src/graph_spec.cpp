@@ -1,4 +1,4 @@
-// graph_spec.cpp: "visibility", "theta:M", "yao:M".
+// graph_spec.cpp: "visibility", "theta:M", "yao:M", "clearance", "gabriel", "rng".
 #include <charconv>
 #include <string>
 
@@ -11,11 +11,18 @@ Status parse_graph_spec(std::string_view text, GraphSpec* out) {
     *out = {GraphKind::visibility, 0};
     return Status::success();
   }
+  if (text == "clearance" || text == "gabriel" || text == "rng") {
+    *out = {text == "clearance" ? GraphKind::clearance
+            : text == "gabriel" ? GraphKind::gabriel
+                                : GraphKind::rng,
+            0};
+    return Status::success();
+  }
   const auto colon = text.find(':');
   const std::string_view kind = text.substr(0, colon);
   if (colon == std::string_view::npos || (kind != "theta" && kind != "yao")) {
     return Status::invalid("unknown graph \"" + std::string(text) +
-                           "\": expected visibility, theta:M or yao:M");
+                           "\": expected visibility, theta:M, yao:M, clearance, gabriel or rng");
   }
   const std::string_view digits = text.substr(colon + 1);
   int m = 0;
@@ -36,6 +43,12 @@ std::string to_string(const GraphSpec& spec) {
       return "theta:" + std::to_string(spec.cones);
     case GraphKind::yao:
       return "yao:" + std::to_string(spec.cones);
+    case GraphKind::clearance:
+      return "clearance";
+    case GraphKind::gabriel:
+      return "gabriel";
+    case GraphKind::rng:
+      return "rng";
   }
   return "visibility";
 }

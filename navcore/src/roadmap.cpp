@@ -13,7 +13,7 @@ Roadmap::~Roadmap() = default;
 const RoadmapOptions& Roadmap::options() const { return impl_->options; }
 const Roadmap::Stats& Roadmap::stats() const { return impl_->stats; }
 std::uint64_t Roadmap::world_version() const { return impl_->world_version; }
-std::size_t Roadmap::node_count() const { return impl_->node_location.size(); }
+std::size_t Roadmap::node_count() const { return impl_->node_world.size(); }
 Vec2 Roadmap::node_position(std::uint32_t node) const { return impl_->node_world[node]; }
 
 std::span<const std::uint32_t> Roadmap::neighbors(std::uint32_t node) const {

@@ -9,6 +9,9 @@
 #include "navcore/world.h"
 
 namespace navcore {
+namespace detail {
+struct PointNodeIndex;
+}
 
 struct Roadmap::Impl {
   RoadmapOptions options;
@@ -30,6 +33,11 @@ struct Roadmap::Impl {
   // hull on the same side and turns towards it (search.cpp prunes the rest).
   std::vector<std::int8_t> depart_side;
   std::vector<std::int8_t> arrive_side;
+  // Set for roadmaps whose nodes are free points rather than convex
+  // locations (clearance, gabriel, rng; point_roadmap.h): start and goal join
+  // them by exact segment tests, the search relaxes every neighbour (no taut
+  // pruning), and node_location, location_node and the side arrays stay empty.
+  std::shared_ptr<const detail::PointNodeIndex> point_nodes;
 };
 
 namespace detail {

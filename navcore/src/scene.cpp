@@ -400,6 +400,26 @@ Status validate_obstacle(const ObstacleDef& obstacle, std::size_t index) {
   return Status::success();
 }
 
+Status validate_waypoints(std::span<const Vec2> waypoints) {
+  for (std::size_t i = 0; i < waypoints.size(); ++i) {
+    if (Status s = check_point(waypoints[i], "waypoint " + std::to_string(i), "its"); !s) return s;
+  }
+  std::vector<std::size_t> order(waypoints.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  auto less = [&](std::size_t a, std::size_t b) {
+    const Vec2 p = waypoints[a], q = waypoints[b];
+    return p.x < q.x || (p.x == q.x && (p.y < q.y || (p.y == q.y && a < b)));
+  };
+  std::sort(order.begin(), order.end(), less);
+  for (std::size_t k = 1; k < order.size(); ++k) {
+    if (waypoints[order[k - 1]] == waypoints[order[k]]) {
+      return Status::invalid("waypoints " + std::to_string(order[k - 1]) + " and " +
+                             std::to_string(order[k]) + " are the same point");
+    }
+  }
+  return Status::success();
+}
+
 Status validate_scene(const Scene& scene) {
   if (scene.boundary) {
     if (Status s = validate_ring(*scene.boundary, "boundary"); !s) return s;
@@ -418,7 +438,7 @@ Status validate_scene(const Scene& scene) {
     if (Status s = check_point(q.start, what, "start"); !s) return s;
     if (Status s = check_point(q.goal, what, "goal"); !s) return s;
   }
-  return Status::success();
+  return validate_waypoints(scene.waypoints);
 }
 
 }  // namespace navcore

@@ -5,6 +5,8 @@
 // goal n+1.
 #include "search.h"
 
+#include "point_roadmap.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -124,18 +126,45 @@ void SlicedSearch::begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspac
     return finish(StatusCode::ok, nullptr);
   }
   // Direct line of sight: the straight segment is the shortest path.
-  if (fs.direction_free(cs, sub(t_, s_)) && fs.direction_free(ct, sub(s_, t_)) &&
-      fs.segment_interior_clear(s_, t_)) {
+  auto direct = [&] {
+    return fs.direction_free(cs, sub(t_, s_)) && fs.direction_free(ct, sub(s_, t_)) &&
+           fs.segment_interior_clear(s_, t_);
+  };
+  const PointNodeIndex* point_nodes = rm_->point_nodes.get();
+  if ((!point_nodes || point_nodes->direct_first) && direct()) {
     result_.path = {result_.start_used, result_.goal_used};
     result_.length = world_distance(s_, t_);
     return finish(StatusCode::ok, nullptr);
   }
 
-  const std::size_t n = rm_->node_location.size();
+  const std::size_t n = rm_->node_world.size();
   ws.prepare(n);
   stamp_ = ws.stamp;
   S_ = static_cast<std::uint32_t>(n);
   G_ = static_cast<std::uint32_t>(n + 1);
+  astar_ = query.algorithm == SearchAlgorithm::astar;
+  if (point_nodes) {
+    // Free-point nodes (point_roadmap.h): join the nearest visible ones. A
+    // clearance roadmap takes the straight segment only when an end cannot join.
+    join_point_nodes(*rm_, s_, ws.join_candidates, ws.start_edges);
+    join_point_nodes(*rm_, t_, ws.join_candidates, ws.goal_edges);
+    if (ws.start_edges.empty() || ws.goal_edges.empty()) {
+      if (!point_nodes->direct_first && direct()) {
+        result_.path = {result_.start_used, result_.goal_used};
+        result_.length = world_distance(s_, t_);
+        return finish(StatusCode::ok, nullptr);
+      }
+      return finish(StatusCode::unreachable, "no path joins the start and the goal");
+    }
+    for (const auto& [node, len] : ws.goal_edges) {
+      ws.goal_length[node] = len;
+      ws.goal_stamp[node] = stamp_;
+    }
+    ws.g[S_] = 0.0;
+    ws.seen_stamp[S_] = stamp_;
+    ws.heap.push_back({heuristic(S_), 0.0, S_});
+    return;
+  }
   const auto locs = fs.locations();
 
   // The nodes a point sees: by triangular expansion when the free space has
@@ -170,7 +199,6 @@ void SlicedSearch::begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspac
   if (ws.start_edges.empty() || goal_links == 0) {
     return finish(StatusCode::unreachable, "no path joins the start and the goal");
   }
-  astar_ = query.algorithm == SearchAlgorithm::astar;
   ws.g[S_] = 0.0;
   ws.seen_stamp[S_] = stamp_;
   ws.heap.push_back({heuristic(S_), 0.0, S_});
@@ -230,8 +258,16 @@ std::uint64_t SlicedSearch::step(std::uint64_t max_expansions) {
     if (u == S_) {
       for (const auto& [v, len] : ws.start_edges) {
         relax(S_, v, len,
-              static_cast<std::int8_t>(hull_side(locs[rm.node_location[v]], sub(rm.node_point[v], s_))));
+              rm.point_nodes ? std::int8_t{0}
+                             : static_cast<std::int8_t>(
+                                   hull_side(locs[rm.node_location[v]], sub(rm.node_point[v], s_))));
       }
+      continue;
+    }
+    if (rm.point_nodes) {  // plain A*: every neighbour
+      for (std::uint32_t k = rm.offsets[u]; k < rm.offsets[u + 1]; ++k)
+        relax(u, rm.targets[k], rm.lengths[k], 0);
+      if (ws.goal_stamp[u] == stamp_) relax(u, G_, ws.goal_length[u], 0);
       continue;
     }
     // Taut successors only: a shortest path bends at u around u's hull, so it

@@ -31,6 +31,8 @@ struct SearchWorkspace::Impl {
   std::vector<double> goal_length;  // length of the edge node -> goal, when goal_stamp matches
   std::vector<std::uint32_t> goal_stamp;
   std::vector<std::pair<std::uint32_t, double>> start_edges;
+  std::vector<std::pair<std::uint32_t, double>> goal_edges;       // point-node roadmaps' goal joins
+  std::vector<std::pair<double, std::uint32_t>> join_candidates;  // scratch of join_point_nodes
   std::vector<HeapItem> heap;
   std::uint32_t stamp = 0;
 

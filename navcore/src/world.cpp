@@ -10,6 +10,7 @@
 #include "expansion.h"
 #include "free_space.h"
 #include "grid_trace.h"
+#include "point_roadmap.h"
 #include "roadmap_impl.h"
 #include "search.h"
 
@@ -96,6 +97,7 @@ struct NavWorld::Impl {
   std::uint64_t next_sequence = 1;
   std::optional<Ring> boundary;
   std::optional<GridMap> grid;
+  std::vector<Vec2> waypoints;
   std::uint64_t version = 0;
 
   struct SpaceEntry {
@@ -253,6 +255,7 @@ Status NavWorld::load_scene(const Scene& scene, std::vector<ObstacleId>* ids) {
   impl_->slots.clear();
   impl_->free_slots.clear();
   impl_->boundary = scene.boundary;
+  impl_->waypoints = scene.waypoints;
   impl_->changed();
   std::vector<ObstacleId> out;
   out.reserve(scene.obstacles.size());
@@ -386,11 +389,20 @@ std::vector<ObstacleId> NavWorld::obstacle_ids() const {
 
 std::uint64_t NavWorld::version() const { return impl_->version; }
 
+Status NavWorld::set_waypoints(std::vector<Vec2> waypoints) {
+  if (Status st = validate_waypoints(waypoints); !st) return st;
+  impl_->waypoints = std::move(waypoints);
+  impl_->changed();
+  return Status::success();
+}
+
+const std::vector<Vec2>& NavWorld::waypoints() const { return impl_->waypoints; }
+
 Status NavWorld::roadmap(const RoadmapOptions& options, std::shared_ptr<const Roadmap>* out) {
   if (!std::isfinite(options.radius) || options.radius < 0 || options.radius > kMaxCoordinate) {
     return Status::invalid("radius must be finite, >= 0 and <= 1e9");
   }
-  if (options.graph.kind != GraphKind::visibility && options.graph.cones < 2) {
+  if (uses_cones(options.graph.kind) && options.graph.cones < 2) {
     return Status::invalid("graph " + to_string(options.graph) + ": the cone count must be at least 2");
   }
   for (const auto& e : impl_->roadmaps) {
@@ -403,8 +415,14 @@ Status NavWorld::roadmap(const RoadmapOptions& options, std::shared_ptr<const Ro
   double space_ms = 0.0;
   auto space = impl_->free_space(options.radius, &space_ms);
   std::unique_ptr<Roadmap::Impl> rm;
-  if (Status st = detail::build_roadmap(space, options, impl_->version, impl_->def.build_threads, &rm); !st)
-    return st;
+  const GraphKind kind = options.graph.kind;
+  const Status built =
+      kind == GraphKind::clearance
+          ? detail::build_clearance_roadmap(space, options, impl_->version, impl_->def.clearance_spacing, &rm)
+      : kind == GraphKind::gabriel || kind == GraphKind::rng
+          ? detail::build_waypoint_roadmap(space, options, impl_->version, impl_->waypoints, &rm)
+          : detail::build_roadmap(space, options, impl_->version, impl_->def.build_threads, &rm);
+  if (!built) return built;
   rm->stats.free_space_ms = space_ms;
   auto roadmap = std::make_shared<const Roadmap>(std::move(rm));
   auto& list = impl_->roadmaps;

@@ -60,6 +60,9 @@ struct Scene {
   std::optional<Ring> boundary;
   std::vector<ObstacleDef> obstacles;
   std::vector<QueryDef> queries;
+  /// Designer-placed waypoints (optional, an extension of the contract; see
+  /// docs/scene-format-extensions.md): the nodes of gabriel / rng roadmaps.
+  std::vector<Vec2> waypoints;
 };
 
 /// Checks a coordinate: finite and |value| <= kMaxCoordinate.
@@ -74,7 +77,10 @@ Status validate_ring(std::span<const Vec2> ring, std::string_view what);
 /// `index` is its position in the scene, used with its id in the message.
 Status validate_obstacle(const ObstacleDef& obstacle, std::size_t index);
 
-/// Validates a whole scene: boundary, every obstacle, every query point.
+/// Validates waypoints: coordinates in range, no two equal (names the indices).
+Status validate_waypoints(std::span<const Vec2> waypoints);
+
+/// Validates a whole scene: boundary, every obstacle, every query point, the waypoints.
 Status validate_scene(const Scene& scene);
 
 /// "obstacle 3 (\"crate-1\")", or "obstacle 3" when the id is empty.

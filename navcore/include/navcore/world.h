@@ -34,15 +34,28 @@ enum class GraphKind : std::uint8_t {
   visibility,  ///< exact visibility graph: shortest paths
   theta,       ///< constrained Θ_m graph (spanner)
   yao,         ///< constrained Yao_m graph (spanner)
+  /// Maximum-clearance roadmap: the medial axis of the free space (Voronoi
+  /// diagram of densely sampled boundary features, polygonal approximation).
+  /// Paths keep away from walls; they are not shortest. See docs/delaunay.md.
+  clearance,
+  /// Gabriel graph over the world's waypoints (NavWorld::set_waypoints), its
+  /// edges kept where they are valid path pieces.
+  gabriel,
+  /// Relative neighbourhood graph over the world's waypoints, likewise.
+  rng,
 };
 
 struct GraphSpec {
   GraphKind kind = GraphKind::visibility;
-  int cones = 0;  ///< m for theta / yao [Limit: >= 2], 0 for visibility
+  int cones = 0;  ///< m for theta / yao [Limit: >= 2], 0 for the other kinds
   friend bool operator==(const GraphSpec&, const GraphSpec&) = default;
 };
 
-/// Parses "visibility", "theta:M" or "yao:M". The message names the bad text.
+/// True for the kinds that take a cone count (theta, yao).
+inline bool uses_cones(GraphKind kind) { return kind == GraphKind::theta || kind == GraphKind::yao; }
+
+/// Parses "visibility", "theta:M", "yao:M", "clearance", "gabriel" or "rng".
+/// The message names the bad text.
 Status parse_graph_spec(std::string_view text, GraphSpec* out);
 std::string to_string(const GraphSpec& spec);
 
@@ -76,6 +89,11 @@ struct WorldDef {
   double arc_tolerance = 1e-3;
   /// Threads used to build a roadmap; 0 = std::thread::hardware_concurrency().
   unsigned build_threads = 0;
+  /// Clearance roadmaps: spacing of the samples placed along the free space's
+  /// boundary edges; 0 chooses it from the boundary (docs/delaunay.md). A
+  /// finer spacing follows the medial axis more closely through narrow gaps.
+  /// [Units: world] [Limit: >= 0]
+  double clearance_spacing = 0.0;
 };
 
 /// Opaque, generational obstacle handle. Zero is null. Stable while the
@@ -127,6 +145,12 @@ class Roadmap {
     double free_space_ms = 0.0;     ///< union / inflation / indexing time
     double graph_ms = 0.0;          ///< roadmap edge construction time
     std::size_t memory_bytes = 0;   ///< geometry + index + graph
+    /// Clearance roadmaps: boundary samples whose Voronoi diagram gave the
+    /// medial axis (0 for the other kinds).
+    std::size_t boundary_samples = 0;
+    /// Clearance roadmaps: the smallest distance from a roadmap edge to the
+    /// free space's boundary, i.e. beyond the agent radius (0 for the others).
+    double min_clearance = 0.0;
   };
 
   ~Roadmap();
@@ -224,6 +248,13 @@ class NavWorld {
 
   /// The roadmap for these options, built now if it is missing or out of date.
   Status roadmap(const RoadmapOptions& options, std::shared_ptr<const Roadmap>* out);
+
+  /// Designer-placed waypoints, the nodes of the gabriel and rng roadmaps
+  /// (node i is waypoint i). Validated: finite coordinates within 1e9, no two
+  /// equal (the message names the indices); on error nothing changes.
+  /// Changing them counts as a world change (version()).
+  Status set_waypoints(std::vector<Vec2> waypoints);
+  const std::vector<Vec2>& waypoints() const;
 
   /// Convenience: roadmap(options) then find_path with the world's own workspace.
   PathResult find_path(const PathQuery& query, const RoadmapOptions& options = {});

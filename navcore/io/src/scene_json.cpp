@@ -119,6 +119,15 @@ class SceneReader {
         scene.queries.push_back(std::move(query));
       }
     }
+    if (const auto it = doc.find("waypoints"); it != doc.end()) {
+      // An extension (docs/scene-format-extensions.md): [[x, y], ...].
+      if (!it->is_array()) return fail("", "\"waypoints\" must be an array of [x, y] pairs");
+      scene.waypoints.resize(it->size());
+      for (std::size_t i = 0; i < it->size(); ++i) {
+        if (!read_point((*it)[i], &scene.waypoints[i]))
+          return fail("waypoint " + std::to_string(i), "must be [x, y] with two numbers");
+      }
+    }
     if (Status s = validate_scene(scene); !s) return fail("", s.message);
     *out = std::move(scene);
     return Status::success();
@@ -310,6 +319,10 @@ std::string scene_to_json(const Scene& scene) {
       out += "}";
     }
     out += "\n  ]";
+  }
+  if (!scene.waypoints.empty()) {
+    out += ",\n  \"waypoints\": ";
+    append_ring(&out, scene.waypoints);
   }
   out += "\n}\n";
   return out;
