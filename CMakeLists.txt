@@ -5,6 +5,7 @@ project(navcore VERSION 0.1.0 DESCRIPTION "2D navigation middleware: exact visib
 # benchmarks are only on by default when navcore is the top-level project, so
 # add_subdirectory(navcore) in a game builds just the libraries.
 option(NAVCORE_BUILD_BOX2D "Build the Box2D 2.4 integration (navcore::box2d)" ON)
+option(NAVCORE_BUILD_CAIRO "Build the cairo PNG debug-draw backend (navcore::draw_cairo) when cairo is installed" ON)
 option(NAVCORE_BUILD_IO "Build the file formats library (navcore::io, nlohmann-json)" ON)
 option(NAVCORE_BUILD_DEMOS "Build the navcore command line and demos" ${PROJECT_IS_TOP_LEVEL})
 option(NAVCORE_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
@@ -31,6 +32,9 @@ pkg_check_modules(NAVCORE_CLIPPER REQUIRED IMPORTED_TARGET polyclipping)
 add_subdirectory(navcore)
 if(NAVCORE_BUILD_BOX2D)
   add_subdirectory(integration)
+endif()
+if(NAVCORE_BUILD_CAIRO)
+  add_subdirectory(integration/cairo)
 endif()
 if(NAVCORE_BUILD_DEMOS)
   add_subdirectory(demos)

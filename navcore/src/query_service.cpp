@@ -192,6 +192,26 @@ std::size_t QueryService::pending() const {
   return n;
 }
 
+std::vector<PendingRequestView> QueryService::pending_requests() const {
+  const Impl& m = *impl_;
+  std::vector<PendingRequestView> out;
+  for (std::uint32_t i = 0; i < m.requests.size(); ++i) {
+    const Request& r = m.requests[i];
+    if (!r.live || r.done) continue;
+    PendingRequestView v;
+    v.id = m.id_of(i);
+    v.start = r.start;
+    v.goal = r.goal;
+    v.active = r.slot >= 0;
+    if (v.active) {
+      const Slot& s = m.slots[static_cast<std::size_t>(r.slot)];
+      v.expanded = s.begun ? s.search.expanded() : 0;
+    }
+    out.push_back(v);
+  }
+  return out;
+}
+
 TickReport QueryService::tick(const TickBudget& budget) {
   Impl& m = *impl_;
   TickReport report;

@@ -29,6 +29,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <vector>
 
 #include "navcore/world.h"
 
@@ -67,6 +68,15 @@ struct TickBudget {
   double micros = std::numeric_limits<double>::infinity();
 };
 
+/// A pending request as a debug view sees it (see draw_pending in navcore/debug_draw.h).
+struct PendingRequestView {
+  RequestId id;
+  Vec2 start;
+  Vec2 goal;
+  bool active = false;         ///< holds a workspace (being searched); false while waiting
+  std::uint64_t expanded = 0;  ///< node expansions of its current search so far
+};
+
 struct TickReport {
   std::uint64_t expansions = 0;  ///< node expansions done in this tick
   double micros = 0.0;           ///< clock time spent in this tick
@@ -95,6 +105,8 @@ class QueryService {
   Status cancel(RequestId id);
   Status set_priority(RequestId id, int priority);
   std::size_t pending() const;
+  /// Every pending request, in handle-index order. Read-only, for debug views.
+  std::vector<PendingRequestView> pending_requests() const;
 
   /// Advances the pending searches within the budget. A tick never exceeds
   /// its expansion budget; it stops on the time budget between units of work
