@@ -2,3 +2,6 @@
 if(NAVCORE_BUILD_IO)
   add_subdirectory(cli)
 endif()
+if(NAVCORE_BUILD_IO AND TARGET navcore_draw_cairo)
+  add_subdirectory(pictures)
+endif()

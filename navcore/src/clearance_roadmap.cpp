@@ -38,6 +38,9 @@ namespace {
 constexpr double kMaxSamples = 4e6;
 // Sides of the frame placed around an unbounded scene, and samples per side.
 constexpr int kFrameSamplesPerSide = 32;
+// Dead-end branches whose two nearest boundary samples are closer than this
+// many spacings are trimmed (see below).
+constexpr double kTrimSeparation = 8.0;
 
 struct Sample {
   Vec2 p;
@@ -176,27 +179,39 @@ Status build_clearance_roadmap(std::shared_ptr<const FreeSpace> space, const Roa
       centre[t] = to_fixed(Vec2{ux, uy});
       centre_ok[t] = 1;
     }
-    std::vector<std::pair<IPoint, IPoint>> candidates;
+    // Candidate axis edges with the distance between their two generating
+    // samples (the largest over the triangulation edges giving the same pair).
+    struct Candidate {
+      IPoint p, q;
+      double separation;
+    };
+    std::vector<Candidate> candidates;
     for (std::uint32_t hh = 0; hh < 3 * T; ++hh) {
       const std::uint32_t g = tri.twins[hh];
       if (g == kNoIndex || g < hh) continue;
       const std::uint32_t t1 = hh / 3, t2 = g / 3;
       if (!centre_ok[t1] || !centre_ok[t2] || centre[t1] == centre[t2]) continue;
-      if (!separates(samples[tri.triangles[hh]].feature, samples[tri.triangles[next_half_edge(hh)]].feature))
-        continue;
-      candidates.emplace_back(std::min(centre[t1], centre[t2]), std::max(centre[t1], centre[t2]));
+      const std::uint32_t a = tri.triangles[hh], b = tri.triangles[next_half_edge(hh)];
+      if (!separates(samples[a].feature, samples[b].feature)) continue;
+      candidates.push_back({std::min(centre[t1], centre[t2]), std::max(centre[t1], centre[t2]),
+                            distance(samples[a].p, samples[b].p)});
     }
-    std::sort(candidates.begin(), candidates.end(), [](const auto& x, const auto& y) {
-      return x.first < y.first || (x.first == y.first && x.second < y.second);
+    std::sort(candidates.begin(), candidates.end(), [](const Candidate& x, const Candidate& y) {
+      if (x.p != y.p) return x.p < y.p;
+      if (x.q != y.q) return x.q < y.q;
+      return x.separation > y.separation;
     });
-    candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+    candidates.erase(
+        std::unique(candidates.begin(), candidates.end(),
+                    [](const Candidate& x, const Candidate& y) { return x.p == y.p && x.q == y.q; }),
+        candidates.end());
 
     // Vertices: the distinct centres of the candidate edges, free or not.
     std::vector<IPoint> vertex;
     vertex.reserve(2 * candidates.size());
-    for (const auto& [p, q] : candidates) {
-      vertex.push_back(p);
-      vertex.push_back(q);
+    for (const Candidate& c : candidates) {
+      vertex.push_back(c.p);
+      vertex.push_back(c.q);
     }
     std::sort(vertex.begin(), vertex.end());
     vertex.erase(std::unique(vertex.begin(), vertex.end()), vertex.end());
@@ -216,22 +231,76 @@ Status build_clearance_roadmap(std::shared_ptr<const FreeSpace> space, const Roa
     SegmentDistance wall_distance;
     wall_distance.build(std::move(walls), 2 * h);
 
+    struct AxisEdge {
+      std::uint32_t u, v;
+      double separation;
+    };
+    std::vector<AxisEdge> axis;
+    for (const Candidate& c : candidates) {
+      const std::uint32_t u = vertex_of(c.p), v = vertex_of(c.q);
+      if (!is_free(u) || !is_free(v) || !fs.segment_valid(c.p, c.q)) continue;
+      // Only the sign of the clearance matters here: stop the search at h.
+      if (!(wall_distance.segment_distance(to_world(c.p), to_world(c.q), h) > 0)) continue;
+      axis.push_back({u, v, c.separation});
+    }
+
+    // Trim the hairs: a leaf branch whose generating samples lie closer than
+    // kTrimSeparation * h runs into a corner between two nearby boundary
+    // points (every step of a staircase wall has one). Removing leaves only
+    // keeps every cycle and the connectivity of the rest (the λ-medial axis
+    // of Chazal & Lieutier, 2005, applied to dead ends only).
+    const double trim = kTrimSeparation * h;
+    std::vector<std::uint32_t> offsets(vertex.size() + 1, 0), incident(2 * axis.size());
+    for (const AxisEdge& e : axis) {
+      ++offsets[e.u + 1];
+      ++offsets[e.v + 1];
+    }
+    for (std::size_t i = 1; i < offsets.size(); ++i) offsets[i] += offsets[i - 1];
+    {
+      std::vector<std::uint32_t> fill(offsets.begin(), offsets.end() - 1);
+      for (std::uint32_t k = 0; k < axis.size(); ++k) {
+        incident[fill[axis[k].u]++] = k;
+        incident[fill[axis[k].v]++] = k;
+      }
+    }
+    std::vector<std::uint32_t> degree(vertex.size());
+    std::vector<std::uint8_t> removed(axis.size(), 0);
+    std::vector<std::uint32_t> leaves;
+    for (std::uint32_t w = 0; w < vertex.size(); ++w) {
+      degree[w] = offsets[w + 1] - offsets[w];
+      if (degree[w] == 1) leaves.push_back(w);
+    }
+    while (!leaves.empty()) {
+      const std::uint32_t w = leaves.back();
+      leaves.pop_back();
+      if (degree[w] != 1) continue;
+      for (std::uint32_t i = offsets[w]; i < offsets[w + 1]; ++i) {
+        const std::uint32_t k = incident[i];
+        if (removed[k]) continue;
+        if (axis[k].separation >= trim) break;
+        removed[k] = 1;
+        const std::uint32_t other = axis[k].u == w ? axis[k].v : axis[k].u;
+        degree[w] = 0;
+        if (--degree[other] == 1) leaves.push_back(other);
+        break;
+      }
+    }
+
     std::vector<std::uint32_t> node_of(vertex.size(), kNoIndex);
-    for (const auto& [p, q] : candidates) {
-      const std::uint32_t u = vertex_of(p), v = vertex_of(q);
-      if (!is_free(u) || !is_free(v) || !fs.segment_valid(p, q)) continue;
-      // Clearance: the exact value matters only below the smallest found so
-      // far (the statistic), and only its sign for keeping the edge.
-      const double d = wall_distance.segment_distance(to_world(p), to_world(q), min_clearance);
-      if (!(d > 0)) continue;
-      min_clearance = std::min(min_clearance, d);
-      for (const std::uint32_t w : {u, v}) {
+    for (std::uint32_t k = 0; k < axis.size(); ++k) {
+      if (removed[k]) continue;
+      const AxisEdge& e = axis[k];
+      // The statistic: exact below the smallest clearance found so far.
+      min_clearance = std::min(
+          min_clearance,
+          wall_distance.segment_distance(to_world(vertex[e.u]), to_world(vertex[e.v]), min_clearance));
+      for (const std::uint32_t w : {e.u, e.v}) {
         if (node_of[w] != kNoIndex) continue;
         node_of[w] = static_cast<std::uint32_t>(impl->node_point.size());
         impl->node_point.push_back(vertex[w]);
         impl->node_world.push_back(to_world(vertex[w]));
       }
-      kept.emplace_back(node_of[u], node_of[v]);
+      kept.emplace_back(node_of[e.u], node_of[e.v]);
     }
   }
   const auto t1 = std::chrono::steady_clock::now();
