@@ -38,9 +38,10 @@ namespace {
 constexpr double kMaxSamples = 4e6;
 // Sides of the frame placed around an unbounded scene, and samples per side.
 constexpr int kFrameSamplesPerSide = 32;
-// Dead-end branches whose two nearest boundary samples are closer than this
-// many spacings are trimmed (see below).
-constexpr double kTrimSeparation = 8.0;
+// A dead-end branch shorter than this many times the clearance at the
+// junction it hangs from is a hair and is pruned (see below); passes of it.
+constexpr double kHairRatio = 1.5;
+constexpr int kHairPasses = 2;
 
 struct Sample {
   Vec2 p;
@@ -93,10 +94,13 @@ Status build_clearance_roadmap(std::shared_ptr<const FreeSpace> space, const Roa
     double h = spacing;
     if (h == 0) {
       // Automatic: half the median edge (grid maps: half a cell), at most
-      // 1/256 of the extent (long polygon edges still get dense samples).
+      // 1/256 of the extent (long polygon edges still get dense samples),
       std::vector<double> sorted = lengths;
       std::nth_element(sorted.begin(), sorted.begin() + ne / 2, sorted.end());
-      h = std::min(0.5 * sorted[ne / 2], extent / 256.0);
+      // A power of two: on grid maps (integer edge lengths) every edge then
+      // gets the same spacing, samples on facing walls line up, and corridor
+      // midlines come out exactly straight (merged below).
+      h = std::exp2(std::floor(std::log2(std::min(0.5 * sorted[ne / 2], extent / 256.0))));
     }
     h = std::max({h, total / kMaxSamples, extent * 1e-9, 1e-9});
 
@@ -159,6 +163,7 @@ Status build_clearance_roadmap(std::shared_ptr<const FreeSpace> space, const Roa
     const std::uint32_t T = tri.triangle_count();
     std::vector<IPoint> centre(T);
     std::vector<std::uint8_t> centre_ok(T, 0);
+    std::vector<double> radius(T, 0.0);  // circumradius: the distance to the nearest samples
     const double reach = std::max(extent, 1.0);
     for (std::uint32_t t = 0; t < T; ++t) {
       const Vec2 a = tri.points[tri.triangles[3 * t]], b = tri.points[tri.triangles[3 * t + 1]],
@@ -178,12 +183,12 @@ Status build_clearance_roadmap(std::shared_ptr<const FreeSpace> space, const Roa
         continue;
       centre[t] = to_fixed(Vec2{ux, uy});
       centre_ok[t] = 1;
+      radius[t] = distance({ux, uy}, a);
     }
-    // Candidate axis edges with the distance between their two generating
-    // samples (the largest over the triangulation edges giving the same pair).
+    // Candidate axis edges, with the circumradius at each end.
     struct Candidate {
       IPoint p, q;
-      double separation;
+      double rp, rq;
     };
     std::vector<Candidate> candidates;
     for (std::uint32_t hh = 0; hh < 3 * T; ++hh) {
@@ -193,14 +198,12 @@ Status build_clearance_roadmap(std::shared_ptr<const FreeSpace> space, const Roa
       if (!centre_ok[t1] || !centre_ok[t2] || centre[t1] == centre[t2]) continue;
       const std::uint32_t a = tri.triangles[hh], b = tri.triangles[next_half_edge(hh)];
       if (!separates(samples[a].feature, samples[b].feature)) continue;
-      candidates.push_back({std::min(centre[t1], centre[t2]), std::max(centre[t1], centre[t2]),
-                            distance(samples[a].p, samples[b].p)});
+      const bool first = centre[t1] < centre[t2];
+      candidates.push_back({first ? centre[t1] : centre[t2], first ? centre[t2] : centre[t1],
+                            first ? radius[t1] : radius[t2], first ? radius[t2] : radius[t1]});
     }
-    std::sort(candidates.begin(), candidates.end(), [](const Candidate& x, const Candidate& y) {
-      if (x.p != y.p) return x.p < y.p;
-      if (x.q != y.q) return x.q < y.q;
-      return x.separation > y.separation;
-    });
+    std::sort(candidates.begin(), candidates.end(),
+              [](const Candidate& x, const Candidate& y) { return x.p < y.p || (x.p == y.p && x.q < y.q); });
     candidates.erase(
         std::unique(candidates.begin(), candidates.end(),
                     [](const Candidate& x, const Candidate& y) { return x.p == y.p && x.q == y.q; }),
@@ -218,6 +221,11 @@ Status build_clearance_roadmap(std::shared_ptr<const FreeSpace> space, const Roa
     auto vertex_of = [&](IPoint p) {
       return static_cast<std::uint32_t>(std::lower_bound(vertex.begin(), vertex.end(), p) - vertex.begin());
     };
+    std::vector<double> vertex_radius(vertex.size(), 0.0);
+    for (const Candidate& c : candidates) {
+      vertex_radius[vertex_of(c.p)] = std::max(vertex_radius[vertex_of(c.p)], c.rp);
+      vertex_radius[vertex_of(c.q)] = std::max(vertex_radius[vertex_of(c.q)], c.rq);
+    }
     std::vector<std::int8_t> vertex_free(vertex.size(), -1);
     auto is_free = [&](std::uint32_t v) {
       if (vertex_free[v] < 0)
@@ -228,79 +236,114 @@ Status build_clearance_roadmap(std::shared_ptr<const FreeSpace> space, const Roa
     std::vector<std::pair<Vec2, Vec2>> walls;
     walls.reserve(ne);
     for (const auto& e : edges) walls.emplace_back(world[e.a], world[e.b]);
-    SegmentDistance wall_distance;
-    wall_distance.build(std::move(walls), 2 * h);
+    auto wall_index = std::make_shared<SegmentDistance>();
+    wall_index->build(std::move(walls), 2 * h);
+    const SegmentDistance& wall_distance = *wall_index;
+    index->walls = wall_index;
 
-    struct AxisEdge {
-      std::uint32_t u, v;
-      double separation;
-    };
-    std::vector<AxisEdge> axis;
+    std::vector<std::vector<std::uint32_t>> adjacent(vertex.size());
     for (const Candidate& c : candidates) {
       const std::uint32_t u = vertex_of(c.p), v = vertex_of(c.q);
       if (!is_free(u) || !is_free(v) || !fs.segment_valid(c.p, c.q)) continue;
       // Only the sign of the clearance matters here: stop the search at h.
       if (!(wall_distance.segment_distance(to_world(c.p), to_world(c.q), h) > 0)) continue;
-      axis.push_back({u, v, c.separation});
+      adjacent[u].push_back(v);
+      adjacent[v].push_back(u);
+    }
+    auto unlink = [&](std::uint32_t a, std::uint32_t b) {
+      adjacent[a].erase(std::find(adjacent[a].begin(), adjacent[a].end(), b));
+      adjacent[b].erase(std::find(adjacent[b].begin(), adjacent[b].end(), a));
+    };
+
+    // Prune the hairs: a dead-end branch (a chain from a leaf to a junction of
+    // degree >= 3) shorter than kHairRatio times the clearance at its junction
+    // ends in a corner near the junction's disk: every step of a staircase
+    // wall and every room corner has one, and no path needs it (a point there
+    // sees the junction's neighbourhood). Long dead ends (corridors) stay, and
+    // so does everything else: only dead ends go, so every cycle and the
+    // connectivity of the rest are kept. (A branch-length form of the
+    // pruning of Voronoi skeletons, e.g. Attali & Montanvert 1996.)
+    // Each pass judges every dead end against the degrees at its start, then
+    // removes the hairs together (removing one first would turn its sibling
+    // into a long chain). A junction whose branches are all hairs (a square
+    // room's axis) keeps the longest, so no part of the axis vanishes.
+    struct Hair {
+      std::uint32_t junction;
+      double length;
+      std::size_t first, last;  // the chain's vertices in `chains`, leaf first
+    };
+    std::vector<std::uint32_t> chains;
+    std::vector<Hair> hairs;
+    for (int pass = 0; pass < kHairPasses; ++pass) {
+      chains.clear();
+      hairs.clear();
+      for (std::uint32_t leaf = 0; leaf < vertex.size(); ++leaf) {
+        if (adjacent[leaf].size() != 1) continue;
+        const std::size_t first = chains.size();
+        chains.push_back(leaf);
+        double length = 0;
+        std::uint32_t prev = leaf, cur = adjacent[leaf][0];
+        for (;;) {
+          length += world_distance(vertex[prev], vertex[cur]);
+          chains.push_back(cur);
+          if (adjacent[cur].size() != 2) break;
+          const std::uint32_t next = adjacent[cur][0] == prev ? adjacent[cur][1] : adjacent[cur][0];
+          prev = cur;
+          cur = next;
+        }
+        if (adjacent[cur].size() >= 3 && length < kHairRatio * vertex_radius[cur]) {
+          hairs.push_back({cur, length, first, chains.size()});
+        } else {
+          chains.resize(first);
+        }
+      }
+      std::sort(hairs.begin(), hairs.end(), [](const Hair& x, const Hair& y) {
+        return x.junction < y.junction || (x.junction == y.junction && x.length < y.length);
+      });
+      for (std::size_t i = 0; i < hairs.size();) {
+        std::size_t j = i;
+        while (j < hairs.size() && hairs[j].junction == hairs[i].junction) ++j;
+        const bool all = j - i == adjacent[hairs[i].junction].size();
+        for (std::size_t k = i; k < j - (all ? 1 : 0); ++k) {
+          for (std::size_t c = hairs[k].first; c + 1 < hairs[k].last; ++c) unlink(chains[c], chains[c + 1]);
+        }
+        i = j;
+      }
     }
 
-    // Trim the hairs: a leaf branch whose generating samples lie closer than
-    // kTrimSeparation * h runs into a corner between two nearby boundary
-    // points (every step of a staircase wall has one). Removing leaves only
-    // keeps every cycle and the connectivity of the rest (the λ-medial axis
-    // of Chazal & Lieutier, 2005, applied to dead ends only).
-    const double trim = kTrimSeparation * h;
-    std::vector<std::uint32_t> offsets(vertex.size() + 1, 0), incident(2 * axis.size());
-    for (const AxisEdge& e : axis) {
-      ++offsets[e.u + 1];
-      ++offsets[e.v + 1];
-    }
-    for (std::size_t i = 1; i < offsets.size(); ++i) offsets[i] += offsets[i - 1];
-    {
-      std::vector<std::uint32_t> fill(offsets.begin(), offsets.end() - 1);
-      for (std::uint32_t k = 0; k < axis.size(); ++k) {
-        incident[fill[axis[k].u]++] = k;
-        incident[fill[axis[k].v]++] = k;
-      }
-    }
-    std::vector<std::uint32_t> degree(vertex.size());
-    std::vector<std::uint8_t> removed(axis.size(), 0);
-    std::vector<std::uint32_t> leaves;
+    // Merge straight runs: a vertex of degree 2 strictly between its two
+    // neighbours on one line is dropped, the two edges becoming one (the same
+    // point set, so just as valid and as clear). Corridor midlines on grid
+    // maps are long straight runs of short Voronoi edges.
+    auto replace = [&](std::uint32_t at, std::uint32_t from, std::uint32_t to) {
+      *std::find(adjacent[at].begin(), adjacent[at].end(), from) = to;
+    };
     for (std::uint32_t w = 0; w < vertex.size(); ++w) {
-      degree[w] = offsets[w + 1] - offsets[w];
-      if (degree[w] == 1) leaves.push_back(w);
-    }
-    while (!leaves.empty()) {
-      const std::uint32_t w = leaves.back();
-      leaves.pop_back();
-      if (degree[w] != 1) continue;
-      for (std::uint32_t i = offsets[w]; i < offsets[w + 1]; ++i) {
-        const std::uint32_t k = incident[i];
-        if (removed[k]) continue;
-        if (axis[k].separation >= trim) break;
-        removed[k] = 1;
-        const std::uint32_t other = axis[k].u == w ? axis[k].v : axis[k].u;
-        degree[w] = 0;
-        if (--degree[other] == 1) leaves.push_back(other);
-        break;
-      }
+      if (adjacent[w].size() != 2) continue;
+      const std::uint32_t a = adjacent[w][0], b = adjacent[w][1];
+      if (orient(vertex[a], vertex[w], vertex[b]) != 0 || !strictly_between(vertex[a], vertex[b], vertex[w]))
+        continue;
+      if (std::find(adjacent[a].begin(), adjacent[a].end(), b) != adjacent[a].end()) continue;
+      replace(a, w, b);
+      replace(b, w, a);
+      adjacent[w].clear();
     }
 
     std::vector<std::uint32_t> node_of(vertex.size(), kNoIndex);
-    for (std::uint32_t k = 0; k < axis.size(); ++k) {
-      if (removed[k]) continue;
-      const AxisEdge& e = axis[k];
-      // The statistic: exact below the smallest clearance found so far.
-      min_clearance = std::min(
-          min_clearance,
-          wall_distance.segment_distance(to_world(vertex[e.u]), to_world(vertex[e.v]), min_clearance));
-      for (const std::uint32_t w : {e.u, e.v}) {
-        if (node_of[w] != kNoIndex) continue;
-        node_of[w] = static_cast<std::uint32_t>(impl->node_point.size());
-        impl->node_point.push_back(vertex[w]);
-        impl->node_world.push_back(to_world(vertex[w]));
+    for (std::uint32_t u = 0; u < vertex.size(); ++u) {
+      for (const std::uint32_t v : adjacent[u]) {
+        if (v < u) continue;
+        // The statistic: exact below the smallest clearance found so far.
+        min_clearance = std::min(min_clearance, wall_distance.segment_distance(
+                                                    to_world(vertex[u]), to_world(vertex[v]), min_clearance));
+        for (const std::uint32_t w : {u, v}) {
+          if (node_of[w] != kNoIndex) continue;
+          node_of[w] = static_cast<std::uint32_t>(impl->node_point.size());
+          impl->node_point.push_back(vertex[w]);
+          impl->node_world.push_back(to_world(vertex[w]));
+        }
+        kept.emplace_back(node_of[u], node_of[v]);
       }
-      kept.emplace_back(node_of[e.u], node_of[e.v]);
     }
   }
   const auto t1 = std::chrono::steady_clock::now();

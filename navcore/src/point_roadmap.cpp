@@ -176,6 +176,13 @@ void PointNodeIndex::build(std::span<const Vec2> points) {
   for (std::uint32_t i = 0; i < points.size(); ++i) items[fill[cell_of(points[i])]++] = i;
 }
 
+bool direct_keeps_clearance(const PointNodeIndex& index, IPoint s, IPoint t) {
+  if (!index.walls) return false;
+  const Vec2 a = to_world(s), b = to_world(t);
+  const double ends = std::min(index.walls->point_distance(a), index.walls->point_distance(b));
+  return index.walls->segment_distance(a, b, ends) >= ends;
+}
+
 void join_point_nodes(const Roadmap::Impl& rm, IPoint q, JoinScratch& scratch,
                       std::vector<std::pair<std::uint32_t, double>>& out) {
   out.clear();

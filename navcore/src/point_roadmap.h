@@ -64,12 +64,17 @@ struct PointNodeIndex {
   /// At most this many candidates are tested, nearest first.
   std::uint32_t max_tests = 512;
   /// True: a start that sees its goal takes the straight segment (waypoint
-  /// graphs). False: the path goes through the roadmap whenever both ends
-  /// join it, and the straight segment is only the fallback (clearance).
+  /// graphs). False (clearance): only when the segment keeps the clearance of
+  /// its ends (direct_keeps_clearance), or as the fallback when an end joins
+  /// no node; otherwise the path goes through the roadmap.
   bool direct_first = true;
+  /// Clearance roadmaps: distances to the free space's boundary.
+  std::shared_ptr<const SegmentDistance> walls;
 
   void build(std::span<const Vec2> points);
-  std::size_t memory_bytes() const { return offsets.capacity() * 4 + items.capacity() * 4; }
+  std::size_t memory_bytes() const {
+    return offsets.capacity() * 4 + items.capacity() * 4 + (walls ? walls->memory_bytes() : 0);
+  }
 
   Vec2 origin;
   double cell = 1.0;
@@ -77,6 +82,11 @@ struct PointNodeIndex {
   std::vector<std::uint32_t> offsets;  // per cell, CSR into items
   std::vector<std::uint32_t> items;    // node indices
 };
+
+/// True when the segment st stays at least as far from the boundary as the
+/// nearer of s and t (so no path from s to t has more clearance, and the
+/// straight one is also the shortest). False without `walls`.
+bool direct_keeps_clearance(const PointNodeIndex& index, IPoint s, IPoint t);
 
 /// Scratch of one join (candidates with their squared distance).
 using JoinScratch = std::vector<std::pair<double, std::uint32_t>>;

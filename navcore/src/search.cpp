@@ -126,12 +126,10 @@ void SlicedSearch::begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspac
     return finish(StatusCode::ok, nullptr);
   }
   // Direct line of sight: the straight segment is the shortest path.
-  auto direct = [&] {
-    return fs.direction_free(cs, sub(t_, s_)) && fs.direction_free(ct, sub(s_, t_)) &&
-           fs.segment_interior_clear(s_, t_);
-  };
+  const bool direct = fs.direction_free(cs, sub(t_, s_)) && fs.direction_free(ct, sub(s_, t_)) &&
+                      fs.segment_interior_clear(s_, t_);
   const PointNodeIndex* point_nodes = rm_->point_nodes.get();
-  if ((!point_nodes || point_nodes->direct_first) && direct()) {
+  if (direct && (!point_nodes || point_nodes->direct_first || direct_keeps_clearance(*point_nodes, s_, t_))) {
     result_.path = {result_.start_used, result_.goal_used};
     result_.length = world_distance(s_, t_);
     return finish(StatusCode::ok, nullptr);
@@ -145,11 +143,11 @@ void SlicedSearch::begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspac
   astar_ = query.algorithm == SearchAlgorithm::astar;
   if (point_nodes) {
     // Free-point nodes (point_roadmap.h): join the nearest visible ones. A
-    // clearance roadmap takes the straight segment only when an end cannot join.
+    // clearance roadmap also takes the straight segment when an end cannot join.
     join_point_nodes(*rm_, s_, ws.join_candidates, ws.start_edges);
     join_point_nodes(*rm_, t_, ws.join_candidates, ws.goal_edges);
     if (ws.start_edges.empty() || ws.goal_edges.empty()) {
-      if (!point_nodes->direct_first && direct()) {
+      if (direct) {
         result_.path = {result_.start_used, result_.goal_used};
         result_.length = world_distance(s_, t_);
         return finish(StatusCode::ok, nullptr);

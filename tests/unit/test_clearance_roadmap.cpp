@@ -104,27 +104,39 @@ TEST(SegmentDistance, SegmentPairs) {
 }
 
 TEST(ClearanceRoadmap, CorridorPathRunsAlongTheMiddle) {
+  // An L-shaped corridor 10 wide: the axis runs along its midlines (and
+  // bends around the inner corner on a parabola of clearance >= 5).
   Scene scene;
-  scene.boundary = Ring{{0, 0}, {100, 0}, {100, 10}, {0, 10}};
+  scene.boundary = Ring{{0, 0}, {100, 0}, {100, 10}, {10, 10}, {10, 100}, {0, 100}};
   NavWorld world;
   ASSERT_TRUE(world.load_scene(scene).is_ok());
   std::shared_ptr<const Roadmap> rm;
   ASSERT_TRUE(world.roadmap(kind_options(GraphKind::clearance), &rm).is_ok());
-  EXPECT_GT(rm->stats().nodes, 10u);
+  EXPECT_GE(rm->stats().nodes, 3u);
   EXPECT_GT(rm->stats().boundary_samples, 100u);
+  EXPECT_NEAR(rm->stats().min_clearance, 5.0, 0.05);
   SearchWorkspace ws;
-  const PathResult r = find_path(*rm, ws, {{10, 2}, {90, 8}});
+  const PathResult r = find_path(*rm, ws, {{90, 2}, {2, 90}});
   ASSERT_EQ(r.status, StatusCode::ok) << r.message;
   ASSERT_TRUE(rm->path_valid(r.path));
   ASSERT_GE(r.path.size(), 4u);
-  // The line of sight is not taken: the path climbs to the axis y = 5 and
-  // follows it (the corner bisectors only reach x < 5 and x > 95).
-  for (std::size_t i = 1; i + 1 < r.path.size(); ++i) {
-    EXPECT_NEAR(r.path[i].y, 5.0, 0.2) << i;
-  }
   const auto rings = rm->boundary_rings();
-  EXPECT_GT(path_clearance(rings, r.path, 1, r.path.size() - 2), 4.8);
-  EXPECT_LT(r.length, distance({10, 2}, {90, 8}) + 8.0);
+  EXPECT_GT(path_clearance(rings, r.path, 1, r.path.size() - 2), 4.95);
+  for (std::size_t i = 1; i + 1 < r.path.size(); ++i) {
+    EXPECT_TRUE(std::abs(r.path[i].y - 5.0) < 1e-6 || std::abs(r.path[i].x - 5.0) < 1e-6 ||
+                (r.path[i].x < 10.5 && r.path[i].y < 10.5))
+        << i;
+  }
+  // A straight segment that keeps the clearance of its ends is taken as it
+  // is: no path between them can be clearer, and it is the shortest.
+  const PathResult straight = find_path(*rm, ws, {{20, 2}, {90, 8}});
+  ASSERT_EQ(straight.status, StatusCode::ok);
+  EXPECT_EQ(straight.path.size(), 2u);
+  // One that comes closer to a wall than its ends are goes by the axis.
+  const PathResult around = find_path(*rm, ws, {{20, 5}, {5, 20}});
+  ASSERT_EQ(around.status, StatusCode::ok);
+  EXPECT_GT(around.path.size(), 2u);
+  EXPECT_GT(path_clearance(rings, around.path, 0, around.path.size()), 4.9);
 }
 
 TEST(ClearanceRoadmap, EdgesAreValidWithTheClaimedClearance) {
