@@ -35,7 +35,7 @@ namespace {
 
 // Bounds the work on huge boundaries: the spacing grows to keep under this
 // many samples.
-constexpr double kMaxSamples = 4e6;
+constexpr double kMaxSamples = 2e6;
 // Sides of the frame placed around an unbounded scene, and samples per side.
 constexpr int kFrameSamplesPerSide = 32;
 // A dead-end branch shorter than this many times the clearance at the
@@ -93,14 +93,27 @@ Status build_clearance_roadmap(std::shared_ptr<const FreeSpace> space, const Roa
     const double extent = std::max(hi.x - lo.x, hi.y - lo.y);
     double h = spacing;
     if (h == 0) {
-      // Automatic: half the median edge (grid maps: half a cell), at most
-      // 1/256 of the extent (long polygon edges still get dense samples),
+      // Automatic: half the length of the short edges, those that make up
+      // the shortest tenth of the boundary (grid maps: half a cell, so that
+      // one-cell doors get samples on both jambs; the many tiny chords of
+      // inflated corners are a small part of the length and do not count),
+      // at most 1/256 of the extent (long polygon edges still get dense
+      // samples), at least 1/8192 of it. Rounded down to a power of two: on
+      // grid maps (integer edge lengths) every edge then gets the same
+      // spacing, samples on facing walls line up, and corridor midlines come
+      // out exactly straight (merged below).
       std::vector<double> sorted = lengths;
-      std::nth_element(sorted.begin(), sorted.begin() + ne / 2, sorted.end());
-      // A power of two: on grid maps (integer edge lengths) every edge then
-      // gets the same spacing, samples on facing walls line up, and corridor
-      // midlines come out exactly straight (merged below).
-      h = std::exp2(std::floor(std::log2(std::min(0.5 * sorted[ne / 2], extent / 256.0))));
+      std::sort(sorted.begin(), sorted.end());
+      double short_length = sorted.back(), sum = 0;
+      for (const double len : sorted) {
+        sum += len;
+        if (sum >= 0.1 * total) {
+          short_length = len;
+          break;
+        }
+      }
+      const double wanted = std::clamp(0.5 * short_length, extent / 8192.0, extent / 256.0);
+      h = std::exp2(std::floor(std::log2(wanted)));
     }
     h = std::max({h, total / kMaxSamples, extent * 1e-9, 1e-9});
 

@@ -11,6 +11,8 @@
 //     clearance of the start and the goal themselves);
 //   - "axis": the clearance path without its first and last piece (the part
 //     on the medial axis).
+// "axis" is over the paths with more than one bend. "roadmap clear" is the
+// roadmap's own smallest edge clearance (Roadmap::Stats::min_clearance).
 // Means are over the scenarios both roadmaps solve; "missed" counts those the
 // clearance roadmap reports unreachable although a path exists.
 //
@@ -32,7 +34,9 @@ namespace {
 using namespace navcore;
 using Clock = std::chrono::steady_clock;
 
-double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+double ms_since(Clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
 
 // Smallest distance from path pieces [first, last) to the walls.
 double clearance(const detail::SegmentDistance& walls, const std::vector<Vec2>& path, std::size_t first,
@@ -66,14 +70,16 @@ int main(int argc, char** argv) {
       spacing = std::stod(next());
     } else {
       std::fprintf(stderr,
-                   "usage: %s [--movingai DIR] [--maps a,b] [--queries N] [--radius R] [--spacing H]\n", argv[0]);
+                   "usage: %s [--movingai DIR] [--maps a,b] [--queries N] [--radius R] [--spacing H]\n",
+                   argv[0]);
       return 2;
     }
   }
   std::printf(
-      "| map | queries | samples | nodes | edges | build ms | MiB | missed | ratio mean | ratio max | vis clear "
+      "| map | queries | samples | nodes | edges | roadmap clear | build ms | MiB | missed | ratio mean | "
+      "ratio max | vis clear "
       "mean | full clear mean | axis clear mean | axis clear min | vis us | clear us |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::stringstream ss(maps);
   std::string m;
   while (std::getline(ss, m, ',')) {
@@ -115,7 +121,7 @@ int main(int argc, char** argv) {
 
     const std::size_t stride = std::max<std::size_t>(1, scen.size() / wanted);
     SearchWorkspace ws;
-    std::size_t queries = 0, both = 0, missed = 0;
+    std::size_t queries = 0, both = 0, missed = 0, with_axis = 0;
     double ratio_sum = 0, ratio_max = 0, vis_clear_sum = 0, full_sum = 0, axis_sum = 0, axis_min = INFINITY;
     double vis_us = 0, clear_us = 0;
     for (std::size_t i = 0; i < scen.size(); i += stride) {
@@ -146,18 +152,21 @@ int main(int argc, char** argv) {
       if (r.path.size() > 3) {
         const double axis = clearance(wall_distance, r.path, 1, r.path.size() - 2);
         axis_sum += axis;
+        ++with_axis;
         axis_min = std::min(axis_min, axis);
       }
     }
     const auto& s = clear->stats();
     const double n = std::max<double>(1.0, static_cast<double>(both));
     const std::string name = m.substr(m.find('/') + 1);
-    std::printf("| %s | %zu | %zu | %zu | %zu | %.0f | %.1f | %zu | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.0f | "
-                "%.0f |\n",
-                name.c_str(), queries, s.boundary_samples, s.nodes, s.edges, build_ms,
-                static_cast<double>(s.memory_bytes) / (1024.0 * 1024.0), missed, ratio_sum / n, ratio_max,
-                vis_clear_sum / n, full_sum / n, axis_sum / n, axis_min,
-                vis_us / static_cast<double>(queries), clear_us / static_cast<double>(queries));
+    std::printf(
+        "| %s | %zu | %zu | %zu | %zu | %.3f | %.0f | %.1f | %zu | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | "
+        "%.0f | "
+        "%.0f |\n",
+        name.c_str(), queries, s.boundary_samples, s.nodes, s.edges, s.min_clearance, build_ms,
+        static_cast<double>(s.memory_bytes) / (1024.0 * 1024.0), missed, ratio_sum / n, ratio_max,
+        vis_clear_sum / n, full_sum / n, axis_sum / std::max<double>(1.0, static_cast<double>(with_axis)),
+        axis_min, vis_us / static_cast<double>(queries), clear_us / static_cast<double>(queries));
     std::fflush(stdout);
   }
   return 0;

@@ -56,6 +56,24 @@ if(EXISTS ${NAVCORE_MOVINGAI_DIR}/dao/arena.map)
     --scen ${NAVCORE_MOVINGAI_DIR}/dao/arena.map.scen --lattice --no-path LINES 160 NO_PATH)
 endif()
 navcore_cli_test(NAME help EXIT 0 ARGS path --help STDOUT "--scene")
+# Clearance and waypoint roadmaps (--graph clearance|gabriel|rng): the same
+# statuses as the visibility graph on rooms.json; the sample level's waypoints.
+navcore_cli_test(NAME rooms.clearance EXIT 0 ARGS path --scene ${rooms} --graph clearance
+  STATUSES found found unreachable unreachable goal_blocked start_blocked)
+navcore_cli_test(NAME rooms.clearance.radius EXIT 0 ARGS path --scene ${rooms} --graph clearance --radius 0.25
+  SCENE ${rooms})
+navcore_cli_test(NAME map.small.clearance EXIT 0 ARGS path --map ${cli_data}/small.map --scen ${cli_data}/small.map.scen
+  --graph clearance STATUSES found found start_blocked)
+set(level ${PROJECT_SOURCE_DIR}/assets/levels/sample_level.json)
+foreach(kind clearance gabriel rng)
+  navcore_cli_test(NAME level.${kind} EXIT 0 ARGS path --scene ${level} --graph ${kind} STATUSES found found found)
+endforeach()
+navcore_cli_test(NAME bad.waypoints_duplicate EXIT 2 ARGS path --scene ${cli_data}/waypoints_duplicate.json
+  STDERR "waypoints_duplicate.json: waypoints 0 and 2 are the same point")
+navcore_cli_test(NAME bad.waypoints_shape EXIT 2 ARGS path --scene ${cli_data}/waypoints_bad.json
+  STDERR "waypoints_bad.json: waypoint 1: must be \\[x, y\\] with two numbers")
+navcore_cli_test(NAME graph.clearance_is_no_point_kind EXIT 2 ARGS graph --points ${cli_data}/points5.json --kind clearance
+  STDERR "kind")
 
 # ---- input errors: exit 2, one line naming the file and the item ----------------
 navcore_cli_test(NAME bad.empty EXIT 2 ARGS path --scene ${cli_data}/empty.json STDERR "empty.json: empty file")

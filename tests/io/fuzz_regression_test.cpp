@@ -30,7 +30,7 @@ TEST(FuzzRegression, NegativeZeroRoundTrips) {
   expect_round_trip(R"({"format":"navcore.scene/1","queries":[{"start":[-0.0,1],"goal":[1,1]}]})");
   Scene scene;
   ASSERT_TRUE(IsOk(parse_scene_json(
-      scene_to_json(Scene{{}, {ObstacleDef::make_circle("", {-0.0, 0}, -0.0)}, {}}), "w", &scene)));
+      scene_to_json(Scene{{}, {ObstacleDef::make_circle("", {-0.0, 0}, -0.0)}, {}, {}}), "w", &scene)));
   EXPECT_TRUE(std::signbit(scene.obstacles[0].center.x));
   EXPECT_TRUE(std::signbit(scene.obstacles[0].radius));
 }
