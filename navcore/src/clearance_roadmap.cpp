@@ -50,7 +50,8 @@ struct Sample {
 
 }  // namespace
 
-Status build_clearance_roadmap(std::shared_ptr<const FreeSpace> space, const RoadmapOptions& options,
+Status build_clearance_roadmap(std::shared_ptr<const FreeSpace> space,
+                               std::shared_ptr<const FreeSpace> axis_space, const RoadmapOptions& options,
                                std::uint64_t world_version, double spacing,
                                std::unique_ptr<Roadmap::Impl>* out) {
   if (!std::isfinite(spacing) || spacing < 0) {
@@ -67,9 +68,10 @@ Status build_clearance_roadmap(std::shared_ptr<const FreeSpace> space, const Roa
   index->max_links = 4;
   index->max_tests = 256;
   index->direct_first = false;
-  const FreeSpace& fs = *space;
-  const auto locs = fs.locations();
-  const auto edges = fs.edges();
+  const FreeSpace& fs = *space;         // where the roadmap must be valid
+  const FreeSpace& base = *axis_space;  // whose boundary is sampled
+  const auto locs = base.locations();
+  const auto edges = base.edges();
   const auto nl = static_cast<std::uint32_t>(locs.size());
   const auto ne = static_cast<std::uint32_t>(edges.size());
   std::vector<std::pair<std::uint32_t, std::uint32_t>> kept;
@@ -91,43 +93,60 @@ Status build_clearance_roadmap(std::shared_ptr<const FreeSpace> space, const Roa
       total += lengths[e];
     }
     const double extent = std::max(hi.x - lo.x, hi.y - lo.y);
+    // The spacing h: given, or automatic, then refined per edge near narrow
+    // places. Automatic: half the median edge (grid maps: half a cell), at
+    // most 1/256 of the extent (long polygon edges still get dense samples).
+    // Powers of two: on grid maps (integer edge lengths) samples on facing
+    // walls then line up, and corridor midlines come out exactly straight
+    // (merged below).
+    auto power_of_two_below = [](double x) { return std::exp2(std::floor(std::log2(x))); };
+    const bool automatic = spacing == 0;
+    const double finest = std::max({extent / 8192.0, total / kMaxSamples, 1e-9});
     double h = spacing;
-    if (h == 0) {
-      // Automatic: half the length of the short edges, those that make up
-      // the shortest tenth of the boundary (grid maps: half a cell, so that
-      // one-cell doors get samples on both jambs; the many tiny chords of
-      // inflated corners are a small part of the length and do not count),
-      // at most 1/256 of the extent (long polygon edges still get dense
-      // samples), at least 1/8192 of it. Rounded down to a power of two: on
-      // grid maps (integer edge lengths) every edge then gets the same
-      // spacing, samples on facing walls line up, and corridor midlines come
-      // out exactly straight (merged below).
+    if (automatic) {
       std::vector<double> sorted = lengths;
-      std::sort(sorted.begin(), sorted.end());
-      double short_length = sorted.back(), sum = 0;
-      for (const double len : sorted) {
-        sum += len;
-        if (sum >= 0.1 * total) {
-          short_length = len;
-          break;
-        }
-      }
-      const double wanted = std::clamp(0.5 * short_length, extent / 8192.0, extent / 256.0);
-      h = std::exp2(std::floor(std::log2(wanted)));
+      std::nth_element(sorted.begin(), sorted.begin() + ne / 2, sorted.end());
+      h = power_of_two_below(std::clamp(0.5 * sorted[ne / 2], extent / 8192.0, extent / 256.0));
     }
-    h = std::max({h, total / kMaxSamples, extent * 1e-9, 1e-9});
+    h = std::max(h, finest);
+
+    // Distances to the sampled boundary (for the spacing) and to the
+    // roadmap's own (for the clearance; the same one when the radius is 0).
+    auto walls_of = [&](const FreeSpace& f) {
+      std::vector<std::pair<Vec2, Vec2>> walls;
+      walls.reserve(f.edges().size());
+      for (std::uint32_t e = 0; e < f.edges().size(); ++e)
+        walls.emplace_back(to_world(f.edge_from(e)), to_world(f.edge_to(e)));
+      auto distances = std::make_shared<SegmentDistance>();
+      distances->build(std::move(walls), 2 * h);
+      return distances;
+    };
+    const std::shared_ptr<SegmentDistance> base_walls = walls_of(base);
+    index->walls = &base == &fs ? base_walls : walls_of(fs);
+    const SegmentDistance& wall_distance = *index->walls;
+
+    // Near a narrow place (a one-cell door between long walls) an edge gets
+    // half its distance to the nearest boundary edge it does not touch, so
+    // both sides of the gap are sampled finer than its width.
+    std::vector<double> edge_spacing(ne, h);
+    if (automatic) {
+      for (std::uint32_t e = 0; e < ne; ++e) {
+        const double gap = base_walls->segment_distance(world[edges[e].a], world[edges[e].b], 2 * h, true);
+        if (gap < 2 * h) edge_spacing[e] = std::max(finest, power_of_two_below(0.5 * gap));
+      }
+    }
 
     std::vector<Sample> samples;
     samples.reserve(nl + static_cast<std::size_t>(total / h) + ne + 4 * kFrameSamplesPerSide);
     for (std::uint32_t i = 0; i < nl; ++i) samples.push_back({world[i], i});
     for (std::uint32_t e = 0; e < ne; ++e) {
       const Vec2 a = world[edges[e].a], b = world[edges[e].b];
-      const auto pieces = static_cast<std::uint32_t>(std::ceil(lengths[e] / h));
+      const auto pieces = static_cast<std::uint32_t>(std::ceil(lengths[e] / edge_spacing[e]));
       for (std::uint32_t k = 1; k < pieces; ++k) {
         samples.push_back({a + (static_cast<double>(k) / pieces) * (b - a), nl + e});
       }
     }
-    if (!fs.bounded()) {
+    if (!base.bounded()) {
       const double margin = std::max(0.5 * extent, 8 * h);
       const Vec2 corner[4] = {{lo.x - margin, lo.y - margin},
                               {hi.x + margin, lo.y - margin},
@@ -165,7 +184,7 @@ Status build_clearance_roadmap(std::shared_ptr<const FreeSpace> space, const Roa
       if (fa < nl && edge_has_end(fb, fa)) return false;
       if (fb < nl && edge_has_end(fa, fb)) return false;
       if (fa < nl && fb < nl) {
-        for (std::uint32_t e : fs.incident_edges(fa)) {
+        for (std::uint32_t e : base.incident_edges(fa)) {
           if (edges[e].a == fb || edges[e].b == fb) return false;
         }
       }
@@ -245,14 +264,6 @@ Status build_clearance_roadmap(std::shared_ptr<const FreeSpace> space, const Roa
         vertex_free[v] = fs.classify(vertex[v]).kind == PointContext::Kind::free ? 1 : 0;
       return vertex_free[v] == 1;
     };
-
-    std::vector<std::pair<Vec2, Vec2>> walls;
-    walls.reserve(ne);
-    for (const auto& e : edges) walls.emplace_back(world[e.a], world[e.b]);
-    auto wall_index = std::make_shared<SegmentDistance>();
-    wall_index->build(std::move(walls), 2 * h);
-    const SegmentDistance& wall_distance = *wall_index;
-    index->walls = wall_index;
 
     std::vector<std::vector<std::uint32_t>> adjacent(vertex.size());
     for (const Candidate& c : candidates) {

@@ -121,7 +121,7 @@ double SegmentDistance::point_distance(Vec2 p) const {
   return segment_distance(p, p, std::numeric_limits<double>::infinity());
 }
 
-double SegmentDistance::segment_distance(Vec2 a, Vec2 b, double bound) const {
+double SegmentDistance::segment_distance(Vec2 a, Vec2 b, double bound, bool skip_touching) const {
   double best = std::numeric_limits<double>::infinity();
   if (segments_.empty()) return best;
   // Rings of cells around the midpoint m. After ring k every segment not yet
@@ -133,7 +133,9 @@ double SegmentDistance::segment_distance(Vec2 a, Vec2 b, double bound) const {
   const int max_k = std::max({cx + 1, nx_ - cx, cy + 1, ny_ - cy});
   for (int k = 0; k <= max_k; ++k) {
     for_ring_items(nx_, ny_, offsets_, items_, cx, cy, k, [&](std::uint32_t s) {
-      best = std::min(best, segment_segment_distance(a, b, segments_[s].first, segments_[s].second));
+      const auto& [c, d] = segments_[s];
+      if (skip_touching && (c == a || c == b || d == a || d == b)) return;
+      best = std::min(best, segment_segment_distance(a, b, c, d));
     });
     if (ring_margin(m, origin_, cell_, cx, cy, k) - half >= std::min(best, bound)) break;
   }

@@ -41,7 +41,9 @@ class SegmentDistance {
   double point_distance(Vec2 p) const;
   /// Distance from the segment ab to the nearest segment, when it is below
   /// `bound`; otherwise some value >= bound (the search stops there).
-  double segment_distance(Vec2 a, Vec2 b, double bound) const;
+  /// `skip_touching`: ignore the segments with an end equal to a or b (for ab
+  /// one of the set: the distance to the non-adjacent rest).
+  double segment_distance(Vec2 a, Vec2 b, double bound, bool skip_touching = false) const;
   std::size_t memory_bytes() const;
 
  private:
@@ -103,8 +105,14 @@ void finish_point_roadmap(Roadmap::Impl& impl, std::vector<std::pair<std::uint32
                           std::shared_ptr<PointNodeIndex> index);
 
 /// The maximum-clearance roadmap (GraphKind::clearance) of a free space:
+/// the medial axis of `axis_space` (the free space of radius 0, or `space`
+/// itself when the radius is 0) where it is valid in `space` (the free space
+/// of the agent radius) and clearer than its boundary: the axis of the
+/// inflated region is the original's where the clearance exceeds the radius,
+/// and sampling the original boundary avoids the inflated corners' chords.
 /// `spacing` as WorldDef::clearance_spacing (0 = automatic).
-Status build_clearance_roadmap(std::shared_ptr<const FreeSpace> space, const RoadmapOptions& options,
+Status build_clearance_roadmap(std::shared_ptr<const FreeSpace> space,
+                               std::shared_ptr<const FreeSpace> axis_space, const RoadmapOptions& options,
                                std::uint64_t world_version, double spacing,
                                std::unique_ptr<Roadmap::Impl>* out);
 

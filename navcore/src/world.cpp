@@ -416,9 +416,11 @@ Status NavWorld::roadmap(const RoadmapOptions& options, std::shared_ptr<const Ro
   auto space = impl_->free_space(options.radius, &space_ms);
   std::unique_ptr<Roadmap::Impl> rm;
   const GraphKind kind = options.graph.kind;
+  double axis_ms = 0.0;  // clearance roadmaps of a radius > 0 also use the free space of radius 0
   const Status built =
-      kind == GraphKind::clearance
-          ? detail::build_clearance_roadmap(space, options, impl_->version, impl_->def.clearance_spacing, &rm)
+      kind == GraphKind::clearance ? detail::build_clearance_roadmap(
+                                         space, options.radius > 0 ? impl_->free_space(0.0, &axis_ms) : space,
+                                         options, impl_->version, impl_->def.clearance_spacing, &rm)
       : kind == GraphKind::gabriel || kind == GraphKind::rng
           ? detail::build_waypoint_roadmap(space, options, impl_->version, impl_->waypoints, &rm)
           : detail::build_roadmap(space, options, impl_->version, impl_->def.build_threads, &rm);
