@@ -5,11 +5,11 @@
 // goal n+1.
 #include "search.h"
 
-#include "point_roadmap.h"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "point_roadmap.h"
 
 namespace navcore {
 

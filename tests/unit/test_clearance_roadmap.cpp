@@ -12,6 +12,7 @@
 #include "navcore/delaunay.h"
 #include "navcore/world.h"
 #include "point_roadmap.h"
+#include "search.h"
 
 namespace {
 
@@ -199,6 +200,39 @@ TEST(ClearanceRoadmap, ReachesWhatVisibilityReachesWithValidPaths) {
     }
   }
   EXPECT_GT(found, checked / 2);
+}
+
+TEST(ClearanceRoadmap, SlicedSearchGivesTheUnslicedResult) {
+  std::mt19937 rng(9);
+  const Scene scene = lattice_scene(rng, 40, 14);
+  NavWorld world;
+  ASSERT_TRUE(world.load_scene(scene).is_ok());
+  for (GraphKind kind : {GraphKind::clearance, GraphKind::gabriel}) {
+    std::vector<Vec2> waypoints;
+    for (int i = 0; i < 40; ++i) waypoints.push_back(random_point(rng, 40));
+    std::sort(waypoints.begin(), waypoints.end(),
+              [](Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+    waypoints.erase(std::unique(waypoints.begin(), waypoints.end()), waypoints.end());
+    ASSERT_TRUE(world.set_waypoints(waypoints).is_ok());
+    std::shared_ptr<const Roadmap> rm;
+    ASSERT_TRUE(world.roadmap(kind_options(kind), &rm).is_ok());
+    SearchWorkspace whole_ws, sliced_ws;
+    for (int q = 0; q < 10; ++q) {
+      const PathQuery query{random_point(rng, 40), random_point(rng, 40)};
+      const PathResult whole = find_path(*rm, whole_ws, query);
+      detail::SlicedSearch search;
+      search.begin(*rm, sliced_ws.impl(), query);
+      const std::uint64_t budget = 1 + static_cast<std::uint64_t>(q % 3);
+      for (int steps = 0; !search.finished(); ++steps) {
+        ASSERT_LE(search.step(budget), budget);
+        ASSERT_LT(steps, 100000);
+      }
+      const PathResult sliced = search.result();
+      ASSERT_EQ(sliced.status, whole.status);
+      ASSERT_EQ(sliced.path, whole.path);
+      ASSERT_EQ(sliced.expanded, whole.expanded);
+    }
+  }
 }
 
 TEST(ClearanceRoadmap, UnboundedSceneGoesAroundTheObstacle) {
