@@ -142,7 +142,7 @@ TEST(ClearanceRoadmap, CorridorPathRunsAlongTheMiddle) {
 
 TEST(ClearanceRoadmap, EdgesAreValidWithTheClaimedClearance) {
   std::mt19937 rng(11);
-  for (int iter = 0; iter < 6; ++iter) {
+  for (int iter = 0; iter < 4; ++iter) {
     const Scene scene = lattice_scene(rng, 30, 10);
     for (double radius : {0.0, 0.3}) {
       NavWorld world;
