@@ -88,6 +88,7 @@ struct PathOptions {
   bool no_path = false;
   std::string algorithm = "astar";
   bool snap = false;
+  bool smooth = false;
   std::string build = "expansion";
 };
 
@@ -108,7 +109,10 @@ CLI::App* add_path_command(CLI::App& app, PathOptions* o) {
       ->check(CLI::IsMember({"astar", "dijkstra"}))
       ->capture_default_str();
   cmd->add_flag("--snap", o->snap, "Move a blocked start or goal to the nearest free point");
-  cmd->add_option("--build", o->build, "Visibility-graph builder: expansion, sweep or naive (same graph)")
+  cmd->add_flag("--smooth", o->smooth,
+                "Shortcut the bends of spanner (theta/yao) paths where the straight piece is valid; adds "
+                "\"unsmoothed_length\"");
+  cmd->add_option("--build", o->build, "Roadmap builder: expansion, sweep or naive (same graph)")
       ->check(CLI::IsMember({"expansion", "sweep", "naive"}))
       ->capture_default_str();
   return cmd;
@@ -166,7 +170,7 @@ int load_movingai_input(const PathOptions& o, navcore::NavWorld* world, std::vec
 }
 
 void append_result(std::string* line, const Job& job, const navcore::PathResult& r, double micros,
-                   bool with_path) {
+                   bool with_path, bool smoothed) {
   *line += "{\"id\":";
   *line += job.id_json;
   *line += ",\"status\":";
@@ -176,6 +180,14 @@ void append_result(std::string* line, const Job& job, const navcore::PathResult&
     append_number(line, r.length);
   } else {
     *line += "null";
+  }
+  if (smoothed) {
+    *line += ",\"unsmoothed_length\":";
+    if (r.status == navcore::StatusCode::ok) {
+      append_number(line, r.unsmoothed_length);
+    } else {
+      *line += "null";
+    }
   }
   if (with_path) {
     *line += ",\"path\":[";
@@ -236,11 +248,13 @@ int run_path(const PathOptions& o) {
   for (Job& job : jobs) {
     job.query.algorithm = algorithm;
     job.query.snap_to_free = o.snap;
+    job.query.smooth = o.smooth;
     const auto t0 = std::chrono::steady_clock::now();
     const navcore::PathResult r = navcore::find_path(*roadmap, workspace, job.query);
     const auto t1 = std::chrono::steady_clock::now();
     line.clear();
-    append_result(&line, job, r, std::chrono::duration<double, std::micro>(t1 - t0).count(), !o.no_path);
+    append_result(&line, job, r, std::chrono::duration<double, std::micro>(t1 - t0).count(), !o.no_path,
+                  o.smooth);
     if (!write_out(line)) break;
   }
   if (std::fflush(stdout) != 0 || std::ferror(stdout)) {

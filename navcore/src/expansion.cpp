@@ -10,6 +10,24 @@ namespace navcore::detail {
 
 namespace {
 constexpr double kExactDoubleLimit = 9007199254740992.0;  // 2^53
+
+// A lower bound on the distance from q to the segment ab (fixed-point
+// units): the double computation, shrunk by more than its rounding error.
+double segment_distance_lower_bound(IPoint q, IPoint a, IPoint b) {
+  const double ax = static_cast<double>(a.x - q.x), ay = static_cast<double>(a.y - q.y);
+  const double bx = static_cast<double>(b.x - q.x), by = static_cast<double>(b.y - q.y);
+  const double dx = bx - ax, dy = by - ay;
+  const double len2 = dx * dx + dy * dy;
+  const double t = len2 > 0 ? std::clamp(-(ax * dx + ay * dy) / len2, 0.0, 1.0) : 0.0;
+  const double px = ax + t * dx, py = ay + t * dy;
+  const double scale = std::max({std::fabs(ax), std::fabs(ay), std::fabs(bx), std::fabs(by)});
+  return std::max(0.0, std::sqrt(px * px + py * py) - scale * 1e-12 - 4.0);
+}
+}  // namespace
+
+bool VisibilityMesh::Scratch::later(const Keyed& a, const Keyed& b) {
+  if (a.lower != b.lower) return a.lower > b.lower;
+  return a.item.half_edge > b.item.half_edge;
 }
 
 void VisibilityMesh::build(const FreeSpace& fs) {
@@ -213,6 +231,29 @@ void VisibilityMesh::visible_nodes(const FreeSpace& fs, IPoint q, Scratch& scrat
     }
     return;
   }
+  struct Collect {
+    const std::span<const Location> locs;
+    std::vector<std::uint32_t>& out;
+    void seen(std::uint32_t v) {
+      if (locs[v].hull == HullKind::convex) out.push_back(v);
+    }
+    static bool wanted(IPoint, IPoint, double) { return true; }
+  } collect{locs, out};
+  expand<false>(fs, q, scratch, collect);
+}
+
+bool VisibilityMesh::visible_nodes_best_first(const FreeSpace& fs, IPoint q, Scratch& scratch,
+                                              WindowVisitor& visitor) const {
+  if (std::abs(static_cast<double>(q.x)) >= kExactDoubleLimit ||
+      std::abs(static_cast<double>(q.y)) >= kExactDoubleLimit)
+    return false;
+  expand<true>(fs, q, scratch, visitor);
+  return true;
+}
+
+template <bool kBestFirst, class Visitor>
+void VisibilityMesh::expand(const FreeSpace& fs, IPoint q, Scratch& scratch, Visitor& visitor) const {
+  const auto locs = fs.locations();
   if (scratch.stamp.size() < locs.size()) scratch.stamp.assign(locs.size(), 0);
   if (++scratch.current == 0) {
     std::fill(scratch.stamp.begin(), scratch.stamp.end(), 0);
@@ -220,13 +261,30 @@ void VisibilityMesh::visible_nodes(const FreeSpace& fs, IPoint q, Scratch& scrat
   }
   const std::uint32_t cur = scratch.current;
   auto& stack = scratch.stack;
+  auto& heap = scratch.heap;
   stack.clear();
+  heap.clear();
+  // Best first: windows in order of a lower bound on the distance from q to
+  // anything seen through them (the distance to the window's edge), and only
+  // those the visitor still wants; depth first otherwise.
+  auto push = [&](const Scratch::Item& item) {
+    if constexpr (kBestFirst) {
+      const IPoint a = locs[tri_.triangles[item.half_edge]].p;
+      const IPoint b = locs[tri_.triangles[next_half_edge(item.half_edge)]].p;
+      const double lower = segment_distance_lower_bound(q, a, b);
+      if (!visitor.wanted(item.right, item.left, lower)) return;
+      heap.push_back({lower, item});
+      std::push_heap(heap.begin(), heap.end(), Scratch::later);
+    } else {
+      stack.push_back(item);
+    }
+  };
   auto vertex = [&](std::uint32_t h) { return tri_.triangles[h]; };
   // Reports v the first time; false when it was already reported.
   auto mark = [&](std::uint32_t v) {
     if (scratch.stamp[v] == cur) return false;
     scratch.stamp[v] = cur;
-    if (locs[v].hull == HullKind::convex) out.push_back(v);
+    visitor.seen(v);
     return true;
   };
   // A vertex seen with a clear open segment: report it, and follow the sight
@@ -240,7 +298,7 @@ void VisibilityMesh::visible_nodes(const FreeSpace& fs, IPoint q, Scratch& scrat
   auto open_edge = [&](std::uint32_t h) {
     const std::uint32_t twin = tri_.twins[h];
     if (twin == kNoIndex || tri_.constrained[h]) return;  // hull, or a boundary edge: blocked beyond
-    stack.push_back({twin, sub(locs[vertex(h)].p, q), sub(locs[vertex(next_half_edge(h))].p, q)});
+    push({twin, sub(locs[vertex(h)].p, q), sub(locs[vertex(next_half_edge(h))].p, q)});
   };
 
   const TriangleLocation where = locate_point(tri_, to_world(q), hint_for(q));
@@ -298,15 +356,25 @@ void VisibilityMesh::visible_nodes(const FreeSpace& fs, IPoint q, Scratch& scrat
         if (orient(locs[x].p, locs[y].p, q) >= 0) continue;
         if (fs.segment_interior_clear(q, locs[x].p)) seen(x);
         if (fs.segment_interior_clear(q, locs[y].p)) seen(y);
-        if (!tri_.constrained[h]) stack.push_back({h, sub(locs[y].p, q), sub(locs[x].p, q)});
+        if (!tri_.constrained[h]) push({h, sub(locs[y].p, q), sub(locs[x].p, q)});
       }
       break;
     }
   }
 
-  while (!stack.empty()) {
-    const auto item = stack.back();
-    stack.pop_back();
+  while (kBestFirst ? !heap.empty() : !stack.empty()) {
+    Scratch::Item item;
+    if constexpr (kBestFirst) {
+      std::pop_heap(heap.begin(), heap.end(), Scratch::later);
+      const Scratch::Keyed keyed = heap.back();
+      heap.pop_back();
+      // The visitor may have lost interest since the window was queued.
+      if (!visitor.wanted(keyed.item.right, keyed.item.left, keyed.lower)) continue;
+      item = keyed.item;
+    } else {
+      item = stack.back();
+      stack.pop_back();
+    }
     const std::uint32_t h = item.half_edge;  // x -> y; q looks from its right, y first
     const std::uint32_t c = vertex(prev_half_edge(h));
     const IPoint dc = sub(locs[c].p, q);
@@ -316,7 +384,7 @@ void VisibilityMesh::visible_nodes(const FreeSpace& fs, IPoint q, Scratch& scrat
     auto push_across = [&](std::uint32_t edge, IPoint right, IPoint left) {
       const std::uint32_t twin = tri_.twins[edge];
       if (twin == kNoIndex || tri_.constrained[edge]) return;
-      stack.push_back({twin, right, left});
+      push({twin, right, left});
     };
     if (sr > 0 && sl > 0) {
       // Strictly inside the window: seen through triangle interiors and

@@ -34,18 +34,49 @@ class VisibilityMesh {
       std::uint32_t half_edge;  // entered through this half-edge (its triangle is the new one)
       IPoint right, left;       // open window: strictly counter-clockwise from right to left
     };
+    struct Keyed {
+      double lower;  // lower bound on the distance from q beyond the window (fixed-point units)
+      Item item;
+    };
+    /// Heap order of the best-first expansion: nearest window first, ties by half-edge.
+    static bool later(const Keyed& a, const Keyed& b);
     std::vector<Item> stack;
+    std::vector<Keyed> heap;
     std::vector<std::uint32_t> stamp;
     std::uint32_t current = 0;
+  };
+
+  /// What a best-first expansion reports to and asks of its caller.
+  class WindowVisitor {
+   public:
+    /// Location v is seen from q along a clear open segment (each once).
+    virtual void seen(std::uint32_t v) = 0;
+    /// Should the window strictly counter-clockwise from `right` to `left`
+    /// (directions from q) be looked through, given that everything beyond it
+    /// is at least `lower` away from q (fixed-point units)?
+    virtual bool wanted(IPoint right, IPoint left, double lower) = 0;
+
+   protected:
+    ~WindowVisitor() = default;
   };
 
   /// Every roadmap node w whose open segment from q is clear and leaves q in a
   /// free direction (q itself must not be blocked). Appends nothing twice.
   void visible_nodes(const FreeSpace& fs, IPoint q, Scratch& scratch, std::vector<std::uint32_t>& out) const;
 
+  /// The same expansion, nearest windows first and only through the windows
+  /// the visitor wants; every location seen is reported (not only nodes).
+  /// Windows are skipped, never cut, so a skipped window hides only what lies
+  /// beyond its lower bound. False (nothing done) when q is beyond 2^53.
+  bool visible_nodes_best_first(const FreeSpace& fs, IPoint q, Scratch& scratch,
+                                WindowVisitor& visitor) const;
+
  private:
   // Follows the ray from q through vertex v onwards, reporting the vertices on
   // it while each one lets the ray pass and no boundary edge is crossed.
+  template <bool kBestFirst, class Visitor>
+  void expand(const FreeSpace& fs, IPoint q, Scratch& scratch, Visitor& visitor) const;
+
   template <class Report>
   void walk_ray(const FreeSpace& fs, IPoint q, std::uint32_t v, Report&& report) const;
 

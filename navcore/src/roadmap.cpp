@@ -2,6 +2,8 @@
 #include <algorithm>
 #include <chrono>
 
+#include "cone_roadmap.h"
+#include "navcore/cone_spanner.h"
 #include "roadmap_impl.h"
 #include "visibility.h"
 
@@ -54,44 +56,10 @@ bool Roadmap::path_valid(std::span<const Vec2> path) const {
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
     if (!segment_valid(path[i], path[i + 1])) return false;
   }
-  // At every bend on the boundary one side must be free (CONTRACT.md §3): the
-  // sector on one side between the incoming and outgoing pieces holds no
-  // wedge interior. Equivalently, no wedge pokes strictly into both sides.
   for (std::size_t i = 1; i + 1 < path.size(); ++i) {
-    const detail::IPoint p = detail::to_fixed(path[i]);
-    const auto ctx = fs.classify(p);
-    if (ctx.kind != detail::PointContext::Kind::on_location &&
-        ctx.kind != detail::PointContext::Kind::on_edge)
-      continue;
-    const detail::IPoint in = detail::sub(detail::to_fixed(path[i - 1]), p);
-    const detail::IPoint out = detail::sub(detail::to_fixed(path[i + 1]), p);
-    if (in == detail::IPoint{} || out == detail::IPoint{}) continue;
-    // Side A: directions strictly counter-clockwise from out to in; side B:
-    // from in to out. Two open arcs (a1, a2) and (b1, b2) overlap iff a1 lies
-    // in (b1, b2), b1 lies in (a1, a2), or they start together.
-    auto same_dir = [](detail::IPoint u, detail::IPoint v) {
-      return detail::cross_sign(u, v) == 0 && detail::dot(u.x, u.y, v.x, v.y) > 0;
-    };
-    auto overlaps = [&](detail::IPoint a1, detail::IPoint a2, detail::IPoint b1, detail::IPoint b2) {
-      return detail::strictly_inside_wedge(a1, b1, b2) || detail::strictly_inside_wedge(b1, a1, a2) ||
-             same_dir(a1, b1);
-    };
-    bool a_blocked = false, b_blocked = false;
-    auto mark = [&](detail::IPoint r1, detail::IPoint r2) {
-      if (overlaps(r1, r2, out, in)) a_blocked = true;
-      if (overlaps(r1, r2, in, out)) b_blocked = true;
-    };
-    if (ctx.kind == detail::PointContext::Kind::on_edge) {
-      const detail::IPoint dir = detail::sub(fs.edge_to(ctx.index), fs.edge_from(ctx.index));
-      mark(dir, detail::IPoint{-dir.x, -dir.y});
-    } else {
-      const auto& L = fs.locations()[ctx.index];
-      for (std::uint32_t k = 0; k < L.wedge_count; ++k) {
-        const auto& w = fs.wedges()[L.first_wedge + k];
-        mark(w.r1, w.r2);
-      }
-    }
-    if (a_blocked && b_blocked) return false;
+    if (!detail::bend_valid(fs, detail::to_fixed(path[i - 1]), detail::to_fixed(path[i]),
+                            detail::to_fixed(path[i + 1])))
+      return false;
   }
   return true;
 }
@@ -109,11 +77,49 @@ std::vector<Ring> Roadmap::boundary_rings() const {
 
 namespace detail {
 
+// At a bend on the boundary one side must be free (CONTRACT.md §3): the
+// sector on one side between the incoming and outgoing pieces holds no wedge
+// interior. Equivalently, no wedge pokes strictly into both sides.
+bool bend_valid(const FreeSpace& fs, IPoint prev, IPoint p, IPoint next) {
+  const auto ctx = fs.classify(p);
+  if (ctx.kind != PointContext::Kind::on_location && ctx.kind != PointContext::Kind::on_edge) return true;
+  const IPoint in = sub(prev, p);
+  const IPoint out = sub(next, p);
+  if (in == IPoint{} || out == IPoint{}) return true;
+  // Side A: directions strictly counter-clockwise from out to in; side B:
+  // from in to out. Two open arcs (a1, a2) and (b1, b2) overlap iff a1 lies
+  // in (b1, b2), b1 lies in (a1, a2), or they start together.
+  auto same_dir = [](IPoint u, IPoint v) { return cross_sign(u, v) == 0 && dot(u.x, u.y, v.x, v.y) > 0; };
+  auto overlaps = [&](IPoint a1, IPoint a2, IPoint b1, IPoint b2) {
+    return strictly_inside_wedge(a1, b1, b2) || strictly_inside_wedge(b1, a1, a2) || same_dir(a1, b1);
+  };
+  bool a_blocked = false, b_blocked = false;
+  auto mark = [&](IPoint r1, IPoint r2) {
+    if (overlaps(r1, r2, out, in)) a_blocked = true;
+    if (overlaps(r1, r2, in, out)) b_blocked = true;
+  };
+  if (ctx.kind == PointContext::Kind::on_edge) {
+    const IPoint dir = sub(fs.edge_to(ctx.index), fs.edge_from(ctx.index));
+    mark(dir, IPoint{-dir.x, -dir.y});
+  } else {
+    const auto& L = fs.locations()[ctx.index];
+    for (std::uint32_t k = 0; k < L.wedge_count; ++k) {
+      const auto& w = fs.wedges()[L.first_wedge + k];
+      mark(w.r1, w.r2);
+    }
+  }
+  return !(a_blocked && b_blocked);
+}
+
 Status build_roadmap(std::shared_ptr<const FreeSpace> space, const RoadmapOptions& options,
                      std::uint64_t world_version, unsigned threads, std::unique_ptr<Roadmap::Impl>* out) {
-  if (options.graph.kind != GraphKind::visibility) {
-    return Status::invalid("graph \"" + to_string(options.graph) +
-                           "\" is not available in this build: only \"visibility\" roadmaps are");
+  const bool spanner = options.graph.kind == GraphKind::theta || options.graph.kind == GraphKind::yao;
+  if (!spanner && options.graph.kind != GraphKind::visibility) {
+    return Status::invalid("graph \"" + to_string(options.graph) + "\" is not a roadmap kind");
+  }
+  if (spanner && (options.graph.cones < 2 || options.graph.cones > kMaxCones)) {
+    return Status::invalid("graph \"" + to_string(options.graph) + "\": the cone count must be from 2 to " +
+                           std::to_string(kMaxCones));
   }
   auto impl = std::make_unique<Roadmap::Impl>();
   impl->options = options;
@@ -129,10 +135,27 @@ Status build_roadmap(std::shared_ptr<const FreeSpace> space, const RoadmapOption
     impl->node_world.push_back(to_world(locs[i].p));
   }
   const auto t0 = std::chrono::steady_clock::now();
-  const auto loc_edges = options.method == BuildMethod::naive ? build_visibility_edges_naive(fs)
-                         : options.method == BuildMethod::expansion
-                             ? build_visibility_edges_expansion(fs, threads)
-                             : build_visibility_edges_sweep(fs, threads);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> loc_edges;
+  if (spanner) {
+    impl->taut_pruning = false;
+    impl->cones = options.graph.cones;
+    build_cone_choices(fs, impl->node_location, impl->location_node, options.graph.cones, options.graph.kind,
+                       options.method, threads, &impl->cone_choice);
+    const std::size_t m = static_cast<std::size_t>(options.graph.cones);
+    loc_edges.reserve(impl->cone_choice.size());
+    for (std::size_t k = 0; k < impl->cone_choice.size(); ++k) {
+      const std::uint32_t w = impl->cone_choice[k];
+      if (w == kNoConeNeighbor) continue;
+      const std::uint32_t a = impl->node_location[k / m], b = impl->node_location[w];
+      loc_edges.emplace_back(std::min(a, b), std::max(a, b));
+    }
+    std::sort(loc_edges.begin(), loc_edges.end());
+    loc_edges.erase(std::unique(loc_edges.begin(), loc_edges.end()), loc_edges.end());
+  } else {
+    loc_edges = options.method == BuildMethod::naive       ? build_visibility_edges_naive(fs)
+                : options.method == BuildMethod::expansion ? build_visibility_edges_expansion(fs, threads)
+                                                           : build_visibility_edges_sweep(fs, threads);
+  }
   const auto t1 = std::chrono::steady_clock::now();
   const std::size_t n = impl->node_location.size();
   impl->offsets.assign(n + 1, 0);
@@ -189,9 +212,12 @@ Status build_roadmap(std::shared_ptr<const FreeSpace> space, const RoadmapOption
       impl->lengths[k] = row[k - b].length;
     }
   }
-  impl->depart_side.assign(impl->offsets[n], 0);
-  impl->arrive_side.assign(impl->offsets[n], 0);
-  for (std::size_t u = 0; u < n; ++u) {
+  // The sides serve the taut-successor pruning only.
+  if (impl->taut_pruning) {
+    impl->depart_side.assign(impl->offsets[n], 0);
+    impl->arrive_side.assign(impl->offsets[n], 0);
+  }
+  for (std::size_t u = 0; u < n && impl->taut_pruning; ++u) {
     const Location& from = locs[impl->node_location[u]];
     for (std::uint32_t k = impl->offsets[u]; k < impl->offsets[u + 1]; ++k) {
       const Location& to = locs[impl->node_location[impl->targets[k]]];
@@ -209,7 +235,7 @@ Status build_roadmap(std::shared_ptr<const FreeSpace> space, const RoadmapOption
       fs.memory_bytes() + impl->offsets.capacity() * 4 + impl->targets.capacity() * 4 +
       impl->lengths.capacity() * 8 + impl->node_location.capacity() * 4 + impl->location_node.capacity() * 4 +
       impl->node_point.capacity() * sizeof(IPoint) + impl->node_world.capacity() * sizeof(Vec2) +
-      impl->depart_side.capacity() + impl->arrive_side.capacity();
+      impl->depart_side.capacity() + impl->arrive_side.capacity() + impl->cone_choice.capacity() * 4;
   impl->space = std::move(space);
   *out = std::move(impl);
   return Status::success();

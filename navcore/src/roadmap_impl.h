@@ -30,9 +30,20 @@ struct Roadmap::Impl {
   // hull on the same side and turns towards it (search.cpp prunes the rest).
   std::vector<std::int8_t> depart_side;
   std::vector<std::int8_t> arrive_side;
+  // Visibility graphs only: shortest paths are taut, so the search expands
+  // only taut successors. Spanner paths need not be: every neighbour counts.
+  bool taut_pruning = true;
+  // Θ / Yao: per node and cone, the chosen node (kNoConeNeighbor when the
+  // cone is empty); the edges are their undirected union.
+  int cones = 0;
+  std::vector<std::uint32_t> cone_choice;
 };
 
 namespace detail {
+
+/// Is the bend at p, arriving from prev and leaving to next, valid under
+/// CONTRACT.md §3 (one side free)? Always true away from the boundary.
+bool bend_valid(const FreeSpace& fs, IPoint prev, IPoint p, IPoint next);
 
 /// Builds a roadmap of the given kind over a free space.
 Status build_roadmap(std::shared_ptr<const FreeSpace> space, const RoadmapOptions& options,

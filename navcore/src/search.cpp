@@ -6,8 +6,10 @@
 #include "search.h"
 
 #include <algorithm>
+
 #include <cmath>
 #include <limits>
+#include "cone_roadmap.h"
 
 namespace navcore {
 
@@ -77,6 +79,7 @@ namespace detail {
 void SlicedSearch::finish(StatusCode code, const char* message) {
   result_.status = code;
   if (message) result_.message = message;
+  if (code == StatusCode::ok && result_.unsmoothed_length == 0.0) result_.unsmoothed_length = result_.length;
   result_.expanded = expanded_;
   finished_ = true;
 }
@@ -148,11 +151,21 @@ void SlicedSearch::begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspac
       sweep_visible_nodes(fs, q, ws.sweep, ws.visible);
     }
   };
-  // Join the start: nodes it sees, left in a free direction, tangent at the node.
+  // Whether a join edge between the query point and a node may end at the
+  // node. Visibility graphs: tangent there (fact 2 of free_space.h; no
+  // shortest path uses another). Spanners: arriving outside the node's hull
+  // (cone_roadmap.h), so that the bend is valid; joining every such visible
+  // node (a superset of the query point's own cone choices, and of the nodes
+  // whose cone choice it would be) keeps the stretch guarantee for the query.
+  const bool taut = rm_->taut_pruning;
+  auto joinable = [&](std::uint32_t loc, IPoint node_to_point) {
+    return taut ? fs.passes_through(loc, node_to_point) : outside_hull(locs[loc], node_to_point);
+  };
+  // Join the start: nodes it sees, left in a free direction.
   visible_from(s_);
   for (std::uint32_t loc : ws.visible) {
     const IPoint d = sub(locs[loc].p, s_);
-    if (!fs.direction_free(cs, d) || !fs.passes_through(loc, d)) continue;
+    if (!fs.direction_free(cs, d) || !joinable(loc, IPoint{-d.x, -d.y})) continue;
     ws.start_edges.emplace_back(static_cast<std::uint32_t>(rm_->location_node[loc]),
                                 world_distance(s_, locs[loc].p));
   }
@@ -161,7 +174,7 @@ void SlicedSearch::begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspac
   visible_from(t_);
   for (std::uint32_t loc : ws.visible) {
     const IPoint d = sub(locs[loc].p, t_);
-    if (!fs.direction_free(ct, d) || !fs.passes_through(loc, d)) continue;
+    if (!fs.direction_free(ct, d) || !joinable(loc, IPoint{-d.x, -d.y})) continue;
     const auto node = static_cast<std::uint32_t>(rm_->location_node[loc]);
     ws.goal_length[node] = world_distance(t_, locs[loc].p);
     ws.goal_stamp[node] = stamp_;
@@ -171,6 +184,7 @@ void SlicedSearch::begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspac
     return finish(StatusCode::unreachable, "no path joins the start and the goal");
   }
   astar_ = query.algorithm == SearchAlgorithm::astar;
+  smooth_ = query.smooth;
   ws.g[S_] = 0.0;
   ws.seen_stamp[S_] = stamp_;
   ws.heap.push_back({heuristic(S_), 0.0, S_});
@@ -234,6 +248,12 @@ std::uint64_t SlicedSearch::step(std::uint64_t max_expansions) {
       }
       continue;
     }
+    if (!rm.taut_pruning) {
+      for (std::uint32_t k = rm.offsets[u]; k < rm.offsets[u + 1]; ++k)
+        relax(u, rm.targets[k], rm.lengths[k], 0);
+      if (ws.goal_stamp[u] == stamp_) relax(u, G_, ws.goal_length[u], 0);
+      continue;
+    }
     // Taut successors only: a shortest path bends at u around u's hull, so it
     // leaves with the hull on the side it arrived with, turning towards it. A
     // successor w failing this has d(w) < g(u) + |uw| (the bend at u can be
@@ -284,7 +304,48 @@ void SlicedSearch::finish_found() {
   }
   result_.path.assign(reversed.rbegin(), reversed.rend());
   result_.length = ws.g[G_];
+  result_.unsmoothed_length = result_.length;
+  if (smooth_ && result_.path.size() > 2) smooth_path();
   finish(StatusCode::ok, nullptr);
+}
+
+// Greedy shortcutting: from each kept point, jump to the farthest later point
+// whose straight piece is valid and keeps both bends valid (the one at the
+// kept point, arriving from the previous kept point, and the one at the
+// target, leaving along the original path). The original next point always
+// qualifies (the path so far ends with a validated bend there), so the
+// result is valid and never longer (triangle inequality).
+void SlicedSearch::smooth_path() {
+  const FreeSpace& fs = *fs_;
+  const auto& path = result_.path;
+  const std::size_t last = path.size() - 1;
+  std::vector<IPoint> pts(path.size());
+  pts[0] = s_;
+  pts[last] = t_;
+  for (std::size_t k = 1; k < last; ++k) pts[k] = to_fixed(path[k]);
+  std::vector<std::size_t> kept{0};
+  std::size_t i = 0;
+  while (i < last) {
+    std::size_t next = i + 1;
+    for (std::size_t j = last; j > i + 1; --j) {
+      if (kept.size() >= 2 && !bend_valid(fs, pts[kept[kept.size() - 2]], pts[i], pts[j])) continue;
+      if (j < last && !bend_valid(fs, pts[i], pts[j], pts[j + 1])) continue;
+      if (!fs.segment_valid(pts[i], pts[j])) continue;
+      next = j;
+      break;
+    }
+    kept.push_back(next);
+    i = next;
+  }
+  std::vector<Vec2> smoothed;
+  smoothed.reserve(kept.size());
+  double length = 0.0;
+  for (std::size_t k = 0; k < kept.size(); ++k) {
+    smoothed.push_back(path[kept[k]]);
+    if (k > 0) length += world_distance(pts[kept[k - 1]], pts[kept[k]]);
+  }
+  result_.path = std::move(smoothed);
+  result_.length = length;
 }
 
 }  // namespace detail

@@ -63,6 +63,7 @@ class SlicedSearch {
   void relax(std::uint32_t from, std::uint32_t to, double len, std::int8_t side);
   void finish(StatusCode code, const char* message);
   void finish_found();
+  void smooth_path();
 
   const Roadmap::Impl* rm_ = nullptr;
   const FreeSpace* fs_ = nullptr;
@@ -70,6 +71,7 @@ class SlicedSearch {
   IPoint s_, t_;
   std::uint32_t S_ = 0, G_ = 0, stamp_ = 0;
   bool astar_ = true;
+  bool smooth_ = false;
   bool finished_ = true;
   std::uint64_t expanded_ = 0;
   PathResult result_;

@@ -2,6 +2,7 @@
 #include "visibility.h"
 
 #include "expansion.h"
+#include "parallel.h"
 
 #include <algorithm>
 #include <thread>
@@ -202,8 +203,7 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> edges_from_every_node(const
   for (std::uint32_t i = 0; i < locs.size(); ++i) {
     if (locs[i].hull == HullKind::convex) nodes.push_back(i);
   }
-  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-  threads = std::min<unsigned>(threads, static_cast<unsigned>(std::max<std::size_t>(1, nodes.size() / 64)));
+  threads = worker_count(threads, nodes.size());
   std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> parts(threads);
   auto work = [&](unsigned t) {
     Scratch scratch;
@@ -219,13 +219,7 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> edges_from_every_node(const
       }
     }
   };
-  if (threads == 1) {
-    work(0);
-  } else {
-    std::vector<std::thread> pool;
-    for (unsigned t = 0; t < threads; ++t) pool.emplace_back(work, t);
-    for (auto& th : pool) th.join();
-  }
+  run_on_threads(threads, work);
   std::vector<std::pair<std::uint32_t, std::uint32_t>> all;
   for (auto& part : parts) all.insert(all.end(), part.begin(), part.end());
   std::sort(all.begin(), all.end());

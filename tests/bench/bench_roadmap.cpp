@@ -110,33 +110,6 @@ void print_row(const Row& r) {
   std::fflush(stdout);
 }
 
-// A square world of side L with k random axis-aligned rectangles and rotated
-// triangles (overlaps allowed: they are merged), queries between random free points.
-void generated_scene(int k, std::uint32_t seed, NavWorld& world,
-                     std::vector<std::pair<Vec2, Vec2>>& queries) {
-  std::mt19937 rng(seed);
-  const double L = 20.0 * std::sqrt(static_cast<double>(k));
-  std::uniform_real_distribution<double> pos(0.0, L), size(1.0, 6.0), ang(0.0, 6.283185307179586);
-  world.set_boundary({{0, 0}, {L, 0}, {L, L}, {0, L}});
-  for (int i = 0; i < k; ++i) {
-    const double x = pos(rng), y = pos(rng), w = size(rng), h = size(rng);
-    if (i % 3 == 2) {
-      const double a = ang(rng);
-      world.add_obstacle(ObstacleDef::make_polygon(
-          "t",
-          {{x, y}, {x + w * std::cos(a), y + w * std::sin(a)}, {x - h * std::sin(a), y + h * std::cos(a)}}));
-    } else {
-      world.add_obstacle(ObstacleDef::make_polygon("r", {{x, y}, {x + w, y}, {x + w, y + h}, {x, y + h}}));
-    }
-  }
-  std::shared_ptr<const Roadmap> rm;
-  world.roadmap({}, &rm);
-  while (queries.size() < 500) {
-    const Vec2 a{pos(rng), pos(rng)}, b{pos(rng), pos(rng)};
-    if (!rm->is_blocked(a) && !rm->is_blocked(b)) queries.emplace_back(a, b);
-  }
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -213,7 +186,7 @@ int main(int argc, char** argv) {
     for (int k : {50, 200, 800, 3200}) {
       NavWorld world(def);
       std::vector<std::pair<Vec2, Vec2>> queries;
-      generated_scene(k, 1234u + static_cast<std::uint32_t>(k), world, queries);
+      navcore::bench::generated_scene(k, 1234u + static_cast<std::uint32_t>(k), world, queries);
       print_row(run("gen-" + std::to_string(k), world, queries, csv.is_open() ? &csv : nullptr));
     }
   }

@@ -47,6 +47,12 @@ navcore_cli_test(NAME rooms.dijkstra EXIT 0 ARGS path --scene ${rooms} --algorit
   STATUSES found found unreachable unreachable goal_blocked start_blocked)
 navcore_cli_test(NAME rooms.snap EXIT 0 ARGS path --scene ${rooms} --snap SCENE ${rooms})
 navcore_cli_test(NAME rooms.radius EXIT 0 ARGS path --scene ${rooms} --radius 0.25 SCENE ${rooms})
+navcore_cli_test(NAME rooms.theta EXIT 0 ARGS path --scene ${rooms} --graph theta:12
+  STATUSES found found unreachable unreachable goal_blocked start_blocked)
+navcore_cli_test(NAME rooms.yao EXIT 0 ARGS path --scene ${rooms} --graph yao:8
+  STATUSES found found unreachable unreachable goal_blocked start_blocked)
+navcore_cli_test(NAME rooms.theta.smooth EXIT 0 ARGS path --scene ${rooms} --graph theta:7 --smooth
+  STDOUT "\"unsmoothed_length\":[0-9]" SCENE ${rooms})
 navcore_cli_test(NAME map.small EXIT 0 ARGS path --map ${cli_data}/small.map --scen ${cli_data}/small.map.scen
   STATUSES found found start_blocked)
 navcore_cli_test(NAME map.small.lattice EXIT 0
@@ -71,6 +77,8 @@ navcore_cli_test(NAME bad.self_intersecting EXIT 2 ARGS path --scene ${cli_data}
   STDERR "self_intersecting.json: obstacle 1 \\(\"crate-1\"\\): self-intersecting polygon \\(edges 0 and 2 cross\\)")
 navcore_cli_test(NAME bad.query_out_of_range EXIT 2 ARGS path --scene ${cli_data}/query_out_of_range.json
   STDERR "query_out_of_range.json: query 0 \\(\"q\"\\): goal coordinate is out of range")
+navcore_cli_test(NAME bad.graph EXIT 2 ARGS path --scene ${rooms} --graph theta:1
+  STDERR "--graph: graph \"theta:1\": the cone count M must be an integer from 2 to 1024")
 navcore_cli_test(NAME bad.missing_file EXIT 2 ARGS path --scene ${cli_data}/no_such_file.json
   STDERR "no_such_file.json: cannot open")
 navcore_cli_test(NAME bad.directory EXIT 2 ARGS path --scene ${cli_data} STDERR "data: cannot read")

@@ -101,18 +101,24 @@ struct PathQuery {
   /// Move a blocked start or goal to the nearest free point (on the blocked
   /// region's boundary) instead of failing with start_blocked / goal_blocked.
   bool snap_to_free = false;
+  /// Shortcut bends of the found path where the straight piece is valid
+  /// (greedy, farthest first; every bend kept valid). Shortest paths on the
+  /// visibility graph are already taut, so this serves the spanners (theta,
+  /// yao). Off by default; the length before smoothing is reported.
+  bool smooth = false;
 };
 
 /// The answer to a path request.
 struct PathResult {
   /// ok ("found"), unreachable, start_blocked, goal_blocked, invalid_input.
   StatusCode status = StatusCode::invalid_input;
-  std::string message;                ///< why, when status is not ok
-  double length = 0.0;                ///< Euclidean length of `path` [Units: world]
-  std::vector<Vec2> path;             ///< start, bends..., goal (start == goal: one point)
-  std::uint64_t expanded = 0;         ///< search node expansions
-  Vec2 start_used;                    ///< the start after snapping (== start otherwise)
-  Vec2 goal_used;                     ///< the goal after snapping
+  std::string message;             ///< why, when status is not ok
+  double length = 0.0;             ///< Euclidean length of `path` [Units: world]
+  double unsmoothed_length = 0.0;  ///< the roadmap path's length before smoothing (== length unless smoothed)
+  std::vector<Vec2> path;          ///< start, bends..., goal (start == goal: one point)
+  std::uint64_t expanded = 0;      ///< search node expansions
+  Vec2 start_used;                 ///< the start after snapping (== start otherwise)
+  Vec2 goal_used;                  ///< the goal after snapping
   std::uint64_t roadmap_version = 0;  ///< the world version the roadmap was built from
 };
 
