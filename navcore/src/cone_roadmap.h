@@ -26,9 +26,16 @@
 #include <span>
 #include <vector>
 
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
 #include "cone_exact.h"
+#include "expansion.h"
 #include "free_space.h"
+#include "navcore/cone_spanner.h"
 #include "navcore/world.h"
+#include "visibility.h"
 
 namespace navcore::detail {
 
@@ -42,6 +49,139 @@ bool cone_visible_naive(const FreeSpace& fs, std::uint32_t u, std::uint32_t v);
 
 /// Exact choice inside cone `cone` of `apex`: is candidate a preferred to b?
 bool cone_prefers(const ConeFrame& frame, GraphKind kind, int cone, IPoint apex, IPoint a, IPoint b);
+
+// A monotone stand-in for the angle of (dx, dy), in [0, 4).
+inline double pseudo_angle(double dx, double dy) {
+  const double t = dy / (std::fabs(dx) + std::fabs(dy));
+  if (dx >= 0) return dy >= 0 ? t : 4.0 + t;
+  return 2.0 - t;
+}
+
+/// The cone choices of one apex (a roadmap node, or a query point), filled
+/// from the locations it sees; reusable from apex to apex.
+class ConeChooser {
+ public:
+  ConeChooser(const FreeSpace& fs, std::span<const std::int32_t> location_node, const ConeFrame& frame,
+              GraphKind kind)
+      : fs_(fs), location_node_(location_node), frame_(frame), kind_(kind) {
+    const int m = frame.cones();
+    best_.assign(static_cast<std::size_t>(m), kNoConeNeighbor);
+    key_.assign(static_cast<std::size_t>(m), 0.0);
+    const double half_cone = std::numbers::pi / m;
+    // Θ keys are projections onto the bisector, at least |d|·cos(π/M) in the cone.
+    key_per_distance_ = kind == GraphKind::theta ? std::cos(half_cone) : 1.0;
+    for (int i = 0; i < m; ++i) {
+      const double a = 2.0 * std::numbers::pi * i / m;
+      boundary_angle_.push_back(i == 0 ? 0.0 : pseudo_angle(std::cos(a), std::sin(a)));
+    }
+  }
+
+  /// Starts over for the node at `apex_location`.
+  void reset(std::uint32_t apex_location) {
+    apex_ = apex_location;
+    q_ = fs_.locations()[apex_location].p;
+    std::fill(best_.begin(), best_.end(), kNoConeNeighbor);
+  }
+  /// Starts over for a query point (not blocked); competitors must be
+  /// reached from it in a free direction.
+  void reset(const PointContext& at) {
+    apex_ = kNoConeNeighbor;
+    at_ = at;
+    q_ = at.p;
+    std::fill(best_.begin(), best_.end(), kNoConeNeighbor);
+  }
+
+  /// Offers location v as a competitor (ignored unless it is a node that is
+  /// cone-visible by the hull conditions; the caller guarantees the segment).
+  void offer(std::uint32_t v) {
+    if (v == apex_ || location_node_[v] < 0) return;
+    const auto locs = fs_.locations();
+    const IPoint d = sub(locs[v].p, q_);
+    const bool leaves = apex_ == kNoConeNeighbor ? fs_.direction_free(at_, d) : outside_hull(locs[apex_], d);
+    if (!leaves || !outside_hull(locs[v], IPoint{-d.x, -d.y})) return;
+    const int i = exact_cone(d);
+    auto& slot = best_[static_cast<std::size_t>(i)];
+    if (slot != kNoConeNeighbor && !cone_prefers(frame_, kind_, i, q_, locs[v].p, locs[slot].p)) return;
+    slot = v;
+    key_[static_cast<std::size_t>(i)] = key_of(i, d);
+  }
+
+  /// May anything at distance >= lower in the directions strictly between
+  /// right and left (counter-clockwise, under 180°) still beat a choice?
+  bool wanted(IPoint right, IPoint left, double lower) const {
+    const int m = frame_.cones();
+    // Anything beyond has a key of at least this; the margin covers the
+    // rounding of the stored keys, so a skipped window never held a winner
+    // (nor a tie: the comparison is strict).
+    const double threshold = lower * key_per_distance_ * (1.0 - 1e-9);
+    // The cones the open window meets: from the cone of its right ray
+    // (directions just after a ray on a boundary are in the cone that
+    // boundary starts) to the cone of its left ray (inclusive, which is
+    // conservative when that ray starts a cone). Exact: a widened range
+    // would keep the cones inside the apex's own hull, which never get a
+    // competitor, and with them every window grazing the apex's walls.
+    const int first = exact_cone(right), last = exact_cone(left);
+    const int span = ((last - first) % m + m) % m + 1;
+    for (int k = 0; k < span; ++k) {
+      const int i = (first + k) % m;
+      const std::size_t s = static_cast<std::size_t>(i);
+      if (best_[s] == kNoConeNeighbor || !(key_[s] < threshold)) return true;
+    }
+    return false;
+  }
+
+  /// The chosen location per cone (kNoConeNeighbor for an empty cone).
+  std::span<const std::uint32_t> chosen_locations() const { return best_; }
+
+  /// Writes the choices as node indices.
+  void store(std::uint32_t* row) const {
+    for (std::size_t i = 0; i < best_.size(); ++i)
+      row[i] = best_[i] == kNoConeNeighbor ? kNoConeNeighbor
+                                           : static_cast<std::uint32_t>(location_node_[best_[i]]);
+  }
+
+ private:
+  double key_of(int i, IPoint d) const {
+    const double dx = static_cast<double>(d.x), dy = static_cast<double>(d.y);
+    if (kind_ == GraphKind::theta) {
+      const ConeDirection& b = frame_.bisector(i);
+      return dx * b.c + dy * b.s;
+    }
+    return std::hypot(dx, dy);
+  }
+  // The cone of the non-zero direction d: a guess by a monotone
+  // pseudo-angle (off by at most one cone), confirmed exactly.
+  int exact_cone(IPoint d) const {
+    const double a = pseudo_angle(static_cast<double>(d.x), static_cast<double>(d.y));
+    const auto it = std::upper_bound(boundary_angle_.begin(), boundary_angle_.end(), a);
+    const int m = frame_.cones();
+    const int guess = std::max(0, static_cast<int>(it - boundary_angle_.begin()) - 1);
+    for (int delta : {0, -1, 1}) {
+      const int i = (guess + delta + m) % m;
+      if (frame_.in_cone(i, d.x, d.y)) return i;
+    }
+    return frame_.cone_of(d.x, d.y);
+  }
+
+  const FreeSpace& fs_;
+  std::span<const std::int32_t> location_node_;
+  const ConeFrame& frame_;
+  GraphKind kind_;
+  double key_per_distance_ = 1.0;
+  std::uint32_t apex_ = 0;  // location, or kNoConeNeighbor for a query point
+  PointContext at_;
+  IPoint q_;
+  std::vector<double> boundary_angle_;  // pseudo-angle of each cone's clockwise boundary, increasing
+  std::vector<std::uint32_t> best_;     // location index per cone
+  std::vector<double> key_;             // the choice's projection (Θ) or distance (Yao), fixed-point units
+};
+
+/// The cone choices of a query point q (not blocked; `at` = fs.classify(q)):
+/// the locations of the nodes chosen in its cones, by the best-first
+/// expansion (or the sweep beyond the triangulation's range). Appends to `out`.
+void query_point_cone_choices(const FreeSpace& fs, ConeChooser& chooser, const PointContext& at,
+                              VisibilityMesh::Scratch& mesh_scratch, SweepScratch& sweep_scratch,
+                              std::vector<std::uint32_t>& seen, std::vector<std::uint32_t>& out);
 
 /// Per node u (index into `node_location`) and cone i, the chosen node index
 /// at out[u * cones + i], or kNoConeNeighbor for an empty cone.

@@ -291,7 +291,17 @@ void VisibilityMesh::expand(const FreeSpace& fs, IPoint q, Scratch& scratch, Vis
   // line beyond it if the location lets it pass.
   auto seen = [&](std::uint32_t v) {
     if (!mark(v)) return;
-    if (fs.passes_through(v, sub(locs[v].p, q))) walk_ray(fs, q, v, mark);
+    if (!fs.passes_through(v, sub(locs[v].p, q))) return;
+    if constexpr (kBestFirst) {
+      // Along the ray, each vertex is farther than the last: stop where the
+      // visitor no longer wants anything in that direction.
+      const IPoint d = sub(locs[v].p, q);
+      walk_ray(fs, q, v, [&](std::uint32_t w) {
+        return visitor.wanted(d, d, segment_distance_lower_bound(q, locs[w].p, locs[w].p)) && mark(w);
+      });
+    } else {
+      walk_ray(fs, q, v, mark);
+    }
   };
   // The window of triangle edge u -> v with q on its left: beyond it, q looks
   // strictly counter-clockwise from u to v.

@@ -139,6 +139,7 @@ Status build_roadmap(std::shared_ptr<const FreeSpace> space, const RoadmapOption
   if (spanner) {
     impl->taut_pruning = false;
     impl->cones = options.graph.cones;
+    impl->cone_frame = std::make_shared<const ConeFrame>(options.graph.cones);
     build_cone_choices(fs, impl->node_location, impl->location_node, options.graph.cones, options.graph.kind,
                        options.method, threads, &impl->cone_choice);
     const std::size_t m = static_cast<std::size_t>(options.graph.cones);

@@ -9,6 +9,9 @@
 #include "navcore/world.h"
 
 namespace navcore {
+namespace detail {
+class ConeFrame;
+}
 
 struct Roadmap::Impl {
   RoadmapOptions options;
@@ -37,6 +40,7 @@ struct Roadmap::Impl {
   // cone is empty); the edges are their undirected union.
   int cones = 0;
   std::vector<std::uint32_t> cone_choice;
+  std::shared_ptr<const detail::ConeFrame> cone_frame;  // the cones' exact directions
 };
 
 namespace detail {

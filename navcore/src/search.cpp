@@ -154,20 +154,39 @@ void SlicedSearch::begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspac
   // Whether a join edge between the query point and a node may end at the
   // node. Visibility graphs: tangent there (fact 2 of free_space.h; no
   // shortest path uses another). Spanners: arriving outside the node's hull
-  // (cone_roadmap.h), so that the bend is valid; joining every such visible
-  // node (a superset of the query point's own cone choices, and of the nodes
-  // whose cone choice it would be) keeps the stretch guarantee for the query.
+  // (cone_roadmap.h), so that the bend is valid.
   const bool taut = rm_->taut_pruning;
   auto joinable = [&](std::uint32_t loc, IPoint node_to_point) {
     return taut ? fs.passes_through(loc, node_to_point) : outside_hull(locs[loc], node_to_point);
   };
-  // Join the start: nodes it sees, left in a free direction.
-  visible_from(s_);
-  for (std::uint32_t loc : ws.visible) {
-    const IPoint d = sub(locs[loc].p, s_);
-    if (!fs.direction_free(cs, d) || !joinable(loc, IPoint{-d.x, -d.y})) continue;
-    ws.start_edges.emplace_back(static_cast<std::uint32_t>(rm_->location_node[loc]),
-                                world_distance(s_, locs[loc].p));
+  if (taut) {
+    // Join the start: nodes it sees, left in a free direction.
+    visible_from(s_);
+    for (std::uint32_t loc : ws.visible) {
+      const IPoint d = sub(locs[loc].p, s_);
+      if (!fs.direction_free(cs, d) || !joinable(loc, IPoint{-d.x, -d.y})) continue;
+      ws.start_edges.emplace_back(static_cast<std::uint32_t>(rm_->location_node[loc]),
+                                  world_distance(s_, locs[loc].p));
+    }
+  } else {
+    // Spanners: the start's own cone choices among the nodes (the goal is
+    // not among its competitors: a visible goal was answered above), found
+    // by the cone-pruned expansion, so only the nearby visible region is
+    // paid for. The goal below is joined to every node that sees it, which
+    // includes every node whose cone choice it would be. Together the
+    // query's graph contains the Θ / Yao graph of nodes + start + goal on
+    // every edge a path towards the goal uses, so the stretch bound holds
+    // for this query's own path (by the induction of cone_roadmap.h).
+    ConeChooser chooser(fs, rm_->location_node, *rm_->cone_frame, rm_->options.graph.kind);
+    PointContext at = cs;
+    at.p = s_;
+    ws.visible.clear();
+    std::vector<std::uint32_t> swept;  // used only beyond the triangulation's range
+    query_point_cone_choices(fs, chooser, at, ws.expansion, ws.sweep, swept, ws.visible);
+    for (std::uint32_t loc : ws.visible) {
+      ws.start_edges.emplace_back(static_cast<std::uint32_t>(rm_->location_node[loc]),
+                                  world_distance(s_, locs[loc].p));
+    }
   }
   // Join the goal the same way, as a per-node edge table.
   std::size_t goal_links = 0;
