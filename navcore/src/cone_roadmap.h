@@ -147,7 +147,7 @@ class ConeChooser {
       const ConeDirection& b = frame_.bisector(i);
       return dx * b.c + dy * b.s;
     }
-    return std::hypot(dx, dy);
+    return std::sqrt(dx * dx + dy * dy);
   }
   // The cone of the non-zero direction d: a guess by a monotone
   // pseudo-angle (off by at most one cone), confirmed exactly.

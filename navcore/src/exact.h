@@ -62,7 +62,10 @@ inline i128 dist2(IPoint a, IPoint b) {
 
 /// Euclidean distance in world units (rounded once per coordinate and once by sqrt).
 inline double world_distance(IPoint a, IPoint b) {
-  return std::hypot(static_cast<double>(b.x - a.x), static_cast<double>(b.y - a.y)) / kFixedPointScale;
+  // Differences below 2^62 square to below 2^124: far inside double range, so
+  // plain sqrt (much faster than hypot) loses nothing.
+  const double dx = static_cast<double>(b.x - a.x), dy = static_cast<double>(b.y - a.y);
+  return std::sqrt(dx * dx + dy * dy) / kFixedPointScale;
 }
 
 /// True when c lies strictly between a and b on the segment ab (assumes orient(a,b,c) == 0).

@@ -212,7 +212,10 @@ void SlicedSearch::begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspac
 double SlicedSearch::heuristic(std::uint32_t v) const {
   if (!astar_ || v == G_ || v == S_) return 0.0;  // the virtual nodes have no roadmap position
   const Vec2 p = rm_->node_world[v];
-  return std::hypot(p.x - result_.goal_used.x, p.y - result_.goal_used.y);
+  // sqrt of the sum of squares, not hypot: a tenth of the query time on the
+  // maps, and no overflow is possible below |coordinate| = 1e9.
+  const double dx = p.x - result_.goal_used.x, dy = p.y - result_.goal_used.y;
+  return std::sqrt(dx * dx + dy * dy);
 }
 
 // Min-heap on f, ties to the larger g (deeper first), then the smaller node
