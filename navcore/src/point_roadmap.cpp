@@ -251,6 +251,7 @@ void finish_point_roadmap(Roadmap::Impl& impl, std::vector<std::pair<std::uint32
     impl.targets[fill[a]] = b;
     impl.lengths[fill[a]++] = world_distance(impl.node_point[a], impl.node_point[b]);
   }
+  impl.taut_pruning = false;  // free points: no hull to wrap around, every neighbour counts
   index->build(impl.node_world);
   impl.stats.ring_vertices = impl.space->locations().size();
   impl.stats.ring_edges = impl.space->edges().size();

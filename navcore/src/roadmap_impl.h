@@ -10,8 +10,9 @@
 
 namespace navcore {
 namespace detail {
+class ConeFrame;
 struct PointNodeIndex;
-}
+}  // namespace detail
 
 struct Roadmap::Impl {
   RoadmapOptions options;
@@ -33,14 +34,26 @@ struct Roadmap::Impl {
   // hull on the same side and turns towards it (search.cpp prunes the rest).
   std::vector<std::int8_t> depart_side;
   std::vector<std::int8_t> arrive_side;
+  // Visibility graphs only: shortest paths are taut, so the search expands
+  // only taut successors. Spanner paths need not be: every neighbour counts.
+  bool taut_pruning = true;
+  // Θ / Yao: per node and cone, the chosen node (kNoConeNeighbor when the
+  // cone is empty); the edges are their undirected union.
+  int cones = 0;
+  std::vector<std::uint32_t> cone_choice;
+  std::shared_ptr<const detail::ConeFrame> cone_frame;  // the cones' exact directions
   // Set for roadmaps whose nodes are free points rather than convex
   // locations (clearance, gabriel, rng; point_roadmap.h): start and goal join
-  // them by exact segment tests, the search relaxes every neighbour (no taut
-  // pruning), and node_location, location_node and the side arrays stay empty.
+  // them by exact segment tests, taut_pruning is off (every neighbour counts),
+  // and node_location, location_node and the side arrays stay empty.
   std::shared_ptr<const detail::PointNodeIndex> point_nodes;
 };
 
 namespace detail {
+
+/// Is the bend at p, arriving from prev and leaving to next, valid under
+/// CONTRACT.md §3 (one side free)? Always true away from the boundary.
+bool bend_valid(const FreeSpace& fs, IPoint prev, IPoint p, IPoint next);
 
 /// Builds a roadmap of the given kind over a free space.
 Status build_roadmap(std::shared_ptr<const FreeSpace> space, const RoadmapOptions& options,

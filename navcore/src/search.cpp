@@ -6,8 +6,10 @@
 #include "search.h"
 
 #include <algorithm>
+
 #include <cmath>
 #include <limits>
+#include "cone_roadmap.h"
 
 #include "point_roadmap.h"
 
@@ -79,6 +81,7 @@ namespace detail {
 void SlicedSearch::finish(StatusCode code, const char* message) {
   result_.status = code;
   if (message) result_.message = message;
+  if (code == StatusCode::ok && result_.unsmoothed_length == 0.0) result_.unsmoothed_length = result_.length;
   result_.expanded = expanded_;
   finished_ = true;
 }
@@ -142,6 +145,8 @@ void SlicedSearch::begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspac
   G_ = static_cast<std::uint32_t>(n + 1);
   astar_ = query.algorithm == SearchAlgorithm::astar;
   if (point_nodes) {
+    // Smoothing would pull a clearance path back to the walls: waypoint graphs only.
+    smooth_ = query.smooth && point_nodes->direct_first;
     // Free-point nodes (point_roadmap.h): join the nearest visible ones. A
     // clearance roadmap also takes the straight segment when an end cannot join.
     join_point_nodes(*rm_, s_, ws.join_candidates, ws.start_edges);
@@ -175,20 +180,49 @@ void SlicedSearch::begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspac
       sweep_visible_nodes(fs, q, ws.sweep, ws.visible);
     }
   };
-  // Join the start: nodes it sees, left in a free direction, tangent at the node.
-  visible_from(s_);
-  for (std::uint32_t loc : ws.visible) {
-    const IPoint d = sub(locs[loc].p, s_);
-    if (!fs.direction_free(cs, d) || !fs.passes_through(loc, d)) continue;
-    ws.start_edges.emplace_back(static_cast<std::uint32_t>(rm_->location_node[loc]),
-                                world_distance(s_, locs[loc].p));
+  // Whether a join edge between the query point and a node may end at the
+  // node. Visibility graphs: tangent there (fact 2 of free_space.h; no
+  // shortest path uses another). Spanners: arriving outside the node's hull
+  // (cone_roadmap.h), so that the bend is valid.
+  const bool taut = rm_->taut_pruning;
+  auto joinable = [&](std::uint32_t loc, IPoint node_to_point) {
+    return taut ? fs.passes_through(loc, node_to_point) : outside_hull(locs[loc], node_to_point);
+  };
+  if (taut) {
+    // Join the start: nodes it sees, left in a free direction.
+    visible_from(s_);
+    for (std::uint32_t loc : ws.visible) {
+      const IPoint d = sub(locs[loc].p, s_);
+      if (!fs.direction_free(cs, d) || !joinable(loc, IPoint{-d.x, -d.y})) continue;
+      ws.start_edges.emplace_back(static_cast<std::uint32_t>(rm_->location_node[loc]),
+                                  world_distance(s_, locs[loc].p));
+    }
+  } else {
+    // Spanners: the start's own cone choices among the nodes (the goal is
+    // not among its competitors: a visible goal was answered above), found
+    // by the cone-pruned expansion, so only the nearby visible region is
+    // paid for. The goal below is joined to every node that sees it, which
+    // includes every node whose cone choice it would be. Together the
+    // query's graph contains the Θ / Yao graph of nodes + start + goal on
+    // every edge a path towards the goal uses, so the stretch bound holds
+    // for this query's own path (by the induction of cone_roadmap.h).
+    ConeChooser chooser(fs, rm_->location_node, *rm_->cone_frame, rm_->options.graph.kind);
+    PointContext at = cs;
+    at.p = s_;
+    ws.visible.clear();
+    std::vector<std::uint32_t> swept;  // used only beyond the triangulation's range
+    query_point_cone_choices(fs, chooser, at, ws.expansion, ws.sweep, swept, ws.visible);
+    for (std::uint32_t loc : ws.visible) {
+      ws.start_edges.emplace_back(static_cast<std::uint32_t>(rm_->location_node[loc]),
+                                  world_distance(s_, locs[loc].p));
+    }
   }
   // Join the goal the same way, as a per-node edge table.
   std::size_t goal_links = 0;
   visible_from(t_);
   for (std::uint32_t loc : ws.visible) {
     const IPoint d = sub(locs[loc].p, t_);
-    if (!fs.direction_free(ct, d) || !fs.passes_through(loc, d)) continue;
+    if (!fs.direction_free(ct, d) || !joinable(loc, IPoint{-d.x, -d.y})) continue;
     const auto node = static_cast<std::uint32_t>(rm_->location_node[loc]);
     ws.goal_length[node] = world_distance(t_, locs[loc].p);
     ws.goal_stamp[node] = stamp_;
@@ -197,6 +231,7 @@ void SlicedSearch::begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspac
   if (ws.start_edges.empty() || goal_links == 0) {
     return finish(StatusCode::unreachable, "no path joins the start and the goal");
   }
+  smooth_ = query.smooth;
   ws.g[S_] = 0.0;
   ws.seen_stamp[S_] = stamp_;
   ws.heap.push_back({heuristic(S_), 0.0, S_});
@@ -205,7 +240,10 @@ void SlicedSearch::begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspac
 double SlicedSearch::heuristic(std::uint32_t v) const {
   if (!astar_ || v == G_ || v == S_) return 0.0;  // the virtual nodes have no roadmap position
   const Vec2 p = rm_->node_world[v];
-  return std::hypot(p.x - result_.goal_used.x, p.y - result_.goal_used.y);
+  // sqrt of the sum of squares, not hypot: a tenth of the query time on the
+  // maps, and no overflow is possible below |coordinate| = 1e9.
+  const double dx = p.x - result_.goal_used.x, dy = p.y - result_.goal_used.y;
+  return std::sqrt(dx * dx + dy * dy);
 }
 
 // Min-heap on f, ties to the larger g (deeper first), then the smaller node
@@ -262,7 +300,7 @@ std::uint64_t SlicedSearch::step(std::uint64_t max_expansions) {
       }
       continue;
     }
-    if (rm.point_nodes) {  // plain A*: every neighbour
+    if (!rm.taut_pruning) {
       for (std::uint32_t k = rm.offsets[u]; k < rm.offsets[u + 1]; ++k)
         relax(u, rm.targets[k], rm.lengths[k], 0);
       if (ws.goal_stamp[u] == stamp_) relax(u, G_, ws.goal_length[u], 0);
@@ -318,7 +356,48 @@ void SlicedSearch::finish_found() {
   }
   result_.path.assign(reversed.rbegin(), reversed.rend());
   result_.length = ws.g[G_];
+  result_.unsmoothed_length = result_.length;
+  if (smooth_ && result_.path.size() > 2) smooth_path();
   finish(StatusCode::ok, nullptr);
+}
+
+// Greedy shortcutting: from each kept point, jump to the farthest later point
+// whose straight piece is valid and keeps both bends valid (the one at the
+// kept point, arriving from the previous kept point, and the one at the
+// target, leaving along the original path). The original next point always
+// qualifies (the path so far ends with a validated bend there), so the
+// result is valid and never longer (triangle inequality).
+void SlicedSearch::smooth_path() {
+  const FreeSpace& fs = *fs_;
+  const auto& path = result_.path;
+  const std::size_t last = path.size() - 1;
+  std::vector<IPoint> pts(path.size());
+  pts[0] = s_;
+  pts[last] = t_;
+  for (std::size_t k = 1; k < last; ++k) pts[k] = to_fixed(path[k]);
+  std::vector<std::size_t> kept{0};
+  std::size_t i = 0;
+  while (i < last) {
+    std::size_t next = i + 1;
+    for (std::size_t j = last; j > i + 1; --j) {
+      if (kept.size() >= 2 && !bend_valid(fs, pts[kept[kept.size() - 2]], pts[i], pts[j])) continue;
+      if (j < last && !bend_valid(fs, pts[i], pts[j], pts[j + 1])) continue;
+      if (!fs.segment_valid(pts[i], pts[j])) continue;
+      next = j;
+      break;
+    }
+    kept.push_back(next);
+    i = next;
+  }
+  std::vector<Vec2> smoothed;
+  smoothed.reserve(kept.size());
+  double length = 0.0;
+  for (std::size_t k = 0; k < kept.size(); ++k) {
+    smoothed.push_back(path[kept[k]]);
+    if (k > 0) length += world_distance(pts[kept[k - 1]], pts[kept[k]]);
+  }
+  result_.path = std::move(smoothed);
+  result_.length = length;
 }
 
 }  // namespace detail

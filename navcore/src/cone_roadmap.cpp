@@ -1,0 +1,105 @@
+// cone_roadmap.cpp: constrained Θ / Yao cone choices (see cone_roadmap.h).
+#include "cone_roadmap.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "expansion.h"
+#include "navcore/cone_spanner.h"
+#include "parallel.h"
+#include "visibility.h"
+
+namespace navcore::detail {
+
+bool outside_hull(const Location& L, IPoint d) {
+  if (L.hull != HullKind::convex) return false;
+  return !strictly_inside_wedge(d, L.hull_start, L.hull_end);
+}
+
+bool cone_visible_naive(const FreeSpace& fs, std::uint32_t u, std::uint32_t v) {
+  const auto locs = fs.locations();
+  if (u == v) return false;
+  const IPoint d = sub(locs[v].p, locs[u].p);
+  if (!outside_hull(locs[u], d) || !outside_hull(locs[v], IPoint{-d.x, -d.y})) return false;
+  return fs.segment_interior_clear_naive(locs[u].p, locs[v].p);
+}
+
+bool cone_prefers(const ConeFrame& frame, GraphKind kind, int cone, IPoint apex, IPoint a, IPoint b) {
+  if (kind == GraphKind::theta) return compare_by(frame.bisector(cone), frame.bisector_cw(cone), a, b) < 0;
+  const IPoint da = sub(a, apex), db = sub(b, apex);
+  const i128 d2a = static_cast<i128>(da.x) * da.x + static_cast<i128>(da.y) * da.y;
+  const i128 d2b = static_cast<i128>(db.x) * db.x + static_cast<i128>(db.y) * db.y;
+  if (d2a != d2b) return d2a < d2b;
+  return compare_by(frame.boundary_normal(cone), frame.boundary(cone), a, b) < 0;
+}
+
+namespace {
+
+// Adapts ConeChooser to the triangular expansion's visitor interface.
+class ExpansionVisitor final : public VisibilityMesh::WindowVisitor {
+ public:
+  explicit ExpansionVisitor(ConeChooser& choices) : choices_(choices) {}
+  void seen(std::uint32_t v) override { choices_.offer(v); }
+  bool wanted(IPoint right, IPoint left, double lower) override {
+    return choices_.wanted(right, left, lower);
+  }
+
+ private:
+  ConeChooser& choices_;
+};
+
+}  // namespace
+
+void query_point_cone_choices(const FreeSpace& fs, ConeChooser& chooser, const PointContext& at,
+                              VisibilityMesh::Scratch& mesh_scratch, SweepScratch& sweep_scratch,
+                              std::vector<std::uint32_t>& seen, std::vector<std::uint32_t>& out) {
+  chooser.reset(at);
+  ExpansionVisitor visitor(chooser);
+  const VisibilityMesh* mesh = fs.mesh();
+  if (mesh == nullptr || !mesh->visible_nodes_best_first(fs, at.p, mesh_scratch, visitor)) {
+    sweep_visible_nodes(fs, at.p, sweep_scratch, seen);
+    for (std::uint32_t v : seen) chooser.offer(v);
+  }
+  for (std::uint32_t loc : chooser.chosen_locations()) {
+    if (loc != kNoConeNeighbor) out.push_back(loc);
+  }
+}
+
+void build_cone_choices(const FreeSpace& fs, std::span<const std::uint32_t> node_location,
+                        std::span<const std::int32_t> location_node, int cones, GraphKind kind,
+                        BuildMethod method, unsigned threads, std::vector<std::uint32_t>* out) {
+  const std::size_t n = node_location.size(), m = static_cast<std::size_t>(cones);
+  out->assign(n * m, kNoConeNeighbor);
+  if (n < 2) return;
+  const ConeFrame frame(cones);
+  const VisibilityMesh* mesh = method == BuildMethod::expansion ? fs.mesh() : nullptr;
+  threads = worker_count(threads, n);
+  auto work = [&](unsigned t) {
+    ConeChooser choices(fs, location_node, frame, kind);
+    VisibilityMesh::Scratch mesh_scratch;
+    SweepScratch sweep_scratch;
+    std::vector<std::uint32_t> seen;
+    const auto locs = fs.locations();
+    for (std::size_t u = t; u < n; u += threads) {
+      const std::uint32_t apex = node_location[u];
+      choices.reset(apex);
+      ExpansionVisitor visitor(choices);
+      if (method == BuildMethod::naive) {
+        for (std::uint32_t v : node_location) {
+          if (cone_visible_naive(fs, apex, v)) choices.offer(v);
+        }
+      } else if (mesh == nullptr ||
+                 !mesh->visible_nodes_best_first(fs, locs[apex].p, mesh_scratch, visitor)) {
+        // The sweep reports every node with a clear open segment; offer()
+        // applies the hull conditions.
+        sweep_visible_nodes(fs, locs[apex].p, sweep_scratch, seen);
+        for (std::uint32_t v : seen) choices.offer(v);
+      }
+      choices.store(out->data() + u * m);
+    }
+  };
+  run_on_threads(threads, work);
+}
+
+}  // namespace navcore::detail
