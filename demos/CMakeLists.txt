@@ -2,3 +2,6 @@
 if(NAVCORE_BUILD_IO)
   add_subdirectory(cli)
 endif()
+if(NAVCORE_BUILD_IO AND NAVCORE_BUILD_BOX2D)
+  add_subdirectory(headless_sim)
+endif()

@@ -1,11 +1,12 @@
 # navcore::box2d: Box2D 2.4.1 ingestion. Box2D never reaches the core.
 find_package(box2d 2.4 CONFIG REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)  # the R.U.B.E. scene loader (rube.cpp)
 file(GLOB NAVCORE_BOX2D_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/box2d/src/*.cpp)
 add_library(navcore_box2d ${NAVCORE_BOX2D_SOURCES})
 add_library(navcore::box2d ALIAS navcore_box2d)
 set_target_properties(navcore_box2d PROPERTIES EXPORT_NAME box2d POSITION_INDEPENDENT_CODE ON)
 target_include_directories(navcore_box2d PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/box2d/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(navcore_box2d PUBLIC navcore box2d::box2d)
+target_link_libraries(navcore_box2d PUBLIC navcore box2d::box2d PRIVATE nlohmann_json::nlohmann_json)
 navcore_target_warnings(navcore_box2d)
 install(TARGETS navcore_box2d EXPORT navcoreTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY box2d/include/navcore DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

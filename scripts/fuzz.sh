@@ -15,7 +15,7 @@ jobs=${FUZZ_BUILD_JOBS:-2}
 movingai=${NAVCORE_MOVINGAI_DIR:-$root/../shared/movingai}
 build=$root/build/fuzz
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(fuzz_scene_json fuzz_movingai_map fuzz_movingai_scen fuzz_script_json)
+[ ${#targets[@]} -gt 0 ] || targets=(fuzz_scene_json fuzz_movingai_map fuzz_movingai_scen fuzz_script_json fuzz_rube_json)
 
 cd "$root"
 cmake --preset fuzz >/dev/null
@@ -24,9 +24,10 @@ cmake --build --preset fuzz --parallel "$jobs" --target "${targets[@]}"
 # Seeds: copies of small files only (large maps slow libFuzzer down).
 seed_dir=$build/seeds
 rm -rf "$seed_dir"
-mkdir -p "$seed_dir"/{fuzz_scene_json,fuzz_movingai_map,fuzz_movingai_scen,fuzz_script_json}
+mkdir -p "$seed_dir"/{fuzz_scene_json,fuzz_movingai_map,fuzz_movingai_scen,fuzz_script_json,fuzz_rube_json}
 cp "$root"/assets/scenes/*.json "$root"/tests/cli/data/*.json "$seed_dir/fuzz_scene_json/"
 cp "$root"/assets/scripts/*.json "$seed_dir/fuzz_script_json/"
+cp "$root"/assets/levels/*.json "$root"/tests/fuzz/rube/*.json "$seed_dir/fuzz_rube_json/"
 cp "$root"/tests/cli/data/*.map "$seed_dir/fuzz_movingai_map/"
 cp "$root"/tests/cli/data/*.scen "$seed_dir/fuzz_movingai_scen/"
 if [ -d "$movingai" ]; then
@@ -46,6 +47,7 @@ for t in "${targets[@]}"; do
   mkdir -p "$corpus" "$artifacts"
   case $t in
     fuzz_scene_json | fuzz_script_json) dict=$root/tests/fuzz/scene_json.dict ;;
+    fuzz_rube_json) dict=$root/tests/fuzz/rube_json.dict ;;
     *) dict=$root/tests/fuzz/movingai.dict ;;
   esac
   echo "== $t: ${seconds}s"

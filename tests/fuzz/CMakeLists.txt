@@ -17,3 +17,13 @@ foreach(name fuzz_scene_json fuzz_movingai_map fuzz_movingai_scen fuzz_script_js
   target_link_options(${name} PRIVATE -fsanitize=fuzzer ${navcore_fuzz_sanitizers})
   navcore_target_warnings(${name})
 endforeach()
+
+# The R.U.B.E. scene loader lives in navcore::box2d (needs Box2D).
+if(TARGET navcore_box2d)
+  target_compile_options(navcore_box2d PRIVATE -fsanitize=fuzzer-no-link ${navcore_fuzz_sanitizers})
+  add_executable(fuzz_rube_json fuzz_rube_json.cpp)
+  target_link_libraries(fuzz_rube_json PRIVATE navcore::box2d)
+  target_compile_options(fuzz_rube_json PRIVATE -fsanitize=fuzzer ${navcore_fuzz_sanitizers})
+  target_link_options(fuzz_rube_json PRIVATE -fsanitize=fuzzer ${navcore_fuzz_sanitizers})
+  navcore_target_warnings(fuzz_rube_json)
+endif()
