@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-14 libclang-rt-14-dev clang-format-14
   libcgal-dev
+  libfcl-dev libsdl2-dev
 )
 
 missing=()
