@@ -11,6 +11,7 @@ packages=(
   clang-14 libclang-rt-14-dev clang-format-14
   libcgal-dev
   libfcl-dev libsdl2-dev
+  libcairo2-dev
 )
 
 missing=()
