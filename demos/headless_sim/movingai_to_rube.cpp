@@ -1,9 +1,9 @@
 // movingai_to_rube: converts a Moving AI grid map (.map) into a R.U.B.E.
 // (b2dJson) level: one static body "map" whose blocked cells, merged into
 // rectangles (row runs joined with the identical runs of the rows below),
-// are box polygon fixtures, and a loop chain fixture "boundary" around the
-// map. One cell is one world unit; the map is flipped vertically so that y
-// points up (cell (x, y) of the file covers [x, x+1] x [H-y-1, H-y]) and the
+// are box polygon fixtures, and a clockwise loop chain fixture "boundary"
+// around the map (its normals face inward, so it holds bodies inside). One cell is one world unit; the map is
+// flipped vertically so that y points up (cell (x, y) of the file covers [x, x+1] x [H-y-1, H-y]) and the
 // picture looks like the file.
 //
 //   movingai_to_rube MAP.map OUT.json
@@ -71,17 +71,22 @@ int main(int argc, char** argv) {
   }
   const std::vector<Rect> rects = merge_blocked(grid);
   const int h = grid.height;
-  std::string out = "{\n  \"gravity\": 0,\n  \"body\": [\n    {\"name\": \"map\", \"type\": 0, \"position\": 0, \"angle\": 0,\n";
+  std::string out =
+      "{\n  \"gravity\": 0,\n  \"body\": [\n    {\"name\": \"map\", \"type\": 0, \"position\": 0, \"angle\": "
+      "0,\n";
   out += "     \"fixture\": [\n";
-  out += "       {\"name\": \"boundary\", \"chain\": {\"vertices\": {\"x\": [0, " + std::to_string(grid.width) + ", " +
-         std::to_string(grid.width) + ", 0, 0], \"y\": [0, 0, " + std::to_string(h) + ", " + std::to_string(h) +
-         ", 0]}, \"hasPrevVertex\": true, \"hasNextVertex\": true}}";
+  // The outline runs clockwise: Box2D chains collide on the side their normals
+  // point to (right of each segment), which is then the inside of the map.
+  const std::string w = std::to_string(grid.width), hs = std::to_string(h);
+  out += "       {\"name\": \"boundary\", \"chain\": {\"vertices\": {\"x\": [0, 0, " + w + ", " + w +
+         ", 0], \"y\": [0, " + hs + ", " + hs +
+         ", 0, 0]}, \"hasPrevVertex\": true, \"hasNextVertex\": true}}";
   for (const Rect& r : rects) {
     // Flip y: file rows [y0, y1) become world [h - y1, h - y0]. Counter-clockwise.
     const std::string x0 = std::to_string(r.x0), x1 = std::to_string(r.x1);
     const std::string ylo = std::to_string(h - r.y1), yhi = std::to_string(h - r.y0);
-    out += ",\n       {\"polygon\": {\"vertices\": {\"x\": [" + x0 + ", " + x1 + ", " + x1 + ", " + x0 + "], \"y\": [" +
-           ylo + ", " + ylo + ", " + yhi + ", " + yhi + "]}}}";
+    out += ",\n       {\"polygon\": {\"vertices\": {\"x\": [" + x0 + ", " + x1 + ", " + x1 + ", " + x0 +
+           "], \"y\": [" + ylo + ", " + ylo + ", " + yhi + ", " + yhi + "]}}}";
   }
   out += "\n     ]}\n  ]\n}\n";
   std::ofstream file(argv[2], std::ios::binary);
@@ -90,7 +95,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "movingai_to_rube: cannot write %s\n", argv[2]);
     return 1;
   }
-  std::fprintf(stderr, "movingai_to_rube: %dx%d map, %zu rectangles -> %s\n", grid.width, grid.height, rects.size(),
-               argv[2]);
+  std::fprintf(stderr, "movingai_to_rube: %dx%d map, %zu rectangles -> %s\n", grid.width, grid.height,
+               rects.size(), argv[2]);
   return 0;
 }

@@ -45,6 +45,7 @@ ViewTransform ViewTransform::fit(const Bounds& box, const Viewport& viewport, do
 }
 
 void DebugDraw::text(Vec2, std::string_view, double, Color) {}
+void DebugDraw::set_clip(const Viewport*) {}
 
 void draw_obstacles(DebugDraw& draw, const NavWorld& world, const DrawStyle& style) {
   std::vector<Ring> rings;
@@ -242,7 +243,20 @@ void SvgDraw::text(Vec2 p, std::string_view utf8, double size_px, Color color) {
   body_ += "</text>\n";
 }
 
+void SvgDraw::set_clip(const Viewport* pixels) {
+  if (finished_) return;
+  if (clip_open_) body_ += "</g>\n";
+  clip_open_ = pixels != nullptr;
+  if (!pixels) return;
+  ++clips_;
+  append(body_,
+         "<clipPath id=\"clip%d\"><rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\"/></clipPath>\n",
+         clips_, pixels->x, pixels->y, pixels->width, pixels->height);
+  append(body_, "<g clip-path=\"url(#clip%d)\">\n", clips_);
+}
+
 std::string SvgDraw::finish() {
+  if (!finished_ && clip_open_) body_ += "</g>\n";
   if (!finished_) body_ += "</svg>\n";
   finished_ = true;
   return body_;

@@ -47,7 +47,8 @@ struct BodyRecord {
 
 std::string quote_name(const std::string& name) {
   constexpr std::size_t kMax = 40;
-  std::string s = json(name.substr(0, std::min(name.size(), kMax))).dump(-1, ' ', true, json::error_handler_t::replace);
+  std::string s =
+      json(name.substr(0, std::min(name.size(), kMax))).dump(-1, ' ', true, json::error_handler_t::replace);
   if (name.size() > kMax) s.insert(s.size() - 1, "...");
   return s;
 }
@@ -71,7 +72,8 @@ class Reader {
     } catch (const json::exception& e) {
       // "[json.exception.parse_error.101] parse error at line 1, column 5: ..."
       std::string_view what = e.what();
-      if (const std::size_t at = what.find("parse error"); at != std::string_view::npos) what.remove_prefix(at);
+      if (const std::size_t at = what.find("parse error"); at != std::string_view::npos)
+        what.remove_prefix(at);
       return fail("not valid JSON: " + std::string(what));
     }
     if (!doc.is_object()) return fail("expected a JSON object (a R.U.B.E. world)");
@@ -108,11 +110,16 @@ class Reader {
       bool ok = s.size() == 8;
       for (std::size_t k = 0; ok && k < 8; ++k) {
         const char c = s[k];
-        const int d = c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1;
+        const int d = c >= '0' && c <= '9'   ? c - '0'
+                      : c >= 'a' && c <= 'f' ? c - 'a' + 10
+                      : c >= 'A' && c <= 'F' ? c - 'A' + 10
+                                             : -1;
         ok = d >= 0;
         bits = (bits << 4) | static_cast<std::uint32_t>(d < 0 ? 0 : d);
       }
-      if (!ok) return fail("\"" + key + "\" is the string " + quote_name(s) + ", not a number or 8 hex digits of a float");
+      if (!ok)
+        return fail("\"" + key + "\" is the string " + quote_name(s) +
+                    ", not a number or 8 hex digits of a float");
       float f;
       std::memcpy(&f, &bits, sizeof f);
       *out = static_cast<double>(f);
@@ -160,8 +167,8 @@ class Reader {
     return Status::success();
   }
 
-  Status integer(const json& obj, const std::string& key, std::int64_t fallback, std::int64_t lo, std::int64_t hi,
-                 std::int64_t* out) const {
+  Status integer(const json& obj, const std::string& key, std::int64_t fallback, std::int64_t lo,
+                 std::int64_t hi, std::int64_t* out) const {
     const auto it = obj.find(key);
     if (it == obj.end()) {
       *out = fallback;
@@ -200,12 +207,14 @@ class Reader {
 
   Status vertices(const json& shape, const std::string& kind, std::vector<b2Vec2>* out) const {
     const auto it = shape.find("vertices");
-    if (it == shape.end() || !it->is_object()) return fail(kind + " needs \"vertices\": {\"x\": [..], \"y\": [..]}");
+    if (it == shape.end() || !it->is_object())
+      return fail(kind + " needs \"vertices\": {\"x\": [..], \"y\": [..]}");
     const auto xs = it->find("x"), ys = it->find("y");
     if (xs == it->end() || ys == it->end() || !xs->is_array() || !ys->is_array())
       return fail(kind + " \"vertices\" needs arrays \"x\" and \"y\"");
     if (xs->size() != ys->size())
-      return fail(kind + " has " + std::to_string(xs->size()) + " x and " + std::to_string(ys->size()) + " y values");
+      return fail(kind + " has " + std::to_string(xs->size()) + " x and " + std::to_string(ys->size()) +
+                  " y values");
     out->clear();
     for (std::size_t k = 0; k < xs->size(); ++k) {
       double x, y;
@@ -287,7 +296,8 @@ class Reader {
     // A loop written by a Box2D 2.3 exporter repeats its first vertex at the end.
     c.loop = legacy_loop || (v.size() >= 4 && v.front() == v.back());
     if (c.loop && !legacy_loop) v.pop_back();
-    if (c.loop && v.size() < 3) return fail(kind + " loop has " + std::to_string(v.size()) + " vertices (needs 3)");
+    if (c.loop && v.size() < 3)
+      return fail(kind + " loop has " + std::to_string(v.size()) + " vertices (needs 3)");
     if (!c.loop && v.size() < 2) return fail("chain has " + std::to_string(v.size()) + " vertices (needs 2)");
     if (Status s = spaced(v, c.loop, kind); !s) return s;
     if (!c.loop) {
@@ -474,7 +484,8 @@ Status load_rube(std::string_view json_text, std::string_view source, b2World& w
   return Status::success();
 }
 
-Status load_rube_file(const std::string& path, b2World& world, RubeScene* out, const RubeLoadOptions& options) {
+Status load_rube_file(const std::string& path, b2World& world, RubeScene* out,
+                      const RubeLoadOptions& options) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return Status::invalid(path + ": cannot open");
   std::ostringstream text;

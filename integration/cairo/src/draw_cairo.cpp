@@ -144,6 +144,14 @@ void CairoDraw::text(Vec2 p, std::string_view utf8, double size_px, Color color)
   cairo_new_path(impl_->cr);
 }
 
+void CairoDraw::set_clip(const Viewport* pixels) {
+  if (!impl_->usable()) return;
+  cairo_reset_clip(impl_->cr);
+  if (!pixels) return;
+  cairo_rectangle(impl_->cr, pixels->x, pixels->y, pixels->width, pixels->height);
+  cairo_clip(impl_->cr);
+}
+
 Color CairoDraw::pixel(int x, int y) const {
   if (!impl_->usable() || x < 0 || y < 0 || x >= impl_->width || y >= impl_->height) return {0, 0, 0, 0};
   cairo_surface_flush(impl_->surface);

@@ -102,6 +102,10 @@ class DebugDraw {
   virtual void solid_circle(Vec2 center, double radius, Color fill) = 0;
   /// Optional: a label whose baseline starts at p, `size_px` high. The default draws nothing.
   virtual void text(Vec2 p, std::string_view utf8, double size_px, Color color);
+  /// Optional: limit what follows to a rectangle of the image (nullptr: the
+  /// whole image again), e.g. one panel of a side-by-side picture. The
+  /// default ignores it.
+  virtual void set_clip(const Viewport* pixels);
 
   /// The world -> pixel transform backends use; the caller may change it
   /// between draws (e.g. one per panel of a side-by-side picture).
@@ -166,6 +170,7 @@ class SvgDraw final : public DebugDraw {
   void circle(Vec2 center, double radius, Color color, double width_px) override;
   void solid_circle(Vec2 center, double radius, Color fill) override;
   void text(Vec2 p, std::string_view utf8, double size_px, Color color) override;
+  void set_clip(const Viewport* pixels) override;
 
   /// The finished document (closes the <svg> element; the object may not be drawn on afterwards).
   std::string finish();
@@ -173,6 +178,8 @@ class SvgDraw final : public DebugDraw {
  private:
   std::string body_;
   bool finished_ = false;
+  int clips_ = 0;           // clip paths defined so far
+  bool clip_open_ = false;  // a clipped <g> is open
 };
 
 }  // namespace navcore

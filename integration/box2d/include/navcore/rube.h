@@ -87,8 +87,8 @@ struct RubeScene {
 /// Parses R.U.B.E. JSON text and creates its bodies and fixtures in `world`.
 /// `source` names the text in messages (a file name). On error `world` and
 /// `out` are unchanged. The world must not be locked (not inside Step).
-Status load_rube(std::string_view json_text, std::string_view source, b2World& world, RubeScene* out = nullptr,
-                 const RubeLoadOptions& options = {});
+Status load_rube(std::string_view json_text, std::string_view source, b2World& world,
+                 RubeScene* out = nullptr, const RubeLoadOptions& options = {});
 
 /// Reads a file and calls load_rube; the message names the path on failure.
 Status load_rube_file(const std::string& path, b2World& world, RubeScene* out = nullptr,

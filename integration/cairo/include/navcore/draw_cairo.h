@@ -34,6 +34,7 @@ class CairoDraw final : public DebugDraw {
   void circle(Vec2 center, double radius, Color color, double width_px) override;
   void solid_circle(Vec2 center, double radius, Color fill) override;
   void text(Vec2 p, std::string_view utf8, double size_px, Color color) override;
+  void set_clip(const Viewport* pixels) override;
 
   /// Fills the whole image (e.g. to start the next animation frame).
   void clear(Color background);
