@@ -35,6 +35,19 @@ TEST(CairoDraw, FillsWithEvenOddRuleInWorldCoordinatesYUp) {
   EXPECT_TRUE(near(img.pixel(10, 90), blue));
 }
 
+TEST(CairoDraw, ClipKeepsDrawingInsideItsPanel) {
+  CairoDraw img(100, 50, Color{1, 1, 1, 1});
+  const Viewport left{0, 0, 50, 50};
+  img.set_clip(&left);
+  img.solid_polygon(std::vector<Ring>{{{-1000, -1000}, {1000, -1000}, {1000, 1000}, {-1000, 1000}}},
+                    Color{0, 0, 1, 1});
+  EXPECT_TRUE(near(img.pixel(25, 25), Color{0, 0, 1, 1}));
+  EXPECT_TRUE(near(img.pixel(75, 25), Color{1, 1, 1, 1}));  // outside the clip: untouched
+  img.set_clip(nullptr);
+  img.point(img.view().to_world({75, 25}), 6, Color{1, 0, 0, 1});
+  EXPECT_TRUE(near(img.pixel(75, 25), Color{1, 0, 0, 1}));
+}
+
 TEST(CairoDraw, EncodesPngAndReportsBadSizesAndPaths) {
   CairoDraw img(8, 4, Color{0, 0, 0, 0});
   std::vector<unsigned char> png;

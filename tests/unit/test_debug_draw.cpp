@@ -155,6 +155,28 @@ TEST(SvgDraw, WritesOneElementPerPrimitiveInPixelCoordinates) {
   EXPECT_EQ(doc.find("a<b"), std::string::npos);
 }
 
+TEST(SvgDraw, ClipRectanglesWrapWhatFollowsInAGroup) {
+  SvgDraw svg(200, 100, Color{0, 0, 0, 0});
+  const Viewport left{0, 0, 100, 100};
+  svg.set_clip(&left);
+  svg.point({1, 1}, 3, Color{});
+  svg.set_clip(nullptr);
+  svg.point({2, 2}, 3, Color{});
+  const std::string doc = svg.finish();
+  EXPECT_NE(
+      doc.find("<clipPath id=\"clip1\"><rect x=\"0.00\" y=\"0.00\" width=\"100.00\" height=\"100.00\"/>"),
+      std::string::npos)
+      << doc;
+  const std::size_t open = doc.find("<g clip-path=\"url(#clip1)\">");
+  const std::size_t close = doc.find("</g>");
+  ASSERT_NE(open, std::string::npos);
+  ASSERT_NE(close, std::string::npos);
+  EXPECT_LT(open, doc.find("<circle"));
+  EXPECT_LT(doc.find("<circle"), close);   // the first dot is clipped
+  EXPECT_GT(doc.rfind("<circle"), close);  // the second is not
+  EXPECT_EQ(doc.find("<rect x=\"0\""), std::string::npos);
+}
+
 TEST(WorldBounds, CoversObstaclesAndCircles) {
   const NavWorld world = two_boxes_world();
   const Bounds b = world_bounds(world);
