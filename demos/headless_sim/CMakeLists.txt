@@ -2,7 +2,7 @@
 # level, driven along paths from the budgeted QueryService; pictures through
 # navcore::draw_cairo (SVG when cairo is missing). The simulation is a small
 # library so that the scenario test (tests/sim) runs the same code.
-add_library(navcore_sim STATIC sim.cpp pictures.cpp)
+add_library(navcore_sim STATIC sim.cpp pictures.cpp gif.cpp)
 target_include_directories(navcore_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(navcore_sim PUBLIC navcore::box2d)
 if(TARGET navcore_draw_cairo)

@@ -4,9 +4,11 @@
 //   headless_sim [--level assets/levels/arena.json] [--agents 24] [--radius 0.4]
 //                [--graph visibility|theta:M|yao:M] [--budget-us 1000]
 //                [--budget-expansions N] [--seed 1] [--frames 3600]
-//                [--animation 60] [--animation-every 6] [--out build/pictures]
+//                [--animation 60] [--animation-every 6] [--no-gif] [--width 900]
+//                [--out build/pictures]
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -46,6 +48,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--animation-every", animation_every, "simulation frames between animation frames")
       ->capture_default_str();
+  bool gif = true;
+  app.add_flag("--gif,!--no-gif", gif, "also write the animation frames as animation.gif (PNG builds)");
   app.add_option("--width", width, "picture width in pixels")->capture_default_str();
   app.add_option("--out", out_dir, "output directory for the pictures")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
@@ -81,6 +85,16 @@ int main(int argc, char** argv) {
   // Animation frames: one every `stride` simulation frames, at most `animation` of them.
   const int stride = animation > 0 ? std::max(1, animation_every) : 0;
   bool write_failed = false;
+  sim::GifWriter gif_writer;
+  const std::string gif_path = (std::filesystem::path(out_dir) / "animation.gif").string();
+  if (gif && sim::can_write_gif() && stride > 0) {
+    // 60 simulation frames per second, one animation frame every `stride`: real time.
+    const int delay_cs = std::max(2, static_cast<int>(std::lround(100.0 * stride * config.dt)));
+    if (Status s = gif_writer.open(gif_path, width, sim::picture_height(simulation, width), delay_cs); !s) {
+      std::fprintf(stderr, "headless_sim: %s\n", s.message.c_str());
+      return 1;
+    }
+  }
   simulation.run([&](const sim::Simulation& s) {
     if (s.frame() % 60 == 0) {
       int arrived = 0, moving = 0;
@@ -96,7 +110,8 @@ int main(int argc, char** argv) {
       char name[64];
       std::snprintf(name, sizeof name, "frame_%04d", written_frames);
       const std::string path = (std::filesystem::path(out_dir) / "frames" / name).string() + ext;
-      if (Status w = sim::write_frame_picture(s, path, width); !w) {
+      if (Status w = sim::write_frame_picture(s, path, width, gif_writer.is_open() ? &gif_writer : nullptr);
+          !w) {
         std::fprintf(stderr, "headless_sim: %s\n", w.message.c_str());
         write_failed = true;
       }
@@ -104,6 +119,7 @@ int main(int argc, char** argv) {
     }
   });
 
+  if (Status g = gif_writer.close(); !g) std::fprintf(stderr, "headless_sim: %s\n", g.message.c_str());
   const sim::SimSummary sum = simulation.summary();
   std::printf("\nsummary after %d frames (%.1f s simulated):\n", sum.frames, sum.frames * config.dt);
   std::printf("  agents arrived      %d / %d (stuck %d), %d path requests\n", sum.arrived, sum.agents,
@@ -136,6 +152,7 @@ int main(int argc, char** argv) {
   std::printf(
       "\npictures: %s (roadmaps side by side), %s (trails), %s/frames/frame_*%s (%d animation frames)\n",
       roadmap_path.c_str(), trails_path.c_str(), out_dir.c_str(), ext.c_str(), written_frames);
+  if (gif_writer.frames() > 0) std::printf("  animation: %s\n", gif_path.c_str());
   if (!note.empty()) std::printf("  note: %s\n", note.c_str());
   return sum.stuck == 0 ? 0 : 3;
 }

@@ -180,7 +180,19 @@ Status write_trails_picture(const Simulation& sim, const std::string& path, int 
   return canvas.save(path);
 }
 
-Status write_frame_picture(const Simulation& sim, const std::string& path, int width) {
+int picture_height(const Simulation& sim, int width) {
+  return panel_height(sim.bounds().expanded(0.5), width) + static_cast<int>(kHeader);
+}
+
+bool can_write_gif() {
+#if NAVCORE_SIM_HAS_CAIRO
+  return true;
+#else
+  return false;
+#endif
+}
+
+Status write_frame_picture(const Simulation& sim, const std::string& path, int width, GifWriter* gif) {
   const DrawStyle style;
   Viewport panel;
   Canvas canvas = single_panel(sim, width, style, nullptr, &panel);
@@ -215,7 +227,14 @@ Status write_frame_picture(const Simulation& sim, const std::string& path, int w
                 sim.frame(), sim.frame() * sim.config().dt, arrived, agents.size(), sim.service().pending(),
                 t.micros, static_cast<unsigned long long>(t.expansions));
   caption(d, panel, text);
-  return canvas.save(path);
+  if (!path.empty())
+    if (Status s = canvas.save(path); !s) return s;
+  if (!gif) return Status::success();
+#if NAVCORE_SIM_HAS_CAIRO
+  return gif->add_frame(static_cast<CairoDraw&>(d).rgba());
+#else
+  return Status::invalid("animated GIFs need the cairo backend");
+#endif
 }
 
 }  // namespace navcore::sim

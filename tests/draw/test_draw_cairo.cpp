@@ -48,6 +48,20 @@ TEST(CairoDraw, ClipKeepsDrawingInsideItsPanel) {
   EXPECT_TRUE(near(img.pixel(75, 25), Color{1, 0, 0, 1}));
 }
 
+TEST(CairoDraw, RgbaReadsBackStraightColoursRowByRowFromTheTop) {
+  CairoDraw img(3, 2, Color{1, 1, 1, 1});
+  img.set_view(ViewTransform::fit(Bounds{{0, 0}, {3, 2}}, Viewport{0, 0, 3, 2}, 0));
+  img.solid_polygon(std::vector<Ring>{{{0, 1}, {1, 1}, {1, 2}, {0, 2}}},
+                    Color{1, 0, 0, 1});  // top-left pixel
+  const std::vector<unsigned char> px = img.rgba();
+  ASSERT_EQ(px.size(), 3u * 2u * 4u);
+  EXPECT_EQ(px[0], 255);  // top-left: red
+  EXPECT_EQ(px[1], 0);
+  EXPECT_EQ(px[2], 0);
+  EXPECT_EQ(px[3], 255);
+  EXPECT_EQ(px[4 * 4 + 1], 255);  // bottom row, middle: white
+}
+
 TEST(CairoDraw, EncodesPngAndReportsBadSizesAndPaths) {
   CairoDraw img(8, 4, Color{0, 0, 0, 0});
   std::vector<unsigned char> png;

@@ -3,6 +3,7 @@
 
 #include <cairo.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -152,18 +153,46 @@ void CairoDraw::set_clip(const Viewport* pixels) {
   cairo_clip(impl_->cr);
 }
 
+namespace {
+
+// One pixel of a cairo ARGB32 surface (native-endian, premultiplied alpha).
+std::uint32_t argb_at(cairo_surface_t* surface, int x, int y) {
+  const unsigned char* data = cairo_image_surface_get_data(surface);
+  const int stride = cairo_image_surface_get_stride(surface);
+  std::uint32_t argb;
+  std::memcpy(&argb, data + static_cast<std::ptrdiff_t>(y) * stride + 4 * x, 4);
+  return argb;
+}
+
+float unpremultiply(std::uint32_t channel, float alpha) {
+  return alpha > 0.0f ? std::min(1.0f, static_cast<float>(channel & 0xff) / 255.0f / alpha) : 0.0f;
+}
+
+}  // namespace
+
 Color CairoDraw::pixel(int x, int y) const {
   if (!impl_->usable() || x < 0 || y < 0 || x >= impl_->width || y >= impl_->height) return {0, 0, 0, 0};
   cairo_surface_flush(impl_->surface);
-  const unsigned char* data = cairo_image_surface_get_data(impl_->surface);
-  const int stride = cairo_image_surface_get_stride(impl_->surface);
-  std::uint32_t argb;  // native-endian premultiplied ARGB32
-  std::memcpy(&argb, data + static_cast<std::ptrdiff_t>(y) * stride + 4 * x, 4);
+  const std::uint32_t argb = argb_at(impl_->surface, x, y);
   const float a = static_cast<float>((argb >> 24) & 0xff) / 255.0f;
-  auto unpremultiply = [a](std::uint32_t v) {
-    return a > 0.0f ? static_cast<float>(v & 0xff) / 255.0f / a : 0.0f;
-  };
-  return {unpremultiply(argb >> 16), unpremultiply(argb >> 8), unpremultiply(argb), a};
+  return {unpremultiply(argb >> 16, a), unpremultiply(argb >> 8, a), unpremultiply(argb, a), a};
+}
+
+std::vector<unsigned char> CairoDraw::rgba() const {
+  std::vector<unsigned char> out;
+  if (!impl_->usable()) return out;
+  cairo_surface_flush(impl_->surface);
+  out.reserve(static_cast<std::size_t>(impl_->width) * static_cast<std::size_t>(impl_->height) * 4);
+  for (int y = 0; y < impl_->height; ++y) {
+    for (int x = 0; x < impl_->width; ++x) {
+      const std::uint32_t argb = argb_at(impl_->surface, x, y);
+      const float a = static_cast<float>((argb >> 24) & 0xff) / 255.0f;
+      for (const int shift : {16, 8, 0})
+        out.push_back(static_cast<unsigned char>(std::lround(255.0f * unpremultiply(argb >> shift, a))));
+      out.push_back(static_cast<unsigned char>((argb >> 24) & 0xff));
+    }
+  }
+  return out;
 }
 
 Status CairoDraw::encode_png(std::vector<unsigned char>* out) const {

@@ -40,6 +40,9 @@ class CairoDraw final : public DebugDraw {
   void clear(Color background);
   /// The colour of one pixel (straight alpha), for tests; transparent black outside the image.
   Color pixel(int x, int y) const;
+  /// The whole image, row by row from the top, 4 bytes per pixel: R, G, B, A
+  /// (straight alpha). Empty when the surface failed.
+  std::vector<unsigned char> rgba() const;
   /// Encodes the image as PNG into `out`.
   Status encode_png(std::vector<unsigned char>* out) const;
   /// Writes the image as a PNG file; the message names the path on failure.
