@@ -54,9 +54,13 @@ TEST_P(HeadlessSim, EveryAgentArrivesWithoutPassingThroughWallsWithinBudget) {
   if (sum.fcl) {
     EXPECT_GE(*sum.min_agent_fcl_clearance, -kContactSlop) << GetParam();
     // Paths are planned for radius + margin. The inflation's round joins are
-    // polygons within WorldDef::arc_tolerance of the exact arcs; measured, a
-    // path may come up to ~4.7e-4 inside the planning radius at a wall end
-    // (both FCL and the brute force agree), so the bound is that tolerance.
+    // polygons within WorldDef::arc_tolerance of the exact arcs, but with
+    // their vertices outside and their chords' midpoints INSIDE the exact
+    // Minkowski sum (a unit square inflated by 0.5: vertices at 0.501,
+    // chord midpoints at 0.49896), so a path may come up to the tolerance
+    // inside the planning radius (measured here: 4.7e-4, by FCL and by the
+    // brute force alike). world.h calls the inflation conservative; it is
+    // within the tolerance on both sides.
     EXPECT_GE(*sum.min_path_fcl_clearance, -simulation.nav().def().arc_tolerance) << GetParam();
   }
   ASSERT_EQ(simulation.ticks().size(), static_cast<std::size_t>(sum.frames));
