@@ -137,7 +137,7 @@ int main(int argc, char** argv) {
               sum.min_agent_clearance);
   if (sum.fcl) {
     std::printf(
-        "  FCL clearance       agents min %.3f m, planned paths min %.3f m beyond the planning radius\n",
+        "  FCL clearance       agents min %.3f m, planned paths min %.4f m beyond the planning radius\n",
         *sum.min_agent_fcl_clearance, *sum.min_path_fcl_clearance);
   }
   std::string note;
