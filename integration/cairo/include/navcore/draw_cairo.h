@@ -34,11 +34,15 @@ class CairoDraw final : public DebugDraw {
   void circle(Vec2 center, double radius, Color color, double width_px) override;
   void solid_circle(Vec2 center, double radius, Color fill) override;
   void text(Vec2 p, std::string_view utf8, double size_px, Color color) override;
+  void set_clip(const Viewport* pixels) override;
 
   /// Fills the whole image (e.g. to start the next animation frame).
   void clear(Color background);
   /// The colour of one pixel (straight alpha), for tests; transparent black outside the image.
   Color pixel(int x, int y) const;
+  /// The whole image, row by row from the top, 4 bytes per pixel: R, G, B, A
+  /// (straight alpha). Empty when the surface failed.
+  std::vector<unsigned char> rgba() const;
   /// Encodes the image as PNG into `out`.
   Status encode_png(std::vector<unsigned char>* out) const;
   /// Writes the image as a PNG file; the message names the path on failure.
