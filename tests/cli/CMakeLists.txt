@@ -70,7 +70,7 @@ navcore_cli_test(NAME rooms.clearance.radius EXIT 0 ARGS path --scene ${rooms} -
   SCENE ${rooms})
 navcore_cli_test(NAME map.small.clearance EXIT 0 ARGS path --map ${cli_data}/small.map --scen ${cli_data}/small.map.scen
   --graph clearance STATUSES found found start_blocked)
-set(level ${PROJECT_SOURCE_DIR}/assets/levels/sample_level.json)
+set(level ${PROJECT_SOURCE_DIR}/assets/samples/sample_level.json)
 foreach(kind clearance gabriel rng)
   navcore_cli_test(NAME level.${kind} EXIT 0 ARGS path --scene ${level} --graph ${kind} STATUSES found found found)
 endforeach()

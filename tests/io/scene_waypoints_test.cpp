@@ -46,7 +46,7 @@ TEST(SceneWaypoints, ErrorsNameTheWaypoint) {
 
 TEST(SceneWaypoints, TheSampleLevelHasThem) {
   Scene scene;
-  ASSERT_TRUE(IsOk(load_scene_file(test::assets_dir() + "/levels/sample_level.json", &scene)));
+  ASSERT_TRUE(IsOk(load_scene_file(test::assets_dir() + "/samples/sample_level.json", &scene)));
   EXPECT_EQ(scene.waypoints.size(), 25u);
 }
 
