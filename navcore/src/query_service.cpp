@@ -5,6 +5,7 @@
 #include <chrono>
 
 #include "search.h"
+#include "shared_goal.h"
 
 namespace navcore {
 
@@ -21,16 +22,51 @@ struct Request {
   std::uint64_t sequence = 0;  // arrival order: the final tie-break
   std::uint64_t since_tick = 0;
   int slot = -1;  // the active slot serving it, or -1 while waiting
+  int tree = -1;  // the shared-goal tree serving it, or -1
+  bool shares_goal() const { return options.shared_goal && !options.allow_partial; }
 };
 
 struct Slot {
   SearchWorkspace workspace;
   detail::SlicedSearch search;
   std::shared_ptr<const Roadmap> roadmap;
+  std::shared_ptr<const OffMeshLinks> links;
+  std::uint64_t links_version = 0;
   std::uint32_t request = 0;
   bool busy = false;
   bool begun = false;
 };
+
+constexpr std::uint32_t kNoRequest = std::numeric_limits<std::uint32_t>::max();
+
+// A shared-goal tree and the requests it serves.
+struct Tree {
+  detail::SharedGoalTree tree;
+  std::shared_ptr<const Roadmap> roadmap;
+  std::shared_ptr<const OffMeshLinks> links;
+  std::uint64_t links_version = 0;
+  Vec2 goal;
+  RoadmapOptions options;
+  bool snap = false;
+  bool in_use = false;
+  bool begun = false;
+  std::vector<std::uint32_t> attached;          // pending requests it serves
+  std::vector<std::uint32_t> to_join;           // of those, the ones whose start is not joined yet
+  std::size_t join_cursor = 0;                  // to_join before it are joined (or cancelled)
+  std::vector<std::uint32_t> request_of_start;  // tree start index -> request, or kNoRequest
+  std::uint64_t last_used_tick = 0;
+
+  bool serves(const Request& r) const {
+    return in_use && goal == r.goal && snap == r.options.snap_to_free &&
+           options.graph == r.options.roadmap.graph && options.radius == r.options.roadmap.radius &&
+           options.method == r.options.roadmap.method;
+  }
+};
+
+bool same_world(const NavWorld& world, const std::shared_ptr<const Roadmap>& roadmap,
+                std::uint64_t links_version) {
+  return roadmap && roadmap->world_version() == world.version() && links_version == world.links_version();
+}
 
 }  // namespace
 
@@ -41,9 +77,17 @@ struct QueryService::Impl {
   std::vector<std::uint32_t> free_requests;
   std::vector<std::uint32_t> waiting;  // request indices
   std::vector<Slot> slots;
+  std::vector<Tree> trees;
   std::uint64_t ticks = 0;
   std::uint64_t next_sequence = 1;
-  std::vector<std::uint32_t> order;  // active slots in service order, reused by every tick
+  // Jobs (slot k, or tree t as slots.size() + t) in service order, with their
+  // ranks, reused by every tick.
+  std::vector<std::uint32_t> order;
+  struct Rank {
+    std::int64_t priority;
+    std::uint64_t sequence;
+  };
+  std::vector<Rank> ranks;
 
   Request* find(RequestId id) {
     if (id.is_null()) return nullptr;
@@ -66,37 +110,118 @@ struct QueryService::Impl {
     return static_cast<std::int64_t>(r.options.priority) +
            static_cast<std::int64_t>((ticks - r.since_tick) / std::max(1u, def.ageing_ticks));
   }
-  bool before(std::uint32_t a, std::uint32_t b) const {
-    const std::int64_t pa = effective(requests[a]), pb = effective(requests[b]);
-    if (pa != pb) return pa > pb;
-    return requests[a].sequence < requests[b].sequence;
+  Rank rank_of(const Request& r) const { return {effective(r), r.sequence}; }
+  static bool rank_before(const Rank& a, const Rank& b) {
+    if (a.priority != b.priority) return a.priority > b.priority;
+    return a.sequence < b.sequence;
   }
-  void complete(Slot& slot, std::uint32_t& finished) {
-    Request& r = requests[slot.request];
-    r.result = slot.search.take_result();
+  // A total order (sequences are unique): sorting needs no stability, so no buffer.
+  bool before(std::uint32_t a, std::uint32_t b) const {
+    return rank_before(rank_of(requests[a]), rank_of(requests[b]));
+  }
+  // Finishes a request with its result (from a search, a tree or an error).
+  void deliver(std::uint32_t index, PathResult result, std::uint32_t& finished) {
+    Request& r = requests[index];
+    r.result = std::move(result);
     r.done = true;
     r.slot = -1;
+    r.tree = -1;
+    ++finished;
+    if (r.options.on_done) r.options.on_done(id_of(index), r.result);
+  }
+  void complete(Slot& slot, std::uint32_t& finished) {
     slot.busy = false;
     slot.begun = false;
     slot.roadmap.reset();
-    ++finished;
-    if (r.options.on_done) r.options.on_done(id_of(slot.request), r.result);
+    slot.links.reset();
+    deliver(slot.request, slot.search.take_result(), finished);
+  }
+  // A tree for this request: the one serving its goal, else a free record,
+  // else the idle tree used longest ago; -1 when every tree is busy elsewhere.
+  int tree_for(const Request& r) {
+    int free = -1, idle = -1;
+    for (std::size_t t = 0; t < trees.size(); ++t) {
+      const Tree& tr = trees[t];
+      if (tr.serves(r)) return static_cast<int>(t);
+      if (!tr.in_use) {
+        if (free < 0) free = static_cast<int>(t);
+      } else if (tr.attached.empty() &&
+                 (idle < 0 || tr.last_used_tick < trees[static_cast<std::size_t>(idle)].last_used_tick)) {
+        idle = static_cast<int>(t);
+      }
+    }
+    const int t = free >= 0 ? free : idle;
+    if (t < 0) return -1;
+    Tree& tr = trees[static_cast<std::size_t>(t)];
+    tr.in_use = true;
+    tr.begun = false;
+    tr.goal = r.goal;
+    tr.snap = r.options.snap_to_free;
+    tr.options = r.options.roadmap;
+    tr.request_of_start.clear();
+    return t;
   }
   void admit() {
     if (waiting.empty()) return;
-    std::stable_sort(waiting.begin(), waiting.end(),
-                     [&](std::uint32_t a, std::uint32_t b) { return before(a, b); });
-    std::size_t taken = 0;
-    for (Slot& s : slots) {
-      if (s.busy) continue;
-      if (taken == waiting.size()) break;
-      const std::uint32_t index = waiting[taken++];
-      s.busy = true;
-      s.begun = false;
-      s.request = index;
-      requests[index].slot = static_cast<int>(&s - slots.data());
+    std::sort(waiting.begin(), waiting.end(), [&](std::uint32_t a, std::uint32_t b) { return before(a, b); });
+    std::size_t kept = 0;
+    std::size_t next_slot = 0;
+    for (std::size_t w = 0; w < waiting.size(); ++w) {
+      const std::uint32_t index = waiting[w];
+      Request& r = requests[index];
+      if (r.shares_goal()) {
+        const int t = tree_for(r);
+        if (t >= 0) {
+          Tree& tr = trees[static_cast<std::size_t>(t)];
+          tr.attached.push_back(index);
+          tr.to_join.push_back(index);
+          r.tree = t;
+          continue;
+        }
+      } else {
+        while (next_slot < slots.size() && slots[next_slot].busy) ++next_slot;
+        if (next_slot < slots.size()) {
+          Slot& s = slots[next_slot];
+          s.busy = true;
+          s.begun = false;
+          s.request = index;
+          r.slot = static_cast<int>(next_slot);
+          continue;
+        }
+      }
+      waiting[kept++] = index;  // no room yet: waits, in order
     }
-    waiting.erase(waiting.begin(), waiting.begin() + static_cast<std::ptrdiff_t>(taken));
+    waiting.resize(kept);
+  }
+  // The job's rank: a slot's request's, a tree's best attached request's.
+  Rank job_rank(std::uint32_t job) const {
+    if (job < slots.size()) return rank_of(requests[slots[job].request]);
+    const Tree& tr = trees[job - slots.size()];
+    Rank best = rank_of(requests[tr.attached.front()]);
+    for (std::uint32_t index : tr.attached) {
+      const Rank r = rank_of(requests[index]);
+      if (rank_before(r, best)) best = r;
+    }
+    return best;
+  }
+  void forget_in_tree(Tree& tr, std::uint32_t index) {
+    auto drop = [index](std::vector<std::uint32_t>& v) {
+      v.erase(std::remove(v.begin(), v.end(), index), v.end());
+    };
+    drop(tr.attached);
+    std::replace(tr.to_join.begin(), tr.to_join.end(), index, kNoRequest);
+    std::replace(tr.request_of_start.begin(), tr.request_of_start.end(), index, kNoRequest);
+  }
+  // Hands the tree's newly settled starts to their requests.
+  void deliver_settled(Tree& tr, std::uint32_t& finished) {
+    for (std::uint32_t k : tr.tree.newly_settled()) {
+      const std::uint32_t index = tr.request_of_start[k];
+      if (index == kNoRequest) continue;  // cancelled meanwhile
+      tr.request_of_start[k] = kNoRequest;
+      tr.attached.erase(std::find(tr.attached.begin(), tr.attached.end(), index));
+      deliver(index, tr.tree.take_result(k), finished);
+    }
+    tr.tree.clear_newly_settled();
   }
 };
 
@@ -104,6 +229,7 @@ QueryService::QueryService(NavWorld& world, QueryServiceDef def) : impl_(std::ma
   impl_->world = &world;
   impl_->def = std::move(def);
   impl_->slots.resize(std::max(1u, impl_->def.max_active));
+  impl_->trees.resize(std::max(1u, impl_->def.max_shared_goals));
 }
 
 QueryService::~QueryService() = default;
@@ -156,7 +282,11 @@ Status QueryService::cancel(RequestId id) {
     s.busy = false;
     s.begun = false;
     s.roadmap.reset();
+    s.links.reset();
     r->slot = -1;
+  } else if (r->tree >= 0) {
+    m.forget_in_tree(m.trees[static_cast<std::size_t>(r->tree)], index);
+    r->tree = -1;
   } else {
     m.waiting.erase(std::remove(m.waiting.begin(), m.waiting.end(), index), m.waiting.end());
   }
@@ -199,67 +329,140 @@ TickReport QueryService::tick(const TickBudget& budget) {
   const bool timed = budget.micros < std::numeric_limits<double>::infinity();
   auto out_of_time = [&]() { return timed && m.now() - t0 >= budget.micros; };
   std::uint64_t remaining = budget.expansions;
-  std::vector<std::uint32_t>& order = m.order;
   bool stop = false;
+  // Spends up to `share` expansions on one job: one at a time under a time
+  // budget (the clock is read between expansions), in one call otherwise.
+  auto expand = [&](auto&& step, auto&& has_work, std::uint64_t share) {
+    std::uint64_t used = 0;
+    while (used < share && has_work()) {
+      if (timed && used > 0 && out_of_time()) {
+        stop = true;
+        break;
+      }
+      used += step(timed ? 1 : share - used);
+      if (!timed) break;  // an untimed step ran the whole share (or ran out of work)
+    }
+    remaining -= used;
+    report.expansions += used;
+    return used;
+  };
+  // A failed roadmap or link join answers the request with its status.
+  auto failure = [](const Status& st) {
+    PathResult r;
+    r.status = st.code;
+    r.message = st.message;
+    return r;
+  };
+  std::vector<std::uint32_t>& order = m.order;
+  m.ranks.resize(m.slots.size() + m.trees.size());
   while (!stop && remaining > 0) {
     m.admit();
     order.clear();
     for (std::uint32_t k = 0; k < m.slots.size(); ++k) {
       if (m.slots[k].busy) order.push_back(k);
     }
+    for (std::uint32_t t = 0; t < m.trees.size(); ++t) {
+      if (m.trees[t].in_use && !m.trees[t].attached.empty())
+        order.push_back(static_cast<std::uint32_t>(m.slots.size()) + t);
+    }
     if (order.empty()) break;
-    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-      return m.before(m.slots[a].request, m.slots[b].request);
-    });
-    // An equal share of what is left for every active search this round.
+    for (std::uint32_t job : order) m.ranks[job] = m.job_rank(job);
+    std::sort(order.begin(), order.end(),
+              [&](std::uint32_t a, std::uint32_t b) { return Impl::rank_before(m.ranks[a], m.ranks[b]); });
+    // An equal share of what is left for every active job this round.
     const std::uint64_t quantum = std::max<std::uint64_t>(1, remaining / order.size());
     bool progressed = false;
-    for (std::uint32_t k : order) {
+    for (std::uint32_t job : order) {
       if (remaining == 0 || out_of_time()) {
         stop = true;
         break;
       }
-      Slot& s = m.slots[k];
-      Request& r = m.requests[s.request];
-      // (Re)start on the current roadmap: first service, or the world has
-      // changed since the search began. One unit of work.
-      if (!s.begun || s.roadmap->world_version() != m.world->version()) {
-        const Status st = m.world->roadmap(r.options.roadmap, &s.roadmap);
-        PathQuery q{r.start, r.goal, r.options.algorithm, r.options.snap_to_free};
-        if (!st) {
-          s.search = detail::SlicedSearch{};
-          r.result = PathResult{};
-          r.result.status = st.code;
-          r.result.message = st.message;
-          r.done = true;
-          r.slot = -1;
-          s.busy = false;
-          s.roadmap.reset();
-          ++report.finished;
-          if (r.options.on_done) r.options.on_done(m.id_of(s.request), r.result);
+      if (job < m.slots.size()) {
+        Slot& s = m.slots[job];
+        Request& r = m.requests[s.request];
+        // (Re)start on the current roadmap and links: first service, or the
+        // world has changed since the search began. One unit of work.
+        if (!s.begun || !same_world(*m.world, s.roadmap, s.links_version)) {
+          Status st = m.world->roadmap(r.options.roadmap, &s.roadmap);
+          if (st) st = m.world->offmesh_links(s.roadmap, &s.links);
           progressed = true;
+          if (!st) {
+            s.search = detail::SlicedSearch{};
+            s.busy = false;
+            s.begun = false;
+            s.roadmap.reset();
+            s.links.reset();
+            m.deliver(s.request, failure(st), report.finished);
+            continue;
+          }
+          s.links_version = m.world->links_version();
+          PathQuery q{r.start, r.goal, r.options.algorithm, r.options.snap_to_free};
+          q.allow_partial = r.options.allow_partial;
+          q.max_expansions = r.options.max_expansions;
+          s.search.begin(*s.roadmap, s.workspace.impl(), q, s.links.get());
+          s.begun = true;
+          if (s.search.finished()) m.complete(s, report.finished);
           continue;
         }
-        s.search.begin(*s.roadmap, s.workspace.impl(), q);
-        s.begun = true;
-        progressed = true;
+        const std::uint64_t used = expand([&](std::uint64_t n) { return s.search.step(n); },
+                                          [&] { return !s.search.finished(); }, std::min(quantum, remaining));
+        progressed = progressed || used > 0 || s.search.finished();
         if (s.search.finished()) m.complete(s, report.finished);
         continue;
       }
-      const std::uint64_t share = std::min(quantum, remaining);
-      std::uint64_t used = 0;
-      while (used < share && !s.search.finished()) {
-        if (timed && used > 0 && out_of_time()) {
+      Tree& tr = m.trees[job - m.slots.size()];
+      tr.last_used_tick = m.ticks;
+      if (!tr.begun || !same_world(*m.world, tr.roadmap, tr.links_version)) {
+        // (Re)grow the tree on the current roadmap; every pending start joins again.
+        Status st = m.world->roadmap(tr.options, &tr.roadmap);
+        if (st) st = m.world->offmesh_links(tr.roadmap, &tr.links);
+        progressed = true;
+        if (!st) {
+          const std::vector<std::uint32_t> failed = std::move(tr.attached);
+          tr.attached.clear();
+          tr.to_join.clear();
+          tr.in_use = false;
+          tr.roadmap.reset();
+          tr.links.reset();
+          for (std::uint32_t index : failed) m.deliver(index, failure(st), report.finished);
+          continue;
+        }
+        tr.links_version = m.world->links_version();
+        tr.tree.begin(*tr.roadmap, tr.links.get(), tr.goal, tr.snap);
+        tr.request_of_start.clear();
+        tr.to_join = tr.attached;
+        tr.join_cursor = 0;
+        tr.begun = true;
+        continue;
+      }
+      // Join waiting starts, one unit of work each.
+      bool joined = false;
+      while (tr.join_cursor < tr.to_join.size()) {
+        if (timed && joined && out_of_time()) {
           stop = true;
           break;
         }
-        used += timed ? s.search.step(1) : s.search.step(share - used);
-        if (!timed) break;  // an untimed step ran the whole share (or finished)
+        const std::uint32_t index = tr.to_join[tr.join_cursor++];
+        if (index == kNoRequest) continue;  // cancelled
+        const Request& r = m.requests[index];
+        const std::uint32_t k = tr.tree.attach(r.start, r.options.snap_to_free);
+        if (tr.request_of_start.size() <= k) tr.request_of_start.resize(k + 1, kNoRequest);
+        tr.request_of_start[k] = index;
+        joined = true;
       }
-      remaining -= used;
-      report.expansions += used;
-      progressed = progressed || used > 0 || s.search.finished();
-      if (s.search.finished()) m.complete(s, report.finished);
+      if (tr.join_cursor == tr.to_join.size()) {
+        tr.to_join.clear();
+        tr.join_cursor = 0;
+      }
+      progressed = progressed || joined;
+      if (!stop) {
+        const std::uint64_t used = expand([&](std::uint64_t n) { return tr.tree.step(n); },
+                                          [&] { return tr.tree.needs_work(); }, std::min(quantum, remaining));
+        progressed = progressed || used > 0;
+      }
+      const std::uint32_t before = report.finished;
+      m.deliver_settled(tr, report.finished);
+      progressed = progressed || report.finished != before;
     }
     if (!progressed) break;
   }

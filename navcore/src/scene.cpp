@@ -39,6 +39,8 @@ const char* to_string(StatusCode code) {
       return "in_progress";
     case StatusCode::out_of_budget:
       return "out_of_budget";
+    case StatusCode::partial:
+      return "partial";
     case StatusCode::not_found:
       return "not_found";
   }
@@ -363,14 +365,23 @@ Status validate_ring(std::span<const Vec2> ring, std::string_view what) {
   return validate_ring_points(ring, what, &fixed);
 }
 
-std::string describe_obstacle(std::size_t index, std::string_view id) {
-  std::string s = "obstacle " + std::to_string(index);
+namespace {
+
+// "KIND 3 (\"id\")", or "KIND 3" when the id is empty.
+std::string describe_item(std::string_view kind, std::size_t index, std::string_view id) {
+  std::string s = std::string(kind) + " " + std::to_string(index);
   if (!id.empty()) {
     s += " (";
     append_quoted(&s, id);
     s += ")";
   }
   return s;
+}
+
+}  // namespace
+
+std::string describe_obstacle(std::size_t index, std::string_view id) {
+  return describe_item("obstacle", index, id);
 }
 
 Status validate_obstacle(const ObstacleDef& obstacle, std::size_t index) {
@@ -409,14 +420,22 @@ Status validate_scene(const Scene& scene) {
   }
   for (std::size_t i = 0; i < scene.queries.size(); ++i) {
     const QueryDef& q = scene.queries[i];
-    std::string what = "query " + std::to_string(i);
-    if (!q.id.empty()) {
-      what += " (";
-      append_quoted(&what, q.id);
-      what += ")";
-    }
+    const std::string what = describe_item("query", i, q.id);
     if (Status s = check_point(q.start, what, "start"); !s) return s;
     if (Status s = check_point(q.goal, what, "goal"); !s) return s;
+  }
+  for (std::size_t i = 0; i < scene.links.size(); ++i) {
+    if (Status s = validate_offmesh_link(scene.links[i], i); !s) return s;
+  }
+  return Status::success();
+}
+
+Status validate_offmesh_link(const OffMeshLinkDef& link, std::size_t index) {
+  const std::string what = describe_item("link", index, link.id);
+  if (Status s = check_point(link.a, what, "a"); !s) return s;
+  if (Status s = check_point(link.b, what, "b"); !s) return s;
+  if (!std::isfinite(link.cost) || link.cost < 0.0 || link.cost > kMaxCoordinate) {
+    return Status::invalid(join(what, "cost must be finite, >= 0 and <= 1e9"));
   }
   return Status::success();
 }

@@ -70,6 +70,9 @@ IPoint snap_to_boundary(const detail::FreeSpace& fs, IPoint p) {
 }
 
 }  // namespace
+
+IPoint snap_point_to_free(const FreeSpace& fs, IPoint p) { return snap_to_boundary(fs, p); }
+
 }  // namespace detail
 
 namespace detail {
@@ -81,16 +84,34 @@ void SlicedSearch::finish(StatusCode code, const char* message) {
   finished_ = true;
 }
 
-void SlicedSearch::begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspace, const PathQuery& query) {
+void SlicedSearch::start_common(const Roadmap& roadmap, SearchWorkspace::Impl& workspace,
+                                const OffMeshLinks* links) {
   result_ = PathResult{};
   result_.roadmap_version = roadmap.world_version();
-  result_.start_used = query.start;
-  result_.goal_used = query.goal;
   expanded_ = 0;
   finished_ = false;
   rm_ = &roadmap.impl();
   fs_ = rm_->space.get();
   ws_ = &workspace;
+  links_ = links && links->end_count() > 0 ? links : nullptr;
+  reverse_links_ = false;
+  direct_ = false;
+  allow_partial_ = false;
+  max_expansions_ = std::numeric_limits<std::uint64_t>::max();
+  closest_distance_ = std::numeric_limits<double>::infinity();
+  listener_ = nullptr;
+  workspace.start_ends.clear();
+  workspace.shortcuts.clear();
+}
+
+void SlicedSearch::begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspace, const PathQuery& query,
+                         const OffMeshLinks* links) {
+  start_common(roadmap, workspace, links);
+  result_.start_used = query.start;
+  result_.goal_used = query.goal;
+  allow_partial_ = query.allow_partial;
+  max_expansions_ = query.max_expansions;
+  astar_ = query.algorithm == SearchAlgorithm::astar;
   if (!valid_point(query.start))
     return finish(StatusCode::invalid_input, "start coordinate is not finite or beyond 1e9");
   if (!valid_point(query.goal))
@@ -123,16 +144,20 @@ void SlicedSearch::begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspac
     result_.path = {result_.start_used};
     return finish(StatusCode::ok, nullptr);
   }
-  // Direct line of sight: the straight segment is the shortest path.
+  // Direct line of sight: the straight segment is the shortest path (unless
+  // an off-mesh link is cheaper than walking: then it is one edge of the search).
   if (fs.direction_free(cs, sub(t_, s_)) && fs.direction_free(ct, sub(s_, t_)) &&
       fs.segment_interior_clear(s_, t_)) {
-    result_.path = {result_.start_used, result_.goal_used};
-    result_.length = world_distance(s_, t_);
-    return finish(StatusCode::ok, nullptr);
+    if (!has_shortcut_links()) {
+      result_.path = {result_.start_used, result_.goal_used};
+      result_.length = world_distance(s_, t_);
+      return finish(StatusCode::ok, nullptr);
+    }
+    direct_ = true;
   }
 
   const std::size_t n = rm_->node_location.size();
-  ws.prepare(n);
+  ws.prepare(n + 2 * end_total());
   stamp_ = ws.stamp;
   S_ = static_cast<std::uint32_t>(n);
   G_ = static_cast<std::uint32_t>(n + 1);
@@ -167,19 +192,25 @@ void SlicedSearch::begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspac
     ws.goal_stamp[node] = stamp_;
     ++goal_links;
   }
-  if (ws.start_edges.empty() || goal_links == 0) {
+  if (links_) goal_links += begin_links(cs, ct);
+  const bool start_joined = !ws.start_edges.empty() || !ws.start_ends.empty() || direct_;
+  if ((!start_joined || (goal_links == 0 && !direct_)) && !allow_partial_) {
     return finish(StatusCode::unreachable, "no path joins the start and the goal");
   }
-  astar_ = query.algorithm == SearchAlgorithm::astar;
+  closest_ = S_;
   ws.g[S_] = 0.0;
   ws.seen_stamp[S_] = stamp_;
   ws.heap.push_back({heuristic(S_), 0.0, S_});
 }
 
 double SlicedSearch::heuristic(std::uint32_t v) const {
-  if (!astar_ || v == G_ || v == S_) return 0.0;  // the virtual nodes have no roadmap position
-  const Vec2 p = rm_->node_world[v];
-  return std::hypot(p.x - result_.goal_used.x, p.y - result_.goal_used.y);
+  if (!astar_ || v == G_ || v == S_) return 0.0;  // S is expanded first, G last
+  const Vec2 p = vertex_world(v);
+  double h = std::hypot(p.x - result_.goal_used.x, p.y - result_.goal_used.y);
+  // Through a shortcut link a goal may be nearer than in the plane.
+  for (const auto& sc : ws_->shortcuts)
+    h = std::min(h, std::hypot(p.x - sc.entry.x, p.y - sc.entry.y) + sc.to_goal);
+  return h;
 }
 
 // Min-heap on f, ties to the larger g (deeper first), then the smaller node
@@ -211,7 +242,19 @@ std::uint64_t SlicedSearch::step(std::uint64_t max_expansions) {
   const auto locs = fs_->locations();
   std::uint64_t done = 0;
   while (done < max_expansions) {
+    if (expanded_ >= max_expansions_) {
+      if (allow_partial_) {
+        finish_partial(StatusCode::out_of_budget);
+      } else {
+        finish(StatusCode::out_of_budget, "the search reached its expansion limit");
+      }
+      return done;
+    }
     if (ws.heap.empty()) {
+      if (allow_partial_) {
+        finish_partial(StatusCode::unreachable);
+        return done;
+      }
       finish(StatusCode::unreachable, "no path joins the start and the goal");
       return done;
     }
@@ -227,11 +270,17 @@ std::uint64_t SlicedSearch::step(std::uint64_t max_expansions) {
     }
     ++done;
     ++expanded_;
+    if (listener_ || allow_partial_) note_closed(u);
     if (u == S_) {
       for (const auto& [v, len] : ws.start_edges) {
         relax(S_, v, len,
               static_cast<std::int8_t>(hull_side(locs[rm.node_location[v]], sub(rm.node_point[v], s_))));
       }
+      if (links_ || direct_) relax_start_extras();
+      continue;
+    }
+    if (u > G_) {  // an off-mesh link end: it may bend any way, like a start
+      expand_link_end(u);
       continue;
     }
     // Taut successors only: a shortest path bends at u around u's hull, so it
@@ -241,7 +290,7 @@ std::uint64_t SlicedSearch::step(std::uint64_t max_expansions) {
     // optimal parents was recorded: pruning it keeps A* exact.
     const std::int8_t side = ws.arrive_side[u];
     const std::uint32_t p = ws.parent[u];
-    const IPoint from = p == S_ ? s_ : rm.node_point[p];
+    const IPoint from = vertex_point(p);
     const IPoint at = rm.node_point[u];
     // The neighbours of the arrival side form one group, and in it the taut
     // ones a prefix or a suffix (roadmap.cpp): find its bounds by bisection.
@@ -271,27 +320,33 @@ std::uint64_t SlicedSearch::step(std::uint64_t max_expansions) {
     }
     for (std::uint32_t k = b; k < e; ++k) relax(u, rm.targets[k], rm.lengths[k], rm.arrive_side[k]);
     if (ws.goal_stamp[u] == stamp_) relax(u, G_, ws.goal_length[u], 0);
+    if (links_) relax_node_ends(u);
   }
   return done;
 }
 
 void SlicedSearch::finish_found() {
-  const SearchWorkspace::Impl& ws = *ws_;
-  std::vector<Vec2> reversed;
-  for (std::uint32_t v = G_;; v = ws.parent[v]) {
-    reversed.push_back(v == G_ ? result_.goal_used : v == S_ ? result_.start_used : rm_->node_world[v]);
-    if (v == S_) break;
-  }
-  result_.path.assign(reversed.rbegin(), reversed.rend());
-  result_.length = ws.g[G_];
+  read_path(G_);
+  result_.length = ws_->g[G_];
   finish(StatusCode::ok, nullptr);
 }
 
 }  // namespace detail
 
 PathResult find_path(const Roadmap& roadmap, SearchWorkspace& workspace, const PathQuery& query) {
+  return find_path(roadmap, nullptr, workspace, query);
+}
+
+PathResult find_path(const Roadmap& roadmap, const OffMeshLinks* links, SearchWorkspace& workspace,
+                     const PathQuery& query) {
+  if (links && links->roadmap != &roadmap) {
+    PathResult r;
+    r.status = StatusCode::invalid_input;
+    r.message = "the off-mesh links were joined to another roadmap";
+    return r;
+  }
   detail::SlicedSearch search;
-  search.begin(roadmap, workspace.impl(), query);
+  search.begin(roadmap, workspace.impl(), query, links);
   while (!search.finished()) search.step(std::numeric_limits<std::uint64_t>::max());
   return search.take_result();
 }

@@ -7,6 +7,7 @@
 #include "expansion.h"
 #include "free_space.h"
 #include "navcore/world.h"
+#include "offmesh.h"
 #include "roadmap_impl.h"
 #include "visibility.h"
 
@@ -33,12 +34,43 @@ struct SearchWorkspace::Impl {
   std::vector<std::pair<std::uint32_t, double>> start_edges;
   std::vector<HeapItem> heap;
   std::uint32_t stamp = 0;
+  // Off-mesh links, per query: the ends the start sees directly, and the
+  // shortcut links' entries with a lower bound of the cost from there to the
+  // goal (the A* heuristic, offmesh.h).
+  std::vector<detail::JoinEdge> start_ends;
+  std::vector<detail::JoinEdge> joined;  // scratch of join_point
+  struct Shortcut {
+    Vec2 entry, exit;
+    double cost;
+    double to_goal;  // lower bound of the cost from `entry` to the goal
+    bool final;
+  };
+  std::vector<Shortcut> shortcuts;
 
   /// Makes room for a roadmap of n nodes and starts a new query stamp.
   void prepare(std::size_t n);
 };
 
 namespace detail {
+
+/// Joins a free point to the roadmap the way a query start is joined: the
+/// nodes it sees, left in a free direction, the line tangent at the node.
+/// Appends (node, length, side of the node's hull) to `out`.
+void join_point(const Roadmap::Impl& rm, SearchWorkspace::Impl& ws, IPoint q, const PointContext& cq,
+                std::vector<JoinEdge>& out);
+
+/// A blocked point moved to the nearest point of the blocked region's
+/// boundary (PathQuery::snap_to_free).
+IPoint snap_point_to_free(const FreeSpace& fs, IPoint p);
+
+/// Told about every vertex a search closes, with its final cost (shared-goal trees).
+class ClosedListener {
+ public:
+  virtual void closed(std::uint32_t vertex, double g) = 0;
+
+ protected:
+  ~ClosedListener() = default;
+};
 
 /// A path search that can stop and resume: begin() does the checks and joins
 /// start and goal (one unit of work, bounded by the visible regions), then
@@ -48,7 +80,15 @@ namespace detail {
 /// result of one unbounded step: the expansion order is the same total order.
 class SlicedSearch {
  public:
-  void begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspace, const PathQuery& query);
+  void begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspace, const PathQuery& query,
+             const OffMeshLinks* links = nullptr);
+  /// A shared-goal tree: Dijkstra from `source` with no goal, over the graph
+  /// with every one-way link reversed (the costs *to* the source), telling
+  /// `listener` every vertex it closes. It finishes (status unreachable) when
+  /// every vertex connected to the source is closed; begin's checks apply to
+  /// the source as to a goal (goal_blocked, snapping).
+  void begin_tree(const Roadmap& roadmap, SearchWorkspace::Impl& workspace, Vec2 source, bool snap_to_free,
+                  const OffMeshLinks* links, ClosedListener* listener);
   /// Expands at most `max_expansions` nodes; returns how many it expanded.
   std::uint64_t step(std::uint64_t max_expansions);
   bool finished() const { return finished_; }
@@ -56,7 +96,44 @@ class SlicedSearch {
   const PathResult& result() const { return result_; }
   PathResult take_result() { return std::move(result_); }
 
+  // The search graph, for reading paths off a tree: vertices are roadmap
+  // nodes 0..n-1, the start (or tree source) n, the goal n + 1, then each
+  // off-mesh link end e (offmesh.h) twice: reached by walking (n + 2 + e)
+  // and reached by its link (n + 2 + E + e, E ends). An end on the blocked
+  // region's boundary may not be walked through (the bend there could pinch),
+  // so reached by walking it may only take its link; an end in the open may
+  // bend any way.
+  std::uint32_t source_vertex() const { return S_; }
+  bool is_closed(std::uint32_t v) const { return ws_->closed_stamp[v] == stamp_; }
+  double cost(std::uint32_t v) const { return ws_->g[v]; }
+  std::uint32_t parent(std::uint32_t v) const { return ws_->parent[v]; }
+  /// Reached from its parent by taking an off-mesh link (v is a link end).
+  bool arrived_by_link(std::uint32_t v) const { return v >= G_ + 1 + end_total(); }
+  std::uint32_t end_total() const { return links_ ? static_cast<std::uint32_t>(links_->end_count()) : 0; }
+  std::uint32_t walk_vertex(std::uint32_t end) const { return G_ + 1 + end; }
+  std::uint32_t link_vertex(std::uint32_t end) const { return G_ + 1 + end_total() + end; }
+  std::uint32_t end_of(std::uint32_t v) const { return (v - G_ - 1) % end_total(); }
+  /// The end lies in the open free space (not on the blocked region's boundary).
+  bool end_in_open(std::uint32_t end) const {
+    return links_->links[end / 2].context[end % 2].kind == PointContext::Kind::free;
+  }
+  detail::IPoint vertex_point(std::uint32_t v) const;
+  Vec2 vertex_world(std::uint32_t v) const;
+  const OffMeshLinks* links() const { return links_; }
+  /// The off-mesh link of an end vertex.
+  OffMeshLinkId link_of(std::uint32_t v) const { return links_->links[end_of(v) / 2].id; }
+
  private:
+  void start_common(const Roadmap& roadmap, SearchWorkspace::Impl& workspace, const OffMeshLinks* links);
+  bool has_shortcut_links() const;
+  /// Joins the link ends to the query's start and goal; returns how many ends see the goal.
+  std::size_t begin_links(const PointContext& cs, const PointContext& ct);
+  void relax_start_extras();
+  void expand_link_end(std::uint32_t u);
+  void relax_node_ends(std::uint32_t u);
+  void finish_partial(StatusCode cause);
+  void note_closed(std::uint32_t u);
+  void read_path(std::uint32_t last);
   static bool heap_greater(const SearchWorkspace::Impl::HeapItem& a,
                            const SearchWorkspace::Impl::HeapItem& b);
   double heuristic(std::uint32_t v) const;
@@ -71,6 +148,14 @@ class SlicedSearch {
   std::uint32_t S_ = 0, G_ = 0, stamp_ = 0;
   bool astar_ = true;
   bool finished_ = true;
+  const OffMeshLinks* links_ = nullptr;
+  bool reverse_links_ = false;  // a tree: links are taken backwards
+  bool direct_ = false;         // the start sees the goal (kept only when a shortcut link may beat it)
+  bool allow_partial_ = false;
+  std::uint64_t max_expansions_ = 0;
+  std::uint32_t closest_ = 0;  // partial results: the closed vertex nearest the goal
+  double closest_distance_ = 0.0;
+  ClosedListener* listener_ = nullptr;
   std::uint64_t expanded_ = 0;
   PathResult result_;
 };

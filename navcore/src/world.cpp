@@ -10,6 +10,7 @@
 #include "expansion.h"
 #include "free_space.h"
 #include "grid_trace.h"
+#include "offmesh.h"
 #include "roadmap_impl.h"
 #include "search.h"
 
@@ -111,6 +112,7 @@ struct NavWorld::Impl {
   std::vector<SpaceEntry> spaces;
   std::vector<RoadmapEntry> roadmaps;
   SearchWorkspace workspace;
+  detail::WorldLinks links;  // off-mesh links (offmesh.h)
 
   Slot* slot_of(ObstacleId id) {
     if (id.is_null()) return nullptr;
@@ -254,6 +256,10 @@ Status NavWorld::load_scene(const Scene& scene, std::vector<ObstacleId>* ids) {
   impl_->free_slots.clear();
   impl_->boundary = scene.boundary;
   impl_->changed();
+  impl_->links.clear();
+  for (const auto& link : scene.links) {
+    if (Status st = impl_->links.add(link, nullptr); !st) return st;
+  }
   std::vector<ObstacleId> out;
   out.reserve(scene.obstacles.size());
   for (const auto& o : scene.obstacles) {
@@ -427,7 +433,31 @@ PathResult NavWorld::find_path(const PathQuery& query, const RoadmapOptions& opt
     r.message = st.message;
     return r;
   }
-  return navcore::find_path(*rm, impl_->workspace, query);
+  std::shared_ptr<const OffMeshLinks> links;
+  if (Status st = impl_->links.joined(rm, &links); !st) {
+    PathResult r;
+    r.status = st.code;
+    r.message = st.message;
+    return r;
+  }
+  return navcore::find_path(*rm, links.get(), impl_->workspace, query);
+}
+
+Status NavWorld::add_offmesh_link(OffMeshLinkDef link, OffMeshLinkId* out) {
+  return impl_->links.add(std::move(link), out);
+}
+Status NavWorld::remove_offmesh_link(OffMeshLinkId id) { return impl_->links.remove(id); }
+Status NavWorld::set_offmesh_link_enabled(OffMeshLinkId id, bool enabled) {
+  return impl_->links.set_enabled(id, enabled);
+}
+bool NavWorld::is_valid(OffMeshLinkId id) const { return impl_->links.get(id) != nullptr; }
+const OffMeshLinkDef* NavWorld::offmesh_link(OffMeshLinkId id) const { return impl_->links.get(id); }
+OffMeshLinkId NavWorld::find_offmesh_link(std::string_view id) const { return impl_->links.find(id); }
+std::size_t NavWorld::offmesh_link_count() const { return impl_->links.count(); }
+std::uint64_t NavWorld::links_version() const { return impl_->links.version(); }
+Status NavWorld::offmesh_links(const std::shared_ptr<const Roadmap>& roadmap,
+                               std::shared_ptr<const OffMeshLinks>* out) {
+  return impl_->links.joined(roadmap, out);
 }
 
 }  // namespace navcore

@@ -9,18 +9,14 @@
 
 #include "navcore/query_service.h"
 #include "navcore/world.h"
+#include "random_grid.h"
 
 namespace {
 
 using namespace navcore;
 
 GridMap random_grid(std::uint32_t seed, int size = 24, unsigned percent = 30) {
-  std::mt19937 rng(seed);
-  GridMap g;
-  g.width = g.height = size;
-  g.blocked.resize(static_cast<std::size_t>(size * size));
-  for (auto& c : g.blocked) c = (rng() % 100) < percent ? 1 : 0;
-  return g;
+  return test::random_grid(seed, size, percent);
 }
 
 std::vector<std::pair<Vec2, Vec2>> random_queries(std::uint32_t seed, int count, int size = 24) {

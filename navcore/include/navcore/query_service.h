@@ -18,9 +18,19 @@
 // sequence numbers: the same requests and budgets give the same results in
 // the same ticks.
 //
-// World changes: a search that started on a roadmap older than the world's
-// current version is restarted on the new roadmap when it is next served,
-// so no result is ever computed on a superseded roadmap.
+// Shared goals: requests with `shared_goal` set that head for the same goal
+// (same point, graph, radius and snapping) attach to one Dijkstra tree grown
+// from that goal (a crowd to a rally point). The tree is one unit of
+// scheduling (its rank is its best request's), budgeted like any search; it
+// grows only while an attached start is undecided and is kept afterwards, so
+// later requests to that goal are often answered by their join alone. Each
+// path is read off the tree as soon as its start is settled, with the length
+// the request's own exact search gives.
+//
+// World changes: a search (or tree) that started on a roadmap older than the
+// world's current version, or before an off-mesh link changed, is restarted
+// on the new roadmap when it is next served, so no result is ever computed
+// on a superseded roadmap or link table.
 //
 // Thread safety: none; call from the game thread (or one thread at a time).
 #pragma once
@@ -48,6 +58,15 @@ struct RequestOptions {
   int priority = 0;
   /// Roadmap (graph kind, agent radius) the request searches.
   RoadmapOptions roadmap{};
+  /// Share one Dijkstra tree with every request to the same goal (same
+  /// roadmap options and snapping). Ignored with allow_partial (a partial
+  /// path needs the request's own search).
+  bool shared_goal = false;
+  /// Answer `partial` (the path to the reached point closest to the goal)
+  /// when the goal is unreachable or `max_expansions` runs out.
+  bool allow_partial = false;
+  /// The request's own expansion limit over all ticks (PathQuery::max_expansions).
+  std::uint64_t max_expansions = std::numeric_limits<std::uint64_t>::max();
   /// Called once from tick() when the request finishes (not when cancelled).
   std::function<void(RequestId, const PathResult&)> on_done;
 };
@@ -57,6 +76,8 @@ struct QueryServiceDef {
   unsigned max_active = 8;
   /// A waiting or running request gains one priority level per this many ticks. [Limit: >= 1]
   unsigned ageing_ticks = 16;
+  /// Shared-goal trees kept at once (memory: one workspace each). [Limit: >= 1]
+  unsigned max_shared_goals = 4;
   /// Microsecond clock for time budgets; steady_clock when empty (tests inject one).
   std::function<double()> clock;
 };

@@ -54,12 +54,29 @@ struct QueryDef {
   Vec2 goal;
 };
 
+/// A designer-placed off-mesh link (a ladder, a jump, a teleporter, a door):
+/// a connection from `a` to `b` (and back when `two_way`) that a path may
+/// take at the given cost whatever lies between the two points. Its ends are
+/// joined to the roadmap like a start or a goal.
+struct OffMeshLinkDef {
+  /// Name used in messages and files (the scene file's "id"); may be empty.
+  std::string id;
+  Vec2 a;
+  Vec2 b;
+  bool two_way = true;  ///< false: only from a to b
+  /// What taking the link adds to a path's length. [Units: world] [Limit: finite, >= 0]
+  double cost = 0.0;
+  bool enabled = true;  ///< a disabled link (a closed door) is never taken
+};
+
 /// The contents of a `navcore.scene/1` file.
 struct Scene {
   /// Walkable region's outline; without it the plane is unbounded.
   std::optional<Ring> boundary;
   std::vector<ObstacleDef> obstacles;
   std::vector<QueryDef> queries;
+  /// Off-mesh links (optional "links" list, an addition to the contract's format).
+  std::vector<OffMeshLinkDef> links;
 };
 
 /// Checks a coordinate: finite and |value| <= kMaxCoordinate.
@@ -74,7 +91,11 @@ Status validate_ring(std::span<const Vec2> ring, std::string_view what);
 /// `index` is its position in the scene, used with its id in the message.
 Status validate_obstacle(const ObstacleDef& obstacle, std::size_t index);
 
-/// Validates a whole scene: boundary, every obstacle, every query point.
+/// Validates an off-mesh link: finite end coordinates in range, a finite cost >= 0.
+/// `index` is its position in the scene, used with its id in the message.
+Status validate_offmesh_link(const OffMeshLinkDef& link, std::size_t index);
+
+/// Validates a whole scene: boundary, every obstacle, every query point, every link.
 Status validate_scene(const Scene& scene);
 
 /// "obstacle 3 (\"crate-1\")", or "obstacle 3" when the id is empty.

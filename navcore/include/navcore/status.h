@@ -23,6 +23,7 @@ enum class StatusCode : std::uint8_t {
   in_progress,    ///< a sliced search that has not finished yet
   out_of_budget,  ///< a search stopped by its own limit (partial results only)
   not_found,      ///< a handle or id that does not name a live object
+  partial,        ///< a partial path (asked for): it ends at the reached point closest to the goal
 };
 
 /// The contract's spelling of a status: "found", "unreachable", "start_blocked", ...

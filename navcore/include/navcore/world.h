@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <span>
@@ -88,8 +89,19 @@ struct ObstacleId {
   friend bool operator==(const ObstacleId&, const ObstacleId&) = default;
 };
 
+/// Opaque, generational off-mesh link handle (like ObstacleId). Zero is null.
+struct OffMeshLinkId {
+  std::uint64_t value = 0;
+  std::uint32_t index() const { return static_cast<std::uint32_t>(value & 0xffffffffu) - 1u; }
+  std::uint32_t generation() const { return static_cast<std::uint32_t>(value >> 32); }
+  bool is_null() const { return value == 0; }
+  friend bool operator==(const OffMeshLinkId&, const OffMeshLinkId&) = default;
+};
+
 class Roadmap;
 class SearchWorkspace;
+/// A world's off-mesh links joined to one roadmap (opaque; NavWorld::offmesh_links).
+class OffMeshLinks;
 
 enum class SearchAlgorithm : std::uint8_t { astar, dijkstra };
 
@@ -101,6 +113,20 @@ struct PathQuery {
   /// Move a blocked start or goal to the nearest free point (on the blocked
   /// region's boundary) instead of failing with start_blocked / goal_blocked.
   bool snap_to_free = false;
+  /// When the goal cannot be reached, or the search hits `max_expansions`,
+  /// answer `partial` with the path to the reached point closest to the goal
+  /// (Euclidean distance; a valid path by Roadmap::path_valid) instead of
+  /// failing. Blocked starts and goals still fail.
+  bool allow_partial = false;
+  /// The search's own expansion limit: past it the search stops with
+  /// out_of_budget (or a partial path when allowed).
+  std::uint64_t max_expansions = std::numeric_limits<std::uint64_t>::max();
+};
+
+/// A piece of a path that takes an off-mesh link instead of walking.
+struct PathLinkPiece {
+  std::uint32_t piece = 0;  ///< path[piece] -> path[piece + 1] is the link's traversal
+  OffMeshLinkId link;
 };
 
 /// The answer to a path request.
@@ -114,6 +140,11 @@ struct PathResult {
   Vec2 start_used;                    ///< the start after snapping (== start otherwise)
   Vec2 goal_used;                     ///< the goal after snapping
   std::uint64_t roadmap_version = 0;  ///< the world version the roadmap was built from
+  /// For a `partial` result: why the goal was not reached (unreachable or out_of_budget).
+  StatusCode partial_cause = StatusCode::ok;
+  /// The pieces of `path` that take off-mesh links (their cost is counted in
+  /// `length` instead of their Euclidean length); every other piece is walked.
+  std::vector<PathLinkPiece> links;
 };
 
 /// An immutable roadmap over the free space of one agent radius.
@@ -181,6 +212,10 @@ class SearchWorkspace {
 /// Shortest (visibility) or spanner (theta/yao) path on a roadmap. Read-only on
 /// the roadmap: safe from many threads with one workspace each.
 PathResult find_path(const Roadmap& roadmap, SearchWorkspace& workspace, const PathQuery& query);
+/// The same with off-mesh links joined to this roadmap (NavWorld::offmesh_links;
+/// null: none). `length` then counts each link taken at its cost.
+PathResult find_path(const Roadmap& roadmap, const OffMeshLinks* links, SearchWorkspace& workspace,
+                     const PathQuery& query);
 
 /// The navigation world.
 class NavWorld {
@@ -225,8 +260,29 @@ class NavWorld {
   /// The roadmap for these options, built now if it is missing or out of date.
   Status roadmap(const RoadmapOptions& options, std::shared_ptr<const Roadmap>* out);
 
-  /// Convenience: roadmap(options) then find_path with the world's own workspace.
+  /// Convenience: roadmap(options) then find_path with the world's own
+  /// workspace and its off-mesh links.
   PathResult find_path(const PathQuery& query, const RoadmapOptions& options = {});
+
+  /// Off-mesh links: kept outside the immutable roadmaps, in a small table
+  /// whose ends are joined to each roadmap on first use (a visibility query
+  /// per end, no roadmap rebuild). Adding or removing a link re-joins the
+  /// table; enabling or disabling one is a flag flip. None of them changes
+  /// version(); each changes links_version().
+  Status add_offmesh_link(OffMeshLinkDef link, OffMeshLinkId* out = nullptr);
+  Status remove_offmesh_link(OffMeshLinkId id);
+  Status set_offmesh_link_enabled(OffMeshLinkId id, bool enabled);
+  bool is_valid(OffMeshLinkId id) const;
+  const OffMeshLinkDef* offmesh_link(OffMeshLinkId id) const;
+  /// The live link with this id string (first added), or a null handle.
+  OffMeshLinkId find_offmesh_link(std::string_view id) const;
+  std::size_t offmesh_link_count() const;
+  /// Counts changes to the off-mesh links (add, remove, enable, disable).
+  std::uint64_t links_version() const;
+  /// The world's links joined to this roadmap (one of this world's), or
+  /// null when the world has no links. Cached per roadmap.
+  Status offmesh_links(const std::shared_ptr<const Roadmap>& roadmap,
+                       std::shared_ptr<const OffMeshLinks>* out);
 
   struct Impl;
 
