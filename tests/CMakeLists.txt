@@ -25,6 +25,8 @@ if(NAVCORE_BUILD_TESTS)
   endfunction()
 
   navcore_add_test_dir(unit navcore::navcore)
+  # Its own binary: it replaces the global operator new to count allocations.
+  navcore_add_test_dir(alloc navcore::navcore)
   if(NAVCORE_BUILD_IO)
     navcore_add_test_dir(io navcore::io)
     find_package(nlohmann_json 3.10 REQUIRED)

@@ -91,23 +91,24 @@ std::size_t SlicedSearch::begin_links(const PointContext& cs, const PointContext
 
 void SlicedSearch::begin_tree(const Roadmap& roadmap, SearchWorkspace::Impl& workspace, Vec2 source,
                               bool snap_to_free, const OffMeshLinks* links, ClosedListener* listener) {
-  // The source is the goal of every path read off the tree: begin's goal checks.
-  PathQuery query{source, source, SearchAlgorithm::dijkstra, snap_to_free};
-  begin(roadmap, workspace, query, links);
-  if (finished_ && result_.status != StatusCode::ok) {  // begin checked it as a start: say goal
-    if (result_.status == StatusCode::start_blocked) {
-      result_.status = StatusCode::goal_blocked;
-      result_.message = "the goal lies inside the blocked region";
-    } else if (result_.status == StatusCode::invalid_input) {
-      result_.message = "goal coordinate is not finite or beyond 1e9";
-    }
-    return;
+  start_common(roadmap, workspace, links);
+  // The source is the goal of every path read off the tree: a goal's checks.
+  // (Not by begin(), whose answer for a start equal to its goal would
+  // allocate a path: restarting a warm tree allocates nothing.)
+  result_.goal_used = source;
+  if (!is_valid_coordinate(source.x) || !is_valid_coordinate(source.y)) {
+    return finish(StatusCode::invalid_input, "goal coordinate is not finite or beyond 1e9");
   }
-  finished_ = false;
+  s_ = to_fixed(source);
+  if (fs_->classify(s_).kind == PointContext::Kind::blocked) {
+    if (!snap_to_free || fs_->edges().empty()) {
+      return finish(StatusCode::goal_blocked, "the goal lies inside the blocked region");
+    }
+    s_ = snap_point_to_free(*fs_, s_);
+  }
+  t_ = s_;
+  result_.goal_used = result_.start_used = to_world(s_);
   result_.status = StatusCode::in_progress;
-  result_.path.clear();
-  s_ = t_ = to_fixed(result_.goal_used);
-  result_.start_used = result_.goal_used;
   SearchWorkspace::Impl& ws = *ws_;
   const FreeSpace& fs = *fs_;
   const std::size_t n = rm_->node_location.size();

@@ -1,0 +1,142 @@
+// No heap allocation per expansion once warmed up: this binary replaces the
+// global operator new with a counting one, warms a query service up on a
+// request, then asks for the same work again and asserts that no tick in
+// which nothing finishes allocates at all (a finishing tick allocates the
+// result's path). Covers the sliced A* and Dijkstra searches, with off-mesh
+// links, and the shared-goal tree.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "navcore/query_service.h"
+#include "navcore/world.h"
+#include "random_grid.h"
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<std::uint64_t> g_allocations{0};
+
+void* counted_alloc(std::size_t size) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return std::malloc(size == 0 ? 1 : size);
+}
+void* counted_aligned_alloc(std::size_t size, std::align_val_t align) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  const auto a = static_cast<std::size_t>(align);
+  return std::aligned_alloc(a, (size + a - 1) / a * a);
+}
+}  // namespace
+
+void* operator new(std::size_t size) {
+  if (void* p = counted_alloc(size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept { return counted_alloc(size); }
+void* operator new[](std::size_t size, const std::nothrow_t&) noexcept { return counted_alloc(size); }
+void* operator new(std::size_t size, std::align_val_t align) {
+  if (void* p = counted_aligned_alloc(size, align)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size, std::align_val_t align) { return operator new(size, align); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+
+namespace {
+
+using namespace navcore;
+
+struct Counted {
+  std::uint64_t quiet_ticks = 0;        // ticks in which nothing finished
+  std::uint64_t quiet_allocations = 0;  // allocations in those ticks
+  std::uint64_t expansions = 0;         // expansions in those ticks
+};
+
+// Ticks until nothing is pending, counting allocations per tick.
+Counted run_counted(QueryService& service, std::uint64_t budget) {
+  Counted c;
+  while (service.pending() > 0) {
+    g_allocations = 0;
+    g_counting = true;
+    const TickReport rep = service.tick(TickBudget{budget});
+    g_counting = false;
+    if (rep.finished == 0) {
+      ++c.quiet_ticks;
+      c.quiet_allocations += g_allocations;
+      c.expansions += rep.expansions;
+    }
+  }
+  return c;
+}
+
+// A random 64 x 64 map with its corners cleared (the agents stand there).
+GridMap open_corner_grid(std::uint32_t seed) {
+  GridMap g = test::random_grid(seed, 64, 28);
+  for (int y = 0; y < 64; ++y) {
+    for (int x = 0; x < 64; ++x) {
+      if ((x < 3 || x > 60) && (y < 3 || y > 60)) g.blocked[static_cast<std::size_t>(y * 64 + x)] = 0;
+    }
+  }
+  return g;
+}
+
+void drain(QueryService& service, std::uint64_t budget) {
+  while (service.pending() > 0) service.tick(TickBudget{budget});
+}
+
+TEST(NoAllocation, SlicedSearchesOnceWarm) {
+  NavWorld world;
+  ASSERT_TRUE(world.set_grid(open_corner_grid(404u)).is_ok());
+  ASSERT_TRUE(world.add_offmesh_link({"ladder", {10, 50}, {50, 10}, true, 70.0, true}).is_ok());
+  const Vec2 start{0.5, 0.5}, goal{63.5, 63.5};
+  ASSERT_EQ(world.find_path({start, goal}).status, StatusCode::ok);
+  for (auto algorithm : {SearchAlgorithm::astar, SearchAlgorithm::dijkstra}) {
+    QueryServiceDef def;
+    def.max_active = 1;  // one slot: the measured request reuses the warm workspace
+    QueryService service(world, def);
+    RequestOptions o;
+    o.algorithm = algorithm;
+    const RequestId warm = service.request(start, goal, o);
+    drain(service, 3);
+    ASSERT_TRUE(service.release(warm).is_ok());
+    const RequestId id = service.request(start, goal, o);
+    const Counted c = run_counted(service, 3);
+    EXPECT_EQ(service.status(id), StatusCode::ok);
+    EXPECT_GT(c.quiet_ticks, 40u);
+    EXPECT_GT(c.expansions, 100u);
+    EXPECT_EQ(c.quiet_allocations, 0u) << "over " << c.quiet_ticks << " ticks";
+  }
+}
+
+TEST(NoAllocation, SharedGoalTreeOnceWarm) {
+  NavWorld world;
+  ASSERT_TRUE(world.set_grid(open_corner_grid(404u)).is_ok());
+  const Vec2 start{0.5, 0.5}, rally_a{63.5, 63.5}, rally_b{0.5, 63.5};
+  ASSERT_EQ(world.find_path({start, rally_a}).status, StatusCode::ok);
+  ASSERT_EQ(world.find_path({start, rally_b}).status, StatusCode::ok);
+  QueryServiceDef def;
+  def.max_shared_goals = 1;  // the goals take turns in one tree record
+  QueryService service(world, def);
+  RequestOptions o;
+  o.shared_goal = true;
+  for (Vec2 goal : {rally_a, rally_b}) {  // warm the tree on both goals
+    const RequestId warm = service.request(start, goal, o);
+    drain(service, 3);
+    ASSERT_TRUE(service.release(warm).is_ok());
+  }
+  const RequestId id = service.request(start, rally_a, o);  // the tree regrows towards a
+  const Counted c = run_counted(service, 3);
+  EXPECT_EQ(service.status(id), StatusCode::ok);
+  EXPECT_GT(c.quiet_ticks, 40u);
+  EXPECT_EQ(c.quiet_allocations, 0u) << "over " << c.quiet_ticks << " ticks";
+}
+
+}  // namespace
