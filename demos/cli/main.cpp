@@ -188,6 +188,14 @@ void append_result(std::string* line, const Job& job, const navcore::PathResult&
       line->push_back(']');
     }
     line->push_back(']');
+    if (!r.links.empty()) {  // the pieces that take an off-mesh link (an addition to §4)
+      *line += ",\"links\":[";
+      for (std::size_t k = 0; k < r.links.size(); ++k) {
+        if (k) line->push_back(',');
+        *line += std::to_string(r.links[k].piece);
+      }
+      line->push_back(']');
+    }
   }
   *line += ",\"expanded\":";
   *line += std::to_string(r.expanded);
@@ -231,13 +239,18 @@ int run_path(const PathOptions& o) {
   if (navcore::Status s = world.roadmap(options, &roadmap); !s) {
     return input_error(input + ": cannot build the roadmap: " + s.message);
   }
+  // The scene's off-mesh links (if any), joined to the roadmap once as well.
+  std::shared_ptr<const navcore::OffMeshLinks> links;
+  if (navcore::Status s = world.offmesh_links(roadmap, &links); !s) {
+    return input_error(input + ": cannot join the off-mesh links: " + s.message);
+  }
   navcore::SearchWorkspace workspace;
   std::string line;
   for (Job& job : jobs) {
     job.query.algorithm = algorithm;
     job.query.snap_to_free = o.snap;
     const auto t0 = std::chrono::steady_clock::now();
-    const navcore::PathResult r = navcore::find_path(*roadmap, workspace, job.query);
+    const navcore::PathResult r = navcore::find_path(*roadmap, links.get(), workspace, job.query);
     const auto t1 = std::chrono::steady_clock::now();
     line.clear();
     append_result(&line, job, r, std::chrono::duration<double, std::micro>(t1 - t0).count(), !o.no_path);

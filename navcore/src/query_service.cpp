@@ -212,16 +212,19 @@ struct QueryService::Impl {
     std::replace(tr.to_join.begin(), tr.to_join.end(), index, kNoRequest);
     std::replace(tr.request_of_start.begin(), tr.request_of_start.end(), index, kNoRequest);
   }
-  // Hands the tree's newly settled starts to their requests.
-  void deliver_settled(Tree& tr, std::uint32_t& finished) {
-    for (std::uint32_t k : tr.tree.newly_settled()) {
+  // Hands the tree's settled starts to their requests, one unit of work
+  // each (reading its path), while `may_work` allows.
+  template <class MayWork>
+  void deliver_settled(Tree& tr, std::uint32_t& finished, MayWork&& may_work) {
+    std::uint32_t k;
+    while (tr.tree.has_settled() && may_work()) {
+      tr.tree.next_settled(&k);
       const std::uint32_t index = tr.request_of_start[k];
       if (index == kNoRequest) continue;  // cancelled meanwhile
       tr.request_of_start[k] = kNoRequest;
       tr.attached.erase(std::find(tr.attached.begin(), tr.attached.end(), index));
       deliver(index, tr.tree.take_result(k), finished);
     }
-    tr.tree.clear_newly_settled();
   }
 };
 
@@ -330,15 +333,23 @@ TickReport QueryService::tick(const TickBudget& budget) {
   auto out_of_time = [&]() { return timed && m.now() - t0 >= budget.micros; };
   std::uint64_t remaining = budget.expansions;
   bool stop = false;
+  // Under a time budget the clock is read before every unit of work but the
+  // first of a job's turn (the turn itself starts after a reading): `worked`
+  // says whether the turn has done one yet.
+  auto may_work = [&](bool& worked) {
+    if (worked && out_of_time()) {
+      stop = true;
+      return false;
+    }
+    worked = true;
+    return true;
+  };
   // Spends up to `share` expansions on one job: one at a time under a time
-  // budget (the clock is read between expansions), in one call otherwise.
-  auto expand = [&](auto&& step, auto&& has_work, std::uint64_t share) {
+  // budget, in one call otherwise.
+  auto expand = [&](auto&& step, auto&& has_work, std::uint64_t share, bool& worked) {
     std::uint64_t used = 0;
     while (used < share && has_work()) {
-      if (timed && used > 0 && out_of_time()) {
-        stop = true;
-        break;
-      }
+      if (timed && !may_work(worked)) break;
       used += step(timed ? 1 : share - used);
       if (!timed) break;  // an untimed step ran the whole share (or ran out of work)
     }
@@ -404,8 +415,10 @@ TickReport QueryService::tick(const TickBudget& budget) {
           if (s.search.finished()) m.complete(s, report.finished);
           continue;
         }
-        const std::uint64_t used = expand([&](std::uint64_t n) { return s.search.step(n); },
-                                          [&] { return !s.search.finished(); }, std::min(quantum, remaining));
+        bool worked = false;
+        const std::uint64_t used =
+            expand([&](std::uint64_t n) { return s.search.step(n); }, [&] { return !s.search.finished(); },
+                   std::min(quantum, remaining), worked);
         progressed = progressed || used > 0 || s.search.finished();
         if (s.search.finished()) m.complete(s, report.finished);
         continue;
@@ -436,12 +449,9 @@ TickReport QueryService::tick(const TickBudget& budget) {
         continue;
       }
       // Join waiting starts, one unit of work each.
-      bool joined = false;
+      bool joined = false, worked = false;
       while (tr.join_cursor < tr.to_join.size()) {
-        if (timed && joined && out_of_time()) {
-          stop = true;
-          break;
-        }
+        if (!may_work(worked)) break;
         const std::uint32_t index = tr.to_join[tr.join_cursor++];
         if (index == kNoRequest) continue;  // cancelled
         const Request& r = m.requests[index];
@@ -456,12 +466,13 @@ TickReport QueryService::tick(const TickBudget& budget) {
       }
       progressed = progressed || joined;
       if (!stop) {
-        const std::uint64_t used = expand([&](std::uint64_t n) { return tr.tree.step(n); },
-                                          [&] { return tr.tree.needs_work(); }, std::min(quantum, remaining));
+        const std::uint64_t used =
+            expand([&](std::uint64_t n) { return tr.tree.step(n); }, [&] { return tr.tree.needs_work(); },
+                   std::min(quantum, remaining), worked);
         progressed = progressed || used > 0;
       }
       const std::uint32_t before = report.finished;
-      m.deliver_settled(tr, report.finished);
+      if (!stop) m.deliver_settled(tr, report.finished, [&] { return may_work(worked); });
       progressed = progressed || report.finished != before;
     }
     if (!progressed) break;

@@ -27,6 +27,7 @@ void SharedGoalTree::begin(const Roadmap& roadmap, const OffMeshLinks* links, Ve
   offers_.clear();
   candidates_.clear();
   settled_.clear();
+  settled_taken_ = 0;
   open_offers_ = 0;
   unsettled_ = 0;
   frontier_ = -kInfinity;
@@ -174,7 +175,26 @@ void SharedGoalTree::settle(std::uint32_t start) {
   st.settled = true;
   --unsettled_;
   settled_.push_back(start);
-  PathResult& r = st.result;
+  st.result.status = StatusCode::in_progress;  // read off the tree when taken
+}
+
+bool SharedGoalTree::next_settled(std::uint32_t* start) {
+  if (!has_settled()) return false;
+  *start = settled_[settled_taken_++];
+  if (settled_taken_ == settled_.size()) {  // all handed out: reuse the room
+    settled_.clear();
+    settled_taken_ = 0;
+  }
+  return true;
+}
+
+PathResult SharedGoalTree::take_result(std::uint32_t start) {
+  Start& st = starts_[start];
+  if (st.result.status == StatusCode::in_progress) read_path(st, st.result);
+  return std::move(st.result);
+}
+
+void SharedGoalTree::read_path(Start& st, PathResult& r) const {
   r = PathResult{};
   r.status = StatusCode::ok;
   r.roadmap_version = roadmap_->world_version();

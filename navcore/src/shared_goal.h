@@ -35,11 +35,15 @@ class SharedGoalTree final : public ClosedListener {
   std::uint64_t step(std::uint64_t max_expansions);
   /// Some attached start is unsettled.
   bool needs_work() const { return unsettled_ > 0; }
-  /// Starts settled since the last call, in the order they were settled.
-  const std::vector<std::uint32_t>& newly_settled() const { return settled_; }
-  void clear_newly_settled() { settled_.clear(); }
-  /// The settled start's result (moved out: call once).
-  PathResult take_result(std::uint32_t start) { return std::move(starts_[start].result); }
+  /// The next start settled and not yet taken, in the order they were
+  /// settled; false when there is none.
+  bool next_settled(std::uint32_t* start);
+  bool has_settled() const { return settled_taken_ < settled_.size(); }
+  /// A settled start's result, its path read off the tree now (call once,
+  /// before the tree is begun again). Settling only marks a start, so that
+  /// one expansion that settles many starts stays one cheap unit of work;
+  /// reading each path is a unit of its own.
+  PathResult take_result(std::uint32_t start);
   std::uint64_t expanded() const { return search_.expanded(); }
 
  private:
@@ -64,6 +68,7 @@ class SharedGoalTree final : public ClosedListener {
   void offer(std::uint32_t start, std::uint32_t vertex, double length);
   void improve(std::uint32_t start, double cost, std::uint32_t vertex);
   void settle(std::uint32_t start);
+  void read_path(Start& st, PathResult& r) const;
   void settle_failed(std::uint32_t start, StatusCode code, const char* message);
   void settle_decided(double frontier);
   void reserve_offers(std::size_t more);
@@ -77,7 +82,8 @@ class SharedGoalTree final : public ClosedListener {
   std::vector<Offer> offers_;
   std::vector<Candidate> candidates_;  // min-heap of offers made (stale ones skipped)
   std::vector<std::uint32_t> settled_;
-  std::size_t open_offers_ = 0;  // offers waiting on a vertex
+  std::size_t settled_taken_ = 0;  // settled_ before it have been handed out
+  std::size_t open_offers_ = 0;    // offers waiting on a vertex
   std::uint32_t unsettled_ = 0;
   double frontier_ = 0.0;  // cost of the last vertex closed
   bool failed_ = false;    // the goal itself failed (blocked, invalid)

@@ -196,6 +196,36 @@ TEST(SceneJson, QueryErrors) {
             "level.json: query 1 (\"q3\"): start coordinate is out of range (|value| > 1e9)");
 }
 
+TEST(SceneJson, OffMeshLinks) {
+  Scene scene;
+  ASSERT_TRUE(IsOk(parse_scene_json(R"({"format": "navcore.scene/1", "links": [
+      {"id": "ladder", "a": [0,0], "b": [3,4]},
+      {"a": [1,1], "b": [9,9], "cost": 0.5, "two_way": false, "enabled": false}]})",
+                                    "s", &scene)));
+  ASSERT_EQ(scene.links.size(), 2u);
+  EXPECT_EQ(scene.links[0].id, "ladder");
+  EXPECT_DOUBLE_EQ(scene.links[0].cost, 5.0);  // the default: the ends' distance
+  EXPECT_TRUE(scene.links[0].two_way);
+  EXPECT_TRUE(scene.links[0].enabled);
+  EXPECT_DOUBLE_EQ(scene.links[1].cost, 0.5);
+  EXPECT_FALSE(scene.links[1].two_way);
+  EXPECT_FALSE(scene.links[1].enabled);
+  Scene back;
+  ASSERT_TRUE(IsOk(parse_scene_json(scene_to_json(scene), "written.json", &back)));
+  EXPECT_EQ(scene_to_json(back), scene_to_json(scene));
+  const std::string head = R"({"format": "navcore.scene/1", "links": [{"a": [0,0], "b": [1,1]}, )";
+  EXPECT_EQ(error_of(head + R"({"id": "door", "a": [0,0]}]})"),
+            "level.json: link 1 (\"door\"): missing \"b\"");
+  EXPECT_EQ(error_of(head + R"({"a": [0,0], "b": [1,1], "cost": "x"}]})"),
+            "level.json: link 1: \"cost\" must be a number");
+  EXPECT_EQ(error_of(head + R"({"a": [0,0], "b": [1,1], "two_way": 1}]})"),
+            "level.json: link 1: \"two_way\" must be true or false");
+  EXPECT_EQ(error_of(head + R"({"a": [0,0], "b": [1,1], "cost": -1}]})"),
+            "level.json: link 1: cost must be finite, >= 0 and <= 1e9");
+  EXPECT_EQ(error_of(R"({"format": "navcore.scene/1", "links": {}})"),
+            "level.json: \"links\" must be an array");
+}
+
 TEST(SceneJson, RoundTrip) {
   Scene scene;
   ASSERT_TRUE(IsOk(parse_scene_json(kContractExample, "example.json", &scene)));

@@ -119,6 +119,33 @@ TEST(SharedGoal, LaterRequestsAttachToTheGrownTreeAndRunsAreDeterministic) {
   EXPECT_EQ(first, run());
 }
 
+TEST(SharedGoal, TimeBudgetOverrunsByAtMostOneUnit) {
+  NavWorld world;
+  ASSERT_TRUE(world.set_grid(test::random_grid(13u, 40, 25)).is_ok());
+  std::shared_ptr<const Roadmap> warm;
+  ASSERT_TRUE(world.roadmap({}, &warm).is_ok());
+  // One microsecond per clock reading, and the clock is read before every
+  // unit of work (a join, an expansion, handing out a path) but a turn's
+  // first: a budget of 20 allows 20 units, plus the one begun at the limit.
+  double fake = 0.0;
+  QueryServiceDef def;
+  def.clock = [&] { return fake += 1.0; };
+  QueryService service(world, def);
+  RequestOptions o;
+  o.shared_goal = true;
+  for (const Vec2& s : crowd(130, 80, 40)) service.request(s, {20.5, 20.5}, o);
+  int ticks = 0;
+  while (service.pending() > 0 && ticks < 100000) {
+    const double before = fake;
+    const TickReport rep = service.tick(TickBudget{std::numeric_limits<std::uint64_t>::max(), 20.0});
+    EXPECT_LE(rep.expansions + rep.finished, 21u);
+    EXPECT_LE(fake - before, 24.0);  // the clock readings bound the units
+    ++ticks;
+  }
+  EXPECT_EQ(service.pending(), 0u);
+  EXPECT_GT(ticks, 10);
+}
+
 TEST(SharedGoal, BlockedGoalAndStartsAndCancel) {
   NavWorld world;
   ASSERT_TRUE(world.set_boundary({{0, 0}, {20, 0}, {20, 20}, {0, 20}}).is_ok());

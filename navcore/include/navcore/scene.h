@@ -76,7 +76,7 @@ struct Scene {
   std::vector<ObstacleDef> obstacles;
   std::vector<QueryDef> queries;
   /// Off-mesh links (optional "links" list, an addition to the contract's format).
-  std::vector<OffMeshLinkDef> links;
+  std::vector<OffMeshLinkDef> links = {};  // (initialized: older aggregate initializers stay complete)
 };
 
 /// Checks a coordinate: finite and |value| <= kMaxCoordinate.

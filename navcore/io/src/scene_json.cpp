@@ -119,6 +119,15 @@ class SceneReader {
         scene.queries.push_back(std::move(query));
       }
     }
+    if (const auto it = doc.find("links"); it != doc.end()) {
+      if (!it->is_array()) return fail("", "\"links\" must be an array");
+      scene.links.reserve(it->size());
+      for (std::size_t i = 0; i < it->size(); ++i) {
+        OffMeshLinkDef link;
+        if (Status s = read_link((*it)[i], i, &link); !s) return s;
+        scene.links.push_back(std::move(link));
+      }
+    }
     if (Status s = validate_scene(scene); !s) return fail("", s.message);
     *out = std::move(scene);
     return Status::success();
@@ -195,6 +204,37 @@ class SceneReader {
       if (it == j.end()) return fail(item, std::string("missing \"") + key + "\"");
       if (!read_point(*it, point))
         return fail(item, std::string("\"") + key + "\" must be [x, y] with two numbers");
+    }
+    return Status::success();
+  }
+
+  // {"id": ..., "a": [x, y], "b": [x, y], "cost": c, "two_way": bool, "enabled": bool}:
+  // cost defaults to the distance between the ends, two_way and enabled to true.
+  Status read_link(const json& j, std::size_t index, OffMeshLinkDef* out) const {
+    std::string item = "link " + std::to_string(index);
+    if (!j.is_object()) return fail(item, "must be a JSON object");
+    if (const auto id = j.find("id"); id != j.end()) {
+      if (!id->is_string()) return fail(item, "\"id\" must be a string");
+      out->id = id->get<std::string>();
+      item += " (" + quote(out->id) + ")";
+    }
+    for (const auto& [key, point] : {std::pair{"a", &out->a}, std::pair{"b", &out->b}}) {
+      const auto it = j.find(key);
+      if (it == j.end()) return fail(item, std::string("missing \"") + key + "\"");
+      if (!read_point(*it, point))
+        return fail(item, std::string("\"") + key + "\" must be [x, y] with two numbers");
+    }
+    out->cost = std::hypot(out->b.x - out->a.x, out->b.y - out->a.y);
+    if (const auto it = j.find("cost"); it != j.end()) {
+      if (!it->is_number()) return fail(item, "\"cost\" must be a number");
+      out->cost = it->get<double>();
+    }
+    for (const auto& [key, flag] :
+         {std::pair{"two_way", &out->two_way}, std::pair{"enabled", &out->enabled}}) {
+      const auto it = j.find(key);
+      if (it == j.end()) continue;
+      if (!it->is_boolean()) return fail(item, std::string("\"") + key + "\" must be true or false");
+      *flag = it->get<bool>();
     }
     return Status::success();
   }
@@ -308,6 +348,27 @@ std::string scene_to_json(const Scene& scene) {
       out += ", \"goal\": ";
       append_point(&out, q.goal);
       out += "}";
+    }
+    out += "\n  ]";
+  }
+  if (!scene.links.empty()) {
+    out += ",\n  \"links\": [";
+    for (std::size_t i = 0; i < scene.links.size(); ++i) {
+      const OffMeshLinkDef& l = scene.links[i];
+      out += i ? ",\n    {" : "\n    {";
+      if (!l.id.empty()) {
+        out += "\"id\": ";
+        append_string(&out, l.id);
+        out += ", ";
+      }
+      out += "\"a\": ";
+      append_point(&out, l.a);
+      out += ", \"b\": ";
+      append_point(&out, l.b);
+      out += ", \"cost\": ";
+      append_number(&out, l.cost);
+      out += l.two_way ? ", \"two_way\": true" : ", \"two_way\": false";
+      out += l.enabled ? ", \"enabled\": true}" : ", \"enabled\": false}";
     }
     out += "\n  ]";
   }
