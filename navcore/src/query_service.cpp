@@ -159,6 +159,8 @@ struct QueryService::Impl {
     tr.snap = r.options.snap_to_free;
     tr.options = r.options.roadmap;
     tr.request_of_start.clear();
+    tr.to_join.clear();  // only cancelled entries can be left in an idle tree's
+    tr.join_cursor = 0;
     return t;
   }
   void admit() {

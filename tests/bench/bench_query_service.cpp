@@ -29,18 +29,11 @@
 #include "navcore/query_service.h"
 #include "navcore/world.h"
 
-#include <time.h>
-
 namespace {
 
 using namespace navcore;
 using navcore::bench::percentile;
-
-double thread_cpu_us() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) / 1e3;
-}
+using navcore::bench::thread_cpu_us;
 
 struct Figures {
   std::string workload;

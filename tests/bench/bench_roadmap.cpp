@@ -33,13 +33,7 @@ namespace {
 using namespace navcore;
 using Clock = std::chrono::steady_clock;
 
-// This thread's CPU time in microseconds: immune to the time the scheduler
-// gives other processes on a shared machine, unlike wall time.
-double thread_cpu_us() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) / 1e3;
-}
+using navcore::bench::thread_cpu_us;
 
 struct Row {
   std::string name;

@@ -10,9 +10,19 @@
 #include <string>
 #include <vector>
 
+#include <time.h>
+
 #include "navcore/types.h"
 
 namespace navcore::bench {
+
+/// This thread's CPU time in microseconds: immune to the time the scheduler
+/// gives other processes on a shared machine, unlike wall time.
+inline double thread_cpu_us() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) / 1e3;
+}
 
 /// The Moving AI folder: NAVCORE_MOVINGAI_DIR from the environment, else the configured one.
 inline std::string movingai_dir() {

@@ -281,6 +281,14 @@ std::string tick_line_json(const TickLine& line, bool with_paths) {
           out += ']';
         }
         out += ']';
+        if (!d.result.links.empty()) {  // pieces taking an off-mesh link (an addition to §5)
+          out += ",\"links\":[";
+          for (std::size_t k = 0; k < d.result.links.size(); ++k) {
+            if (k) out += ',';
+            out += std::to_string(d.result.links[k].piece);
+          }
+          out += ']';
+        }
       }
     }
     out += '}';
