@@ -227,6 +227,10 @@ struct QueryService::Impl {
       tr.attached.erase(std::find(tr.attached.begin(), tr.attached.end(), index));
       deliver(index, tr.tree.take_result(k), finished);
     }
+    // A long-lived tree keeps a record per start it ever served: once idle
+    // with many, it is grown afresh on its next use, which frees them.
+    constexpr std::size_t kStartsKept = 4096;
+    if (tr.attached.empty() && tr.tree.start_count() > kStartsKept) tr.begun = false;
   }
 };
 

@@ -45,6 +45,8 @@ class SharedGoalTree final : public ClosedListener {
   /// reading each path is a unit of its own.
   PathResult take_result(std::uint32_t start);
   std::uint64_t expanded() const { return search_.expanded(); }
+  /// Starts attached since the tree was begun (their records are kept until then).
+  std::size_t start_count() const { return starts_.size(); }
 
  private:
   struct Start {
