@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <map>
+#include <span>
 
 #include "navcore/io/script.h"
 #include "test_data.h"
@@ -20,6 +21,17 @@ struct Expected {
   double length = -1;  // < 0: not checked beyond optimality
 };
 
+// Every walked stretch of a path is valid (pieces taking an off-mesh link jump).
+bool walks_valid(const Roadmap& rm, const PathResult& r) {
+  std::size_t from = 0;
+  for (std::size_t k = 0; k <= r.links.size(); ++k) {
+    const std::size_t to = k < r.links.size() ? r.links[k].piece : r.path.size() - 1;
+    if (!rm.path_valid(std::span<const Vec2>(r.path).subspan(from, to - from + 1))) return false;
+    if (k < r.links.size()) from = to + 1;
+  }
+  return true;
+}
+
 // The stories: what each request must end with.
 const std::map<std::string, std::map<std::string, Expected>>& stories() {
   static const std::map<std::string, std::map<std::string, Expected>> s = {
@@ -30,6 +42,8 @@ const std::map<std::string, std::map<std::string, Expected>>& stories() {
       {"merge_and_split.json",
        {{"through-gap", {"found", 26}}, {"around-merged", {"found"}}, {"gap-again", {"found", 26}}}},
       {"cancelled.json", {{"zigzag", {"found"}}, {"doomed", {"cancelled"}}}},
+      {"door_link.json",
+       {{"through", {"found", 36}}, {"locked", {"unreachable"}}, {"open-again", {"found", 36}}}},
   };
   return s;
 }
@@ -51,7 +65,7 @@ TEST(Scripts, EveryBundledScriptPlaysItsStoryWithExactPaths) {
         if (d.result.status != StatusCode::ok) continue;
         std::shared_ptr<const Roadmap> rm;
         ASSERT_TRUE(line.world->roadmap(script.roadmap, &rm).is_ok());
-        EXPECT_TRUE(rm->path_valid(d.result.path)) << file << " " << d.id << " at tick " << line.tick;
+        EXPECT_TRUE(walks_valid(*rm, d.result)) << file << " " << d.id << " at tick " << line.tick;
         const PathResult fresh =
             line.world->find_path({d.result.path.front(), d.result.path.back()}, script.roadmap);
         EXPECT_NEAR(d.result.length, fresh.length, 1e-9) << file << " " << d.id << " at tick " << line.tick;
@@ -66,7 +80,7 @@ TEST(Scripts, EveryBundledScriptPlaysItsStoryWithExactPaths) {
       EXPECT_EQ(outcome[id], want.status) << file << " " << id;
     }
   }
-  EXPECT_GE(scripts, 5);
+  EXPECT_GE(scripts, 6);
 }
 
 TEST(Scripts, ErrorsNameTheEvent) {
@@ -84,6 +98,19 @@ TEST(Scripts, ErrorsNameTheEvent) {
                             "t.json", ".", &script);
   EXPECT_EQ(bad.code, StatusCode::invalid_input);
   EXPECT_NE(bad.message.find("event 0"), std::string::npos) << bad.message;
+  const Status bad_link = io::parse_script_json(
+      R"({"format": "navcore.script/1", "scene": {"format": "navcore.scene/1"},
+    "events": [{"tick": 0, "disable_link": 3}]})",
+      "t.json", ".", &script);
+  EXPECT_NE(bad_link.message.find("\"disable_link\" must be a link id"), std::string::npos)
+      << bad_link.message;
+  ASSERT_TRUE(io::parse_script_json(R"({"format": "navcore.script/1", "scene": {"format": "navcore.scene/1"},
+    "events": [{"tick": 2, "enable_link": "trapdoor"}]})",
+                                    "t.json", ".", &script)
+                  .is_ok());
+  const Status no_link = io::play_script(script, [](const io::TickLine&) {});
+  EXPECT_NE(no_link.message.find("event 0 (tick 2): no link \"trapdoor\""), std::string::npos)
+      << no_link.message;
   EXPECT_FALSE(io::parse_script_json("{\"format\": \"navcore.script/2\"}", "t.json", ".", &script).is_ok());
   EXPECT_FALSE(io::parse_script_json("[", "t.json", ".", &script).is_ok());
 }

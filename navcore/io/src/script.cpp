@@ -158,8 +158,18 @@ Status parse_script_json(std::string_view text, std::string_view source, const s
           if (!e["cancel"].is_string()) return Status::invalid(what + ": \"cancel\" must be a request id");
           ev.id = e["cancel"].get<std::string>();
         }
+        // Off-mesh link toggles (an addition to the format): a door link opens or closes.
+        for (const auto& [key, kind] : {std::pair{"enable_link", ScriptEvent::Kind::enable_link},
+                                        std::pair{"disable_link", ScriptEvent::Kind::disable_link}}) {
+          if (!e.contains(key)) continue;
+          ++kinds;
+          ev.kind = kind;
+          if (!e[key].is_string()) return Status::invalid(what + ": \"" + key + "\" must be a link id");
+          ev.id = e[key].get<std::string>();
+        }
         if (kinds != 1)
-          return Status::invalid(what + ": needs exactly one of request, add, remove, move, cancel");
+          return Status::invalid(
+              what + ": needs exactly one of request, add, remove, move, cancel, enable_link, disable_link");
         script.events.push_back(std::move(ev));
       }
       std::stable_sort(script.events.begin(), script.events.end(),
@@ -223,6 +233,15 @@ Status play_script(const Script& script, const std::function<void(const TickLine
             r.status = StatusCode::cancelled;
             line.done.push_back({ev.id, r});
           }
+          break;
+        }
+        case ScriptEvent::Kind::enable_link:
+        case ScriptEvent::Kind::disable_link: {
+          const OffMeshLinkId id = world.find_offmesh_link(ev.id);
+          if (id.is_null()) return Status::invalid(name_of(ev) + ": no link \"" + ev.id + "\"");
+          if (Status s = world.set_offmesh_link_enabled(id, ev.kind == ScriptEvent::Kind::enable_link); !s)
+            return Status::invalid(name_of(ev) + ": " + s.message);
+          line.world_changed = true;  // not a roadmap change: `version` stays
           break;
         }
         case ScriptEvent::Kind::request:

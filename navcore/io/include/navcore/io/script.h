@@ -18,10 +18,10 @@
 namespace navcore::io {
 
 struct ScriptEvent {
-  enum class Kind : std::uint8_t { request, add, remove, move, cancel };
+  enum class Kind : std::uint8_t { request, add, remove, move, cancel, enable_link, disable_link };
   int tick = 0;
   Kind kind = Kind::request;
-  std::string id;         ///< request id (request, cancel) or obstacle id (add, remove, move)
+  std::string id;         ///< request id (request, cancel), obstacle id (add, remove, move) or link id
   Vec2 start, goal;       ///< request
   int priority = 0;       ///< request
   ObstacleDef obstacle;   ///< add, move (the new shape)
