@@ -2,3 +2,6 @@
 if(NAVCORE_BUILD_IO)
   add_subdirectory(cli)
 endif()
+if(NAVCORE_BUILD_IO)
+  add_subdirectory(game_loop)
+endif()
