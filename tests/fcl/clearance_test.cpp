@@ -261,6 +261,74 @@ double brute_force_clearance(const ClearanceGeometry& g, std::span<const Vec2> p
   return best;
 }
 
+TEST(ClearanceService, SeamsAndPinchesAreFlagged) {
+  PathValidation v;
+  // An L-shaped polygon is cut into two slabs; the seam y = 1, x in [0, 1]
+  // lies inside it. Running along it touches both slabs at clearance 0.
+  ClearanceGeometry l_shape;
+  l_shape.obstacles.push_back(
+      ObstacleDef::make_polygon("L", {{0, 0}, {4, 0}, {4, 1}, {1, 1}, {1, 4}, {0, 4}}));
+  auto l_service = build_or_die(l_shape);
+  ASSERT_TRUE(l_service);
+  ASSERT_GE(l_service->object_count(), 2u);
+  ASSERT_TRUE(l_service->validate_path(std::vector<Vec2>{{-2, 5}, {-2, 1}, {0.9, 1}}, 0.0, &v).is_ok());
+  EXPECT_FALSE(v.valid);
+  EXPECT_TRUE(v.slips);
+  EXPECT_EQ(v.first_bad_segment, 1u);
+  // Along its outer edges and around its reflex corner: fine.
+  ASSERT_TRUE(
+      l_service->validate_path(std::vector<Vec2>{{-1, 0}, {5, 0}, {4, 1}, {1, 1}, {1, 5}}, 0.0, &v).is_ok());
+  EXPECT_TRUE(v.valid) << v.first_bad_segment;
+
+  // Two squares touching at the corner (2, 2): through the pinch is not a doorway.
+  ClearanceGeometry pinch;
+  pinch.obstacles.push_back(ObstacleDef::make_polygon("a", {{0, 0}, {2, 0}, {2, 2}, {0, 2}}));
+  pinch.obstacles.push_back(ObstacleDef::make_polygon("b", {{2, 2}, {4, 2}, {4, 4}, {2, 4}}));
+  auto pinch_service = build_or_die(pinch);
+  ASSERT_TRUE(pinch_service);
+  ASSERT_TRUE(pinch_service->validate_path(std::vector<Vec2>{{0, 4}, {4, 0}}, 0.0, &v).is_ok());
+  EXPECT_FALSE(v.valid);
+  EXPECT_TRUE(v.slips);
+  // Touching both corners from the same side, or one square only: fine.
+  ASSERT_TRUE(pinch_service->validate_path(std::vector<Vec2>{{-1, 3}, {1, 3}, {2, 2}}, 0.0, &v).is_ok());
+  EXPECT_TRUE(v.valid);
+  ASSERT_TRUE(pinch_service->validate_path(std::vector<Vec2>{{-1, -1}, {3, 3}}, 0.0, &v).is_ok());
+  EXPECT_FALSE(v.valid) << "through both squares' interiors";
+  EXPECT_FALSE(v.slips);
+
+  // Grid: cells (1, 2) and (2, 1) touch diagonally at (2, 2); the diagonal
+  // between them is closed. A wall two cells thick has a seam between its
+  // merged boxes where the runs differ.
+  GridMap grid;
+  grid.width = 6;
+  grid.height = 6;
+  grid.blocked.assign(36, 0);
+  const auto block = [&](int x, int y) { grid.blocked[static_cast<std::size_t>(y * 6 + x)] = 1; };
+  block(1, 2);
+  block(2, 1);
+  block(0, 4);
+  block(1, 4);
+  block(2, 4);
+  block(0, 5);
+  block(1, 5);
+  ClearanceGeometry g;
+  g.grid = grid;
+  auto grid_service = build_or_die(g);
+  ASSERT_TRUE(grid_service);
+  ASSERT_TRUE(grid_service->validate_path(std::vector<Vec2>{{1.5, 1.5}, {2.5, 2.5}}, 0.0, &v).is_ok());
+  EXPECT_FALSE(v.valid);
+  EXPECT_TRUE(v.slips);
+  ASSERT_TRUE(grid_service->validate_path(std::vector<Vec2>{{0.5, 2.5}, {3.5, 2.5}}, 0.0, &v).is_ok());
+  EXPECT_FALSE(v.valid) << "across the cells' interiors";
+  ASSERT_TRUE(
+      grid_service->validate_path(std::vector<Vec2>{{0.5, 0.5}, {0.5, 3.5}, {3.5, 3.5}}, 0.0, &v).is_ok());
+  EXPECT_TRUE(v.valid);
+  ASSERT_TRUE(grid_service->validate_path(std::vector<Vec2>{{3.5, 3.5}, {3, 5}, {0.5, 5}}, 0.0, &v).is_ok());
+  EXPECT_FALSE(v.valid) << "along the seam y = 5 inside the thick wall";
+  EXPECT_TRUE(v.slips);
+  EXPECT_EQ(v.first_bad_segment, 1u);
+}
+
 // The planner check: every found path of every query keeps clearance >= r - tolerance.
 //
 // Known planner shortfall (found by this check, reported to the lead): navcore
@@ -406,31 +474,45 @@ TEST(PlannerCheck, RandomScenesKeepTheirClearance) {
   RecordProperty("worst_excess_below_radius", std::to_string(check.worst_excess_below_radius));
 }
 
-TEST(PlannerCheck, MovingAiScenariosKeepTheirClearance) {
-  const std::string dir = test::movingai_dir() + "/dao/";
+// Moving AI maps: cell-centre scenarios with radius 0 and 0.3, and lattice
+// scenarios (grid points, the any-angle convention), whose paths run through
+// cell corners and along walls, where seams and pinches are everywhere.
+void check_movingai_map(const std::string& relative, std::size_t queries_wanted, std::size_t paths_expected) {
+  const std::string map_path = test::movingai_dir() + "/" + relative;
   GridMap grid;
-  const Status map_loaded = io::load_movingai_map(dir + "arena.map", &grid);
+  const Status map_loaded = io::load_movingai_map(map_path, &grid);
   if (!map_loaded.is_ok()) GTEST_SKIP() << "Moving AI maps not found: " << map_loaded.message;
   std::vector<io::Scenario> scenarios;
-  ASSERT_TRUE(io::load_movingai_scen(dir + "arena.map.scen", &scenarios).is_ok());
+  ASSERT_TRUE(io::load_movingai_scen(map_path + ".scen", &scenarios).is_ok());
   NavWorld world;
   ASSERT_TRUE(world.set_grid(grid).is_ok());
   ClearanceGeometry g;
   g.grid = grid;
   auto service = build_or_die(g);
   ASSERT_TRUE(service);
-  std::vector<QueryDef> queries;
-  for (std::size_t i = 0; i < scenarios.size(); i += std::max<std::size_t>(1, scenarios.size() / 60)) {
-    queries.push_back(
-        {std::to_string(i), io::scenario_start(scenarios[i], false), io::scenario_goal(scenarios[i], false)});
-  }
   PlannerCheck check;
-  for (const double radius : {0.0, 0.3}) {
-    check_world_paths(world, *service, nullptr, queries, {GraphSpec{}, radius}, "arena.map", &check);
-    if (HasFatalFailure()) return;
+  for (const bool lattice : {false, true}) {
+    std::vector<QueryDef> queries;
+    const std::size_t stride = std::max<std::size_t>(1, scenarios.size() / queries_wanted);
+    for (std::size_t i = lattice ? stride / 2 : 0; i < scenarios.size(); i += stride) {
+      queries.push_back({std::to_string(i), io::scenario_start(scenarios[i], lattice),
+                         io::scenario_goal(scenarios[i], lattice)});
+    }
+    for (const double radius : lattice ? std::vector<double>{0.0} : std::vector<double>{0.0, 0.3}) {
+      check_world_paths(world, *service, nullptr, queries, {GraphSpec{}, radius},
+                        relative + (lattice ? " (lattice)" : ""), &check);
+      if (::testing::Test::HasFatalFailure()) return;
+    }
   }
-  EXPECT_GT(check.paths, 80u);
-  RecordProperty("worst_excess_below_radius", std::to_string(check.worst_excess_below_radius));
+  EXPECT_GT(check.paths, paths_expected);
+  ::testing::Test::RecordProperty("worst_excess_below_radius_" + relative,
+                                  std::to_string(check.worst_excess_below_radius));
+}
+
+TEST(PlannerCheck, MovingAiArenaKeepsItsClearance) { check_movingai_map("dao/arena.map", 60, 150); }
+TEST(PlannerCheck, MovingAiRoomsKeepsItsClearance) { check_movingai_map("rooms/32room_000.map", 25, 60); }
+TEST(PlannerCheck, MovingAiBaldursGateKeepsItsClearance) {
+  check_movingai_map("bgmaps/AR0011SR.map", 25, 60);
 }
 
 TEST(PlannerCheck, ShortcutThroughAWallIsCaughtAtItsSegment) {

@@ -244,7 +244,8 @@ struct ClearanceService::Impl {
   std::vector<Shape> shapes;
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
   fcl::DynamicAABBTreeCollisionManagerd manager;
-  double extent = 1.0;  // largest coordinate magnitude of the geometry (>= 1)
+  double extent = 1.0;        // largest coordinate magnitude of the geometry (>= 1)
+  double contact_eps = 1e-9;  // "touching": clearance within this of 0 (1e-9 * extent)
   double prism_height = 2.0;
   // Every point outside this rectangle is blocked (outside the boundary's or
   // the grid's frame, which FCL only models up to a finite margin).
@@ -289,7 +290,10 @@ struct ClearanceService::Impl {
 
   // Signed distance from the segment a-b (a == b: the point) to the blocked
   // region, with the nearest points.
-  double segment_distance(Vec2 a, Vec2 b, Vec2* path_point, Vec2* obstacle_point) const;
+  double segment_distance(Vec2 a, Vec2 b, Vec2* path_point, Vec2* obstacle_point, bool* slips) const;
+  // True when pieces touching the segment (clearance 0) lie on both of its
+  // sides over a common stretch or point strictly inside it.
+  bool slips_between(Vec2 a, Vec2 b, std::span<const std::uint32_t> touching) const;
   static bool distance_callback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* data,
                                 double& bound);
 };
@@ -343,6 +347,7 @@ struct DistanceQuery {
   fcl::DistanceRequestd request{true, false, 0.0, 0.0, 1e-9, fcl::GST_INDEP};
   double best = std::numeric_limits<double>::infinity();  // least clearance so far
   Vec2 obstacle_point;
+  std::vector<std::uint32_t> touching;  // pieces at clearance 0 (within contact_eps)
 };
 
 }  // namespace
@@ -370,6 +375,8 @@ bool ClearanceService::Impl::distance_callback(fcl::CollisionObjectd* o1, fcl::C
   } else {
     const auto index = reinterpret_cast<std::uintptr_t>(obstacle->getUserData());
     clearance = contact_distance(q.service->pieces[index], q.a, q.b);
+    if (std::abs(clearance) <= q.service->contact_eps)
+      q.touching.push_back(static_cast<std::uint32_t>(index));
     obstacle_point = q.a;  // within the probe radius of the segment; refined by the caller
   }
   if (clearance < q.best) {
@@ -381,8 +388,56 @@ bool ClearanceService::Impl::distance_callback(fcl::CollisionObjectd* o1, fcl::C
   return false;
 }
 
-double ClearanceService::Impl::segment_distance(Vec2 a, Vec2 b, Vec2* path_point,
-                                                Vec2* obstacle_point) const {
+bool ClearanceService::Impl::slips_between(Vec2 a, Vec2 b, std::span<const std::uint32_t> touching) const {
+  const Vec2 dir = b - a;
+  const double len = length(dir);
+  if (len == 0) return false;
+  // Each touching piece lies on one side of the segment's line (a convex set
+  // that meets the open segment without entering it is separated from it by
+  // that line) and touches it over an interval of t (a vertex, or an edge
+  // along the line).
+  struct Contact {
+    int side;  // +1 left, -1 right
+    double lo, hi;
+  };
+  std::vector<Contact> contacts;
+  for (const std::uint32_t index : touching) {
+    const Piece& piece = pieces[index];
+    Vec2 inside = piece.center;
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    if (piece.ccw.empty()) {
+      lo = hi = dot(piece.center - a, dir) / (len * len);
+    } else {
+      inside = {0.0, 0.0};
+      for (const Vec2 v : piece.ccw) inside = inside + (1.0 / static_cast<double>(piece.ccw.size())) * v;
+      for (const Vec2 v : piece.ccw) {
+        if (std::abs(cross(dir, v - a)) / len > contact_eps) continue;
+        const double t = dot(v - a, dir) / (len * len);
+        lo = std::min(lo, t);
+        hi = std::max(hi, t);
+      }
+    }
+    const double side = cross(dir, inside - a);
+    if (lo > hi || side == 0) continue;  // touches at an end of the segment only
+    contacts.push_back({side > 0 ? 1 : -1, std::max(lo, 0.0), std::min(hi, 1.0)});
+  }
+  // Blocked on both sides over a common stretch (or point) strictly inside
+  // the segment: it runs along a seam of the blocked region or through a pinch.
+  const double t_eps = contact_eps / len;
+  for (const Contact& l : contacts) {
+    if (l.side < 0) continue;
+    for (const Contact& r : contacts) {
+      if (r.side > 0) continue;
+      const double lo = std::max(l.lo, r.lo), hi = std::min(l.hi, r.hi);
+      if (lo <= hi + t_eps && hi > t_eps && lo < 1.0 - t_eps) return true;
+    }
+  }
+  return false;
+}
+
+double ClearanceService::Impl::segment_distance(Vec2 a, Vec2 b, Vec2* path_point, Vec2* obstacle_point,
+                                                bool* slips) const {
+  *slips = false;
   const double probe_radius = options.probe_radius;
   if (walkable_limit) {
     const double outside = std::max(walkable_limit->distance_outside(a), walkable_limit->distance_outside(b));
@@ -415,6 +470,7 @@ double ClearanceService::Impl::segment_distance(Vec2 a, Vec2 b, Vec2* path_point
   q.b = b;
   q.probe_radius = probe_radius;
   manager.distance(&probe, &q, distance_callback);
+  if (q.best >= -contact_eps && q.touching.size() >= 2) *slips = slips_between(a, b, q.touching);
   *obstacle_point = q.obstacle_point;
   *path_point = closest_on_segment(a, b, *obstacle_point);
   return q.best;
@@ -473,6 +529,7 @@ Status ClearanceService::build(const ClearanceGeometry& geometry, std::unique_pt
   auto impl = std::make_unique<Impl>();
   impl->options = options;
   impl->extent = extent;
+  impl->contact_eps = 1e-9 * extent;
   // Prisms as tall as the scene is wide: flat slivers are worse for GJK/EPA
   // (ECOSYSTEM.md §2.2), and the probe capsule (radius << extent) stays inside
   // their z range, where the 3D distance is the 2D one.
@@ -533,8 +590,9 @@ Status ClearanceService::segment_clearance(Vec2 a, Vec2 b, double* out) const {
   if (Status s = check_point(a, 0); !s) return s;
   if (Status s = check_point(b, 1); !s) return s;
   Vec2 on_path, on_obstacle;
+  bool slips = false;
   *out = impl_->objects.empty() ? std::numeric_limits<double>::infinity()
-                                : impl_->segment_distance(a, b, &on_path, &on_obstacle);
+                                : impl_->segment_distance(a, b, &on_path, &on_obstacle, &slips);
   return Status::success();
 }
 
@@ -550,9 +608,11 @@ Status ClearanceService::path_clearance(std::span<const Vec2> path, PathClearanc
     const Vec2 a = path[i];
     const Vec2 b = path.size() == 1 ? path[0] : path[i + 1];
     Vec2 on_path, on_obstacle;
+    bool slips = false;
     const double d = impl_->objects.empty() ? std::numeric_limits<double>::infinity()
-                                            : impl_->segment_distance(a, b, &on_path, &on_obstacle);
+                                            : impl_->segment_distance(a, b, &on_path, &on_obstacle, &slips);
     result.segment_clearance.push_back(d);
+    result.segment_slips.push_back(slips ? 1 : 0);
     if (d < result.min_clearance) {
       result.min_clearance = d;
       result.segment = i;
@@ -573,10 +633,12 @@ Status ClearanceService::validate_path(std::span<const Vec2> path, double radius
   PathValidation v;
   if (Status s = path_clearance(path, &v.clearance); !s) return s;
   for (std::size_t i = 0; i < v.clearance.segment_clearance.size(); ++i) {
-    if (v.clearance.segment_clearance[i] < radius - tolerance) {
+    const bool slips = v.clearance.segment_slips[i] != 0;
+    if (v.clearance.segment_clearance[i] < radius - tolerance || slips) {
       v.valid = false;
       v.first_bad_segment = i;
       v.bad_clearance = v.clearance.segment_clearance[i];
+      v.slips = slips;
       break;
     }
   }

@@ -34,12 +34,17 @@
 // 1e-6 on the tests' scenes (tests/fcl), so validate_path accepts clearance
 // >= radius - tolerance with a default of 1e-5 + 1e-7 * (the scene's extent).
 //
-// Limitation: a segment that runs exactly along a cut between two pieces of
-// one obstacle (a slab line inside a polygon, the line between two merged
-// grid boxes) reads clearance 0 although it lies inside.
+// A segment at clearance 0 touches pieces; where pieces touch it from both
+// sides over a common stretch inside it (a seam between two pieces of one
+// obstacle, say a slab line inside a polygon or the line between two grid
+// boxes), or at a common point (a pinch where two obstacles touch), it is
+// flagged (PathClearance::segment_slips) and validate_path rejects it. Bends
+// (path vertices) are not judged: a path that turns exactly at a pinch point
+// is not flagged.
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -92,6 +97,11 @@ struct PathClearance {
   Vec2 obstacle_point;
   /// Clearance of every segment, in path order (one entry for a one-point path).
   std::vector<double> segment_clearance;
+  /// 1 where a segment at clearance 0 has blocked area on both sides of it
+  /// over a common stretch or point strictly inside it: it runs along a seam
+  /// inside the blocked region, or slips through a pinch point where two
+  /// obstacles touch (CONTRACT.md §3 forbids both). Bends are not judged.
+  std::vector<std::uint8_t> segment_slips;
 };
 
 /// The outcome of validate_path.
@@ -101,6 +111,8 @@ struct PathValidation {
   std::size_t first_bad_segment = 0;
   /// Its clearance. [Units: world]
   double bad_clearance = 0.0;
+  /// True when it is bad because it slips between blocked pieces (segment_slips).
+  bool slips = false;
   /// The clearance of the whole path.
   PathClearance clearance;
 };
@@ -130,8 +142,9 @@ class ClearanceService {
   /// Clearance of a polyline (at least one point; finite coordinates).
   Status path_clearance(std::span<const Vec2> path, PathClearance* out) const;
   /// Checks that every segment keeps clearance >= radius - tolerance (a
-  /// negative tolerance means default_tolerance()). With radius 0 this says
-  /// that the path touches the blocked region only on its boundary.
+  /// negative tolerance means default_tolerance()) and slips nowhere. With
+  /// radius 0 this says that the path touches the blocked region only on its
+  /// boundary, with free space on at least one side.
   Status validate_path(std::span<const Vec2> path, double radius, PathValidation* out,
                        double tolerance = -1.0) const;
 
