@@ -3,7 +3,7 @@
 //   game_loop [--scene FILE] [--agents N] [--radius R] [--graph G]
 //             [--budget-expansions E] [--budget-micros U] [--frames N]
 //             [--click X,Y@F] [--right-click X,Y@F] [--drag X0,Y0,X1,Y1@F]
-//             [--key K@F] [--screenshot FILE.bmp] [--screenshot-frame F]
+//             [--key K@F] [--screenshot FILE.png|FILE.bmp] [--screenshot-frame F]
 //
 // A level (a navcore.scene/1 file, by default assets/scenes/rooms.json), a
 // few agents, and the budgeted QueryService ticked once per frame:
@@ -39,6 +39,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "bitmap_font.h"
 #include "navcore/debug_draw.h"
 #include "navcore/io/scene_json.h"
 #include "navcore/navcore.h"
@@ -46,6 +47,9 @@
 #include "sdl_draw.h"
 #if NAVCORE_GAME_LOOP_HAVE_FCL
 #include "navcore/fcl_clearance.h"
+#endif
+#if NAVCORE_GAME_LOOP_HAVE_CAIRO
+#include <cairo.h>
 #endif
 
 namespace {
@@ -532,15 +536,19 @@ void Game::render(SdlDraw& draw) {
     std::snprintf(c, sizeof c, "%.3f", stats_.min_clearance);
     clear_text = c;
   }
-  std::snprintf(line, sizeof line, "FRAME %d  %s  R %.2f  AGENTS %zu SEL %d ARRIVED %d  MIN CLEAR %s%s %s",
+  std::snprintf(line, sizeof line, "FRAME %d  %s  R %.2f  AGENTS %zu SEL %d ARRIVED %d  MIN CLEAR %s%s",
                 stats_.frames, to_string(graphs_[graph_]).c_str(), options_.radius, agents_.size(), chosen,
-                arrived, clear_text.c_str(), paused_ ? "  PAUSED" : "", message_.c_str());
+                arrived, clear_text.c_str(), paused_ ? "  PAUSED" : "");
   draw.pixel_text(8, 22, line, 2, {0.75f, 0.85f, 1.0f, 1.0f});
   draw.pixel_text(
       8, options_.height - kLegendHeight + 4,
       "DRAG SELECT  RIGHT CLICK GO  G ROADMAP  1 OBST 2 INFL 3 GRAPH 4 PATHS 5 PENDING 6 TRAILS  A ALL  "
       "SPACE PAUSE  P SHOT  Q QUIT",
       1, {0.3f, 0.3f, 0.35f, 1.0f});
+  if (!message_.empty()) {  // the last notice, above the legend's right end
+    draw.pixel_text(options_.width - 8 - 2 * demo::text_width(message_), options_.height - kLegendHeight - 16,
+                    message_, 2, {0.75f, 0.1f, 0.2f, 1.0f});
+  }
 }
 
 void Game::print_summary() const {
@@ -561,6 +569,27 @@ void Game::print_summary() const {
       percentile(stats_.tick_micros, 1.0), options_.budget_micros,
       static_cast<unsigned long long>(stats_.max_tick_expansions),
       static_cast<unsigned long long>(options_.budget_expansions), options_.radius, clearance);
+}
+
+// Writes the canvas (ARGB8888, opaque) as a PNG through cairo when the name
+// ends in ".png" and cairo is built in, else as a BMP (SDL's own format).
+bool save_canvas(SDL_Surface* canvas, const std::string& path) {
+  const bool png = path.size() > 4 && path.compare(path.size() - 4, 4, ".png") == 0;
+  if (!png) return SDL_SaveBMP(canvas, path.c_str()) == 0;
+#if NAVCORE_GAME_LOOP_HAVE_CAIRO
+  // SDL's ARGB8888 is one native-endian 32-bit word per pixel, as cairo's
+  // ARGB32; every pixel is opaque, so premultiplication changes nothing.
+  if (SDL_LockSurface(canvas) != 0) return false;
+  cairo_surface_t* image = cairo_image_surface_create_for_data(
+      static_cast<unsigned char*>(canvas->pixels), CAIRO_FORMAT_ARGB32, canvas->w, canvas->h, canvas->pitch);
+  const bool ok = cairo_surface_write_to_png(image, path.c_str()) == CAIRO_STATUS_SUCCESS;
+  cairo_surface_destroy(image);
+  SDL_UnlockSurface(canvas);
+  return ok;
+#else
+  SDL_SetError("this build writes BMP screenshots only (no cairo)");
+  return false;
+#endif
 }
 
 int input_error(const std::string& message) {
@@ -631,7 +660,7 @@ int run(const Options& o) {
   SdlDraw draw(sdl.renderer, o.width, o.height);
 
   const auto save = [&](const std::string& path) {
-    if (SDL_SaveBMP(sdl.canvas, path.c_str()) != 0) {
+    if (!save_canvas(sdl.canvas, path)) {
       std::fprintf(stderr, "game_loop: cannot write %s: %s\n", path.c_str(), SDL_GetError());
       return false;
     }
@@ -695,7 +724,7 @@ int main(int argc, char** argv) {
                  "scripted right click X,Y@FRAME (pixels): send the selection");
   app.add_option("--drag", o.drags, "scripted left drag X0,Y0,X1,Y1@FRAME (pixels): box selection");
   app.add_option("--key", o.keys, "scripted key K@FRAME, e.g. g@300");
-  app.add_option("--screenshot", o.screenshot, "write the canvas to this BMP file");
+  app.add_option("--screenshot", o.screenshot, "write the canvas to this file (.png with cairo, else BMP)");
   app.add_option("--screenshot-frame", o.screenshot_frame, "frame of the screenshot (default: the last)");
   try {
     app.parse(argc, argv);
