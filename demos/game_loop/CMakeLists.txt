@@ -19,6 +19,13 @@ if(TARGET navcore::fcl)
 else()
   target_compile_definitions(navcore_game_loop PRIVATE NAVCORE_GAME_LOOP_HAVE_FCL=0)
 endif()
+if(TARGET navcore::box2d)
+  # R.U.B.E. levels (assets/levels) through the Box2D integration.
+  target_link_libraries(navcore_game_loop PRIVATE navcore::box2d)
+  target_compile_definitions(navcore_game_loop PRIVATE NAVCORE_GAME_LOOP_HAVE_BOX2D=1)
+else()
+  target_compile_definitions(navcore_game_loop PRIVATE NAVCORE_GAME_LOOP_HAVE_BOX2D=0)
+endif()
 # PNG screenshots through cairo where it is installed (BMP, SDL's own format, always).
 pkg_check_modules(NAVCORE_GAME_LOOP_CAIRO QUIET IMPORTED_TARGET cairo)
 if(NAVCORE_GAME_LOOP_CAIRO_FOUND)

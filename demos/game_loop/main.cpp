@@ -1,11 +1,12 @@
 // demos/game_loop: navcore in a small interactive SDL2 game loop.
 //
-//   game_loop [--scene FILE] [--agents N] [--radius R] [--graph G]
+//   game_loop [--scene FILE | --level RUBE.json] [--agents N] [--radius R] [--graph G]
 //             [--budget-expansions E] [--budget-micros U] [--frames N]
 //             [--click X,Y@F] [--right-click X,Y@F] [--drag X0,Y0,X1,Y1@F]
 //             [--key K@F] [--screenshot FILE.png|FILE.bmp] [--screenshot-frame F]
 //
-// A level (a navcore.scene/1 file, by default assets/scenes/rooms.json), a
+// A level (a navcore.scene/1 file, by default assets/scenes/rooms.json, or a
+// R.U.B.E. level from assets/levels through navcore::box2d), a
 // few agents, and the budgeted QueryService ticked once per frame:
 //   left drag      select the agents inside the box (a left click: the one under it)
 //   right click    send the selected agents there (in a small formation)
@@ -51,6 +52,12 @@
 #if NAVCORE_GAME_LOOP_HAVE_CAIRO
 #include <cairo.h>
 #endif
+#if NAVCORE_GAME_LOOP_HAVE_BOX2D
+#include <box2d/box2d.h>
+
+#include "navcore/box2d.h"
+#include "navcore/rube.h"
+#endif
 
 namespace {
 
@@ -66,6 +73,7 @@ constexpr int kLegendHeight = 14;  // one line of 1x text
 
 struct Options {
   std::string scene = std::string(NAVCORE_ASSETS_DIR) + "/scenes/rooms.json";
+  std::string level;  // a R.U.B.E. level (assets/levels/); replaces the scene
   int agents = 6;
   double radius = 0.3;
   std::string graph = "visibility";
@@ -563,12 +571,13 @@ void Game::print_summary() const {
   std::printf(
       "game_loop: frames=%d agents=%zu arrived=%d/%d requests=%d found=%d failed=%d graph_switches=%d "
       "tick_us_p50=%.1f tick_us_p99=%.1f tick_us_max=%.1f budget_us=%.0f max_tick_expansions=%llu "
-      "budget_expansions=%llu radius=%g min_clearance=%s\n",
+      "budget_expansions=%llu radius=%g min_clearance=%s roadmaps=%zu\n",
       stats_.frames, agents_.size(), arrived, with_goal, stats_.requests, stats_.found, stats_.failed,
       stats_.graph_switches, percentile(stats_.tick_micros, 0.5), percentile(stats_.tick_micros, 0.99),
       percentile(stats_.tick_micros, 1.0), options_.budget_micros,
       static_cast<unsigned long long>(stats_.max_tick_expansions),
-      static_cast<unsigned long long>(options_.budget_expansions), options_.radius, clearance);
+      static_cast<unsigned long long>(options_.budget_expansions), options_.radius, clearance,
+      graphs_.size());
 }
 
 // Writes the canvas (ARGB8888, opaque) as a PNG through cairo when the name
@@ -616,10 +625,33 @@ int run(const Options& o) {
   GraphSpec first;
   if (Status s = parse_graph_spec(o.graph, &first); !s) return input_error("--graph: " + s.message);
 
-  Scene scene;
-  if (Status s = io::load_scene_file(o.scene, &scene); !s) return input_error(s.message);
   NavWorld world;
-  if (Status s = world.load_scene(scene); !s) return input_error(o.scene + ": " + s.message);
+  std::string level_name = o.scene;
+#if NAVCORE_GAME_LOOP_HAVE_BOX2D
+  // A R.U.B.E. level: its static bodies ingested from a b2World, the
+  // "boundary" loop (when there is one) as the walkable outline.
+  b2World physics(b2Vec2(0.0f, 0.0f));
+  std::unique_ptr<box2d::Box2DWorldAdapter> adapter;
+  if (!o.level.empty()) {
+    level_name = o.level;
+    box2d::RubeScene rube;
+    box2d::RubeLoadOptions load;
+    load.apply_gravity = false;  // top-down
+    if (Status s = box2d::load_rube_file(o.level, physics, &rube, load); !s) return input_error(s.message);
+    box2d::IngestOptions ingest;
+    if (const box2d::RubeFixture* b = rube.find_fixture("boundary")) ingest.boundary_fixture = b->fixture;
+    adapter = std::make_unique<box2d::Box2DWorldAdapter>(physics, world, ingest);
+    if (Status s = adapter->sync(); !s) return input_error(o.level + ": " + s.message);
+  }
+#else
+  if (!o.level.empty())
+    return input_error("--level needs the Box2D integration (libbox2d-dev), not in this build");
+#endif
+  if (o.level.empty()) {
+    Scene scene;
+    if (Status s = io::load_scene_file(o.scene, &scene); !s) return input_error(s.message);
+    if (Status s = world.load_scene(scene); !s) return input_error(o.scene + ": " + s.message);
+  }
   // The roadmaps to switch between: the chosen one, then visibility / theta:12
   // where this build of navcore has them.
   std::vector<GraphSpec> graphs = {first};
@@ -632,15 +664,15 @@ int run(const Options& o) {
   }
   Bounds bounds = world_bounds(world);
   if (bounds.empty()) bounds = Bounds{{0, 0}, {10, 10}};
-  if (!scene.boundary)
+  if (!world.boundary())
     bounds = bounds.expanded(0.15 * std::max(bounds.hi.x - bounds.lo.x, bounds.hi.y - bounds.lo.y));
 
   Game game(o, world, graphs);
-  if (Status s = game.start(bounds); !s) return input_error(o.scene + ": " + s.message);
+  if (Status s = game.start(bounds); !s) return input_error(level_name + ": " + s.message);
 #if NAVCORE_GAME_LOOP_HAVE_FCL
   std::unique_ptr<ClearanceService> clearance;
   if (Status s = ClearanceService::build(ClearanceGeometry::from_world(world), &clearance); !s) {
-    return input_error(o.scene + ": clearance: " + s.message);
+    return input_error(level_name + ": clearance: " + s.message);
   }
   game.set_clearance(std::move(clearance));
 #endif
@@ -707,6 +739,8 @@ int main(int argc, char** argv) {
   CLI::App app{"navcore game loop: agents on a level, budgeted path queries every frame, SDL2 window",
                "game_loop"};
   app.add_option("--scene", o.scene, "navcore.scene/1 level file");
+  app.add_option("--level", o.level,
+                 "R.U.B.E. (b2dJson) level file, e.g. assets/levels/arena.json; replaces --scene");
   app.add_option("--agents", o.agents, "number of agents")->check(CLI::Range(1, 200));
   app.add_option("--radius", o.radius, "agent radius (world units)")->check(CLI::Range(0.0, 1e6));
   app.add_option("--graph", o.graph, "roadmap: visibility, theta:M or yao:M");
