@@ -23,7 +23,6 @@ namespace {
 struct Rect {
   Vec2 lo;
   Vec2 hi;
-  bool contains(Vec2 p) const { return p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y; }
   double distance_outside(Vec2 p) const {
     const double dx = std::max({lo.x - p.x, 0.0, p.x - hi.x});
     const double dy = std::max({lo.y - p.y, 0.0, p.y - hi.y});
