@@ -15,7 +15,7 @@ Roadmap::~Roadmap() = default;
 const RoadmapOptions& Roadmap::options() const { return impl_->options; }
 const Roadmap::Stats& Roadmap::stats() const { return impl_->stats; }
 std::uint64_t Roadmap::world_version() const { return impl_->world_version; }
-std::size_t Roadmap::node_count() const { return impl_->node_location.size(); }
+std::size_t Roadmap::node_count() const { return impl_->node_world.size(); }
 Vec2 Roadmap::node_position(std::uint32_t node) const { return impl_->node_world[node]; }
 
 std::span<const std::uint32_t> Roadmap::neighbors(std::uint32_t node) const {
@@ -139,6 +139,7 @@ Status build_roadmap(std::shared_ptr<const FreeSpace> space, const RoadmapOption
   if (spanner) {
     impl->taut_pruning = false;
     impl->cones = options.graph.cones;
+    impl->cone_frame = std::make_shared<const ConeFrame>(options.graph.cones);
     build_cone_choices(fs, impl->node_location, impl->location_node, options.graph.cones, options.graph.kind,
                        options.method, threads, &impl->cone_choice);
     const std::size_t m = static_cast<std::size_t>(options.graph.cones);

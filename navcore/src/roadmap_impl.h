@@ -9,6 +9,10 @@
 #include "navcore/world.h"
 
 namespace navcore {
+namespace detail {
+class ConeFrame;
+struct PointNodeIndex;
+}  // namespace detail
 
 struct Roadmap::Impl {
   RoadmapOptions options;
@@ -37,6 +41,12 @@ struct Roadmap::Impl {
   // cone is empty); the edges are their undirected union.
   int cones = 0;
   std::vector<std::uint32_t> cone_choice;
+  std::shared_ptr<const detail::ConeFrame> cone_frame;  // the cones' exact directions
+  // Set for roadmaps whose nodes are free points rather than convex
+  // locations (clearance, gabriel, rng; point_roadmap.h): start and goal join
+  // them by exact segment tests, taut_pruning is off (every neighbour counts),
+  // and node_location, location_node and the side arrays stay empty.
+  std::shared_ptr<const detail::PointNodeIndex> point_nodes;
 };
 
 namespace detail {

@@ -11,6 +11,8 @@
 #include <limits>
 #include "cone_roadmap.h"
 
+#include "point_roadmap.h"
+
 namespace navcore {
 
 SearchWorkspace::SearchWorkspace() : impl_(std::make_unique<Impl>()) {}
@@ -127,18 +129,45 @@ void SlicedSearch::begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspac
     return finish(StatusCode::ok, nullptr);
   }
   // Direct line of sight: the straight segment is the shortest path.
-  if (fs.direction_free(cs, sub(t_, s_)) && fs.direction_free(ct, sub(s_, t_)) &&
-      fs.segment_interior_clear(s_, t_)) {
+  const bool direct = fs.direction_free(cs, sub(t_, s_)) && fs.direction_free(ct, sub(s_, t_)) &&
+                      fs.segment_interior_clear(s_, t_);
+  const PointNodeIndex* point_nodes = rm_->point_nodes.get();
+  if (direct && (!point_nodes || point_nodes->direct_first || direct_keeps_clearance(*point_nodes, s_, t_))) {
     result_.path = {result_.start_used, result_.goal_used};
     result_.length = world_distance(s_, t_);
     return finish(StatusCode::ok, nullptr);
   }
 
-  const std::size_t n = rm_->node_location.size();
+  const std::size_t n = rm_->node_world.size();
   ws.prepare(n);
   stamp_ = ws.stamp;
   S_ = static_cast<std::uint32_t>(n);
   G_ = static_cast<std::uint32_t>(n + 1);
+  astar_ = query.algorithm == SearchAlgorithm::astar;
+  if (point_nodes) {
+    // Smoothing would pull a clearance path back to the walls: waypoint graphs only.
+    smooth_ = query.smooth && point_nodes->direct_first;
+    // Free-point nodes (point_roadmap.h): join the nearest visible ones. A
+    // clearance roadmap also takes the straight segment when an end cannot join.
+    join_point_nodes(*rm_, s_, ws.join_candidates, ws.start_edges);
+    join_point_nodes(*rm_, t_, ws.join_candidates, ws.goal_edges);
+    if (ws.start_edges.empty() || ws.goal_edges.empty()) {
+      if (direct) {
+        result_.path = {result_.start_used, result_.goal_used};
+        result_.length = world_distance(s_, t_);
+        return finish(StatusCode::ok, nullptr);
+      }
+      return finish(StatusCode::unreachable, "no path joins the start and the goal");
+    }
+    for (const auto& [node, len] : ws.goal_edges) {
+      ws.goal_length[node] = len;
+      ws.goal_stamp[node] = stamp_;
+    }
+    ws.g[S_] = 0.0;
+    ws.seen_stamp[S_] = stamp_;
+    ws.heap.push_back({heuristic(S_), 0.0, S_});
+    return;
+  }
   const auto locs = fs.locations();
 
   // The nodes a point sees: by triangular expansion when the free space has
@@ -154,20 +183,39 @@ void SlicedSearch::begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspac
   // Whether a join edge between the query point and a node may end at the
   // node. Visibility graphs: tangent there (fact 2 of free_space.h; no
   // shortest path uses another). Spanners: arriving outside the node's hull
-  // (cone_roadmap.h), so that the bend is valid; joining every such visible
-  // node (a superset of the query point's own cone choices, and of the nodes
-  // whose cone choice it would be) keeps the stretch guarantee for the query.
+  // (cone_roadmap.h), so that the bend is valid.
   const bool taut = rm_->taut_pruning;
   auto joinable = [&](std::uint32_t loc, IPoint node_to_point) {
     return taut ? fs.passes_through(loc, node_to_point) : outside_hull(locs[loc], node_to_point);
   };
-  // Join the start: nodes it sees, left in a free direction.
-  visible_from(s_);
-  for (std::uint32_t loc : ws.visible) {
-    const IPoint d = sub(locs[loc].p, s_);
-    if (!fs.direction_free(cs, d) || !joinable(loc, IPoint{-d.x, -d.y})) continue;
-    ws.start_edges.emplace_back(static_cast<std::uint32_t>(rm_->location_node[loc]),
-                                world_distance(s_, locs[loc].p));
+  if (taut) {
+    // Join the start: nodes it sees, left in a free direction.
+    visible_from(s_);
+    for (std::uint32_t loc : ws.visible) {
+      const IPoint d = sub(locs[loc].p, s_);
+      if (!fs.direction_free(cs, d) || !joinable(loc, IPoint{-d.x, -d.y})) continue;
+      ws.start_edges.emplace_back(static_cast<std::uint32_t>(rm_->location_node[loc]),
+                                  world_distance(s_, locs[loc].p));
+    }
+  } else {
+    // Spanners: the start's own cone choices among the nodes (the goal is
+    // not among its competitors: a visible goal was answered above), found
+    // by the cone-pruned expansion, so only the nearby visible region is
+    // paid for. The goal below is joined to every node that sees it, which
+    // includes every node whose cone choice it would be. Together the
+    // query's graph contains the Θ / Yao graph of nodes + start + goal on
+    // every edge a path towards the goal uses, so the stretch bound holds
+    // for this query's own path (by the induction of cone_roadmap.h).
+    ConeChooser chooser(fs, rm_->location_node, *rm_->cone_frame, rm_->options.graph.kind);
+    PointContext at = cs;
+    at.p = s_;
+    ws.visible.clear();
+    std::vector<std::uint32_t> swept;  // used only beyond the triangulation's range
+    query_point_cone_choices(fs, chooser, at, ws.expansion, ws.sweep, swept, ws.visible);
+    for (std::uint32_t loc : ws.visible) {
+      ws.start_edges.emplace_back(static_cast<std::uint32_t>(rm_->location_node[loc]),
+                                  world_distance(s_, locs[loc].p));
+    }
   }
   // Join the goal the same way, as a per-node edge table.
   std::size_t goal_links = 0;
@@ -183,7 +231,6 @@ void SlicedSearch::begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspac
   if (ws.start_edges.empty() || goal_links == 0) {
     return finish(StatusCode::unreachable, "no path joins the start and the goal");
   }
-  astar_ = query.algorithm == SearchAlgorithm::astar;
   smooth_ = query.smooth;
   ws.g[S_] = 0.0;
   ws.seen_stamp[S_] = stamp_;
@@ -193,7 +240,10 @@ void SlicedSearch::begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspac
 double SlicedSearch::heuristic(std::uint32_t v) const {
   if (!astar_ || v == G_ || v == S_) return 0.0;  // the virtual nodes have no roadmap position
   const Vec2 p = rm_->node_world[v];
-  return std::hypot(p.x - result_.goal_used.x, p.y - result_.goal_used.y);
+  // sqrt of the sum of squares, not hypot: a tenth of the query time on the
+  // maps, and no overflow is possible below |coordinate| = 1e9.
+  const double dx = p.x - result_.goal_used.x, dy = p.y - result_.goal_used.y;
+  return std::sqrt(dx * dx + dy * dy);
 }
 
 // Min-heap on f, ties to the larger g (deeper first), then the smaller node
@@ -244,7 +294,9 @@ std::uint64_t SlicedSearch::step(std::uint64_t max_expansions) {
     if (u == S_) {
       for (const auto& [v, len] : ws.start_edges) {
         relax(S_, v, len,
-              static_cast<std::int8_t>(hull_side(locs[rm.node_location[v]], sub(rm.node_point[v], s_))));
+              rm.point_nodes ? std::int8_t{0}
+                             : static_cast<std::int8_t>(
+                                   hull_side(locs[rm.node_location[v]], sub(rm.node_point[v], s_))));
       }
       continue;
     }
