@@ -652,10 +652,10 @@ int run(const Options& o) {
     if (Status s = io::load_scene_file(o.scene, &scene); !s) return input_error(s.message);
     if (Status s = world.load_scene(scene); !s) return input_error(o.scene + ": " + s.message);
   }
-  // The roadmaps to switch between: the chosen one, then visibility / theta:12
+  // The roadmaps to switch between: the chosen one, then visibility / theta:12 / clearance
   // where this build of navcore has them.
   std::vector<GraphSpec> graphs = {first};
-  for (const char* other : {"visibility", "theta:12"}) {
+  for (const char* other : {"visibility", "theta:12", "clearance"}) {
     GraphSpec g;
     std::shared_ptr<const Roadmap> rm;
     if (parse_graph_spec(other, &g).is_ok() && !(g == first) && world.roadmap({g, o.radius}, &rm).is_ok()) {

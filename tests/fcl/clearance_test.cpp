@@ -373,13 +373,16 @@ void check_world_paths(NavWorld& world, const ClearanceService& service, const C
   }
 }
 
-std::vector<GraphSpec> graphs_to_check(NavWorld& world) {
+// The obstacle roadmaps this build of the core has: visibility, Θ_12 and
+// (when asked: it is the slowest to build) the maximum-clearance roadmap.
+std::vector<GraphSpec> graphs_to_check(NavWorld& world, bool with_clearance) {
   std::vector<GraphSpec> graphs = {GraphSpec{}};
-  // theta:12 where the library builds it (Θ roadmaps are being added to the core).
-  GraphSpec theta;
-  std::shared_ptr<const Roadmap> rm;
-  if (parse_graph_spec("theta:12", &theta).is_ok() && world.roadmap({theta, 0.0}, &rm).is_ok()) {
-    graphs.push_back(theta);
+  for (const char* other : {"theta:12", "clearance"}) {
+    if (!with_clearance && std::string_view(other) == "clearance") continue;
+    GraphSpec spec;
+    std::shared_ptr<const Roadmap> rm;
+    if (parse_graph_spec(other, &spec).is_ok() && world.roadmap({spec, 0.0}, &rm).is_ok())
+      graphs.push_back(spec);
   }
   return graphs;
 }
@@ -420,7 +423,7 @@ TEST(PlannerCheck, BundledScenesKeepTheirClearance) {
     }
     const std::vector<QueryDef> extra = random_queries(rng, lo - Vec2{2, 2}, hi + Vec2{2, 2}, 25);
     queries.insert(queries.end(), extra.begin(), extra.end());
-    for (const GraphSpec& graph : graphs_to_check(world)) {
+    for (const GraphSpec& graph : graphs_to_check(world, true)) {
       for (const double radius : {0.0, 0.25, 0.7}) {
         check_world_paths(world, *service, &geometry, queries, {graph, radius},
                           entry.path().filename().string(), &check);
@@ -464,7 +467,7 @@ TEST(PlannerCheck, RandomScenesKeepTheirClearance) {
     ASSERT_TRUE(service);
     const std::vector<QueryDef> queries = random_queries(rng, {-4, -4}, {104, 104}, 12);
     const double radius = iter % 3 == 0 ? 0.0 : (iter % 3 == 1 ? 0.5 : 1.5);
-    for (const GraphSpec& graph : graphs_to_check(world)) {
+    for (const GraphSpec& graph : graphs_to_check(world, iter % 10 == 0)) {
       check_world_paths(world, *service, &geometry, queries, {graph, radius},
                         "random scene " + std::to_string(iter), &check);
       if (HasFatalFailure()) return;
