@@ -10,7 +10,7 @@
 // few agents, and the budgeted QueryService ticked once per frame:
 //   left drag      select the agents inside the box (a left click: the one under it)
 //   right click    send the selected agents there (in a small formation)
-//   G              switch the roadmap (visibility / theta:12) and replan
+//   G              switch the roadmap (visibility / theta:12 / clearance) and replan
 //   1..6           toggle layers: obstacles, inflated obstacles, roadmap,
 //                  paths, pending searches, trails
 //   A              select all     SPACE pause     P screenshot     ESC/Q quit
