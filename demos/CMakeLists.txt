@@ -1,6 +1,7 @@
 # The `navcore` command line (CONTRACT.md §4-6) and the demos.
 if(NAVCORE_BUILD_IO)
   add_subdirectory(cli)
+  add_subdirectory(game_loop)
 endif()
 if(NAVCORE_BUILD_IO AND TARGET navcore_draw_cairo)
   add_subdirectory(pictures)
