@@ -10,8 +10,8 @@
 #include "expansion.h"
 #include "free_space.h"
 #include "grid_trace.h"
-#include "point_roadmap.h"
 #include "offmesh.h"
+#include "point_roadmap.h"
 #include "roadmap_impl.h"
 #include "search.h"
 
@@ -185,13 +185,18 @@ std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radiu
       c.AddPaths(blocked, ClipperLib::ptSubject, true);
       c.Execute(ClipperLib::ctUnion, merged, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
     }
-    // Inflation: offsetting by r + arc_tolerance (+ 2 units of rounding) keeps
-    // every chord of the round joins at least r from the obstacle, since Clipper
-    // places the chords within arc_tolerance of the true arc: conservative.
+    // Inflation, conservative: Clipper puts the round joins' vertices on the
+    // offset circle and rounds each join's step count to the nearest integer,
+    // so one chord may span up to 1.5 steps of its arc tolerance y and sag up
+    // to 2.25 y inside the circle (sag grows with the square of the step).
+    // With y = arc_tolerance / 2.5 and an offset of r + arc_tolerance (+ 2
+    // units of rounding) every chord stays at least r from the obstacle, and
+    // the outline lies at most arc_tolerance outside the exact Minkowski sum.
     const double delta = radius > 0 ? (radius + def.arc_tolerance) * kFixedPointScale + 2.0 : 0.0;
+    const double chord_tolerance = def.arc_tolerance * kFixedPointScale / 2.5;
     if (radius > 0 && !merged.empty()) {
       ClipperLib::ClipperOffset off;
-      off.ArcTolerance = def.arc_tolerance * kFixedPointScale;
+      off.ArcTolerance = chord_tolerance;
       off.AddPaths(merged, ClipperLib::jtRound, ClipperLib::etClosedPolygon);
       ClipperLib::Paths grown;
       off.Execute(grown, delta);
@@ -212,7 +217,7 @@ std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radiu
       ClipperLib::Paths walkable{*outline};
       if (radius > 0) {
         ClipperLib::ClipperOffset off;
-        off.ArcTolerance = def.arc_tolerance * kFixedPointScale;
+        off.ArcTolerance = chord_tolerance;
         off.AddPath(*outline, ClipperLib::jtRound, ClipperLib::etClosedPolygon);
         walkable.clear();
         off.Execute(walkable, -delta);

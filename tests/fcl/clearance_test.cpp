@@ -331,16 +331,10 @@ TEST(ClearanceService, SeamsAndPinchesAreFlagged) {
 
 // The planner check: every found path of every query keeps clearance >= r - tolerance.
 //
-// Known planner shortfall (found by this check, reported to the lead): navcore
-// inflates by r + arc_tolerance assuming Clipper's round-join chords lie within
-// arc_tolerance of the arc, but ClipperOffset::DoRound *rounds* the step count
-// (Round(steps_per_rad * angle)), so a chord may span up to 1.5 nominal steps
-// and sag up to 2.25 arc_tolerance: paths come up to 1.25 arc_tolerance closer
-// than r at sharp convex corners (measured: 1.16e-3 with the default 1e-3;
-// it scales with WorldDef::arc_tolerance). The allowance below is exactly that
-// bound, so anything worse still fails; remove it once the inflation offsets
-// by r + 2.25 arc_tolerance.
-double planner_allowance(double radius) { return radius > 0 ? 1.25 * WorldDef{}.arc_tolerance : 0.0; }
+// (This check found that the inflation's round joins sagged up to 1.25
+// arc_tolerance inside the radius: Clipper rounds each join's step count, so
+// one chord can span 1.5 steps. world.cpp now asks Clipper for chords within
+// arc_tolerance / 2.5, so no allowance is left here.)
 struct PlannerCheck {
   std::size_t paths = 0;
   double worst_excess_below_radius = 0.0;  // max over paths of (r - clearance), <= tolerance
@@ -356,8 +350,7 @@ void check_world_paths(NavWorld& world, const ClearanceService& service, const C
     const PathResult r = world.find_path(pq, options);
     if (r.status != StatusCode::ok) continue;
     PathValidation v;
-    const Status s = service.validate_path(r.path, options.radius, &v,
-                                           service.default_tolerance() + planner_allowance(options.radius));
+    const Status s = service.validate_path(r.path, options.radius, &v, service.default_tolerance());
     ASSERT_TRUE(s.is_ok()) << s.message;
     ++check->paths;
     check->worst_excess_below_radius =

@@ -57,14 +57,14 @@ if(CMAKE_MATCH_1 LESS BUDGET_EXPANSIONS)
   message(FATAL_ERROR "the budget never bound (max ${CMAKE_MATCH_1} < ${BUDGET_EXPANSIONS}), the test does not slice searches: ${out}")
 endif()
 # Least clearance of any agent in any frame (FCL, where built): at least the
-# radius, less 2 * 1e-3 allowed for navcore's known round-join shortfall of up
-# to 1.25 arc_tolerance (tests/fcl/clearance_test.cpp) and FCL's tolerance.
+# radius (the inflation is conservative), less 10 micrometres for the printed
+# rounding and FCL's tolerance.
 string(REGEX MATCH "min_clearance=([-0-9.]+|n/a)" _ "${out}")
 set(clearance ${CMAKE_MATCH_1})
 if(NOT clearance STREQUAL "n/a")
   to_micro(${clearance} clearance_micro)
   to_micro(${RADIUS} radius_micro)
-  math(EXPR floor_micro "${radius_micro} - 2000")
+  math(EXPR floor_micro "${radius_micro} - 10")
   if(clearance_micro LESS floor_micro)
     message(FATAL_ERROR "an agent came closer than its radius ${RADIUS} to an obstacle (${clearance}): ${out}")
   endif()

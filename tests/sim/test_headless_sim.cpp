@@ -53,15 +53,9 @@ TEST_P(HeadlessSim, EveryAgentArrivesWithoutPassingThroughWallsWithinBudget) {
   }
   if (sum.fcl) {
     EXPECT_GE(*sum.min_agent_fcl_clearance, -kContactSlop) << GetParam();
-    // Paths are planned for radius + margin. The inflation's round joins are
-    // polygons within WorldDef::arc_tolerance of the exact arcs, but with
-    // their vertices outside and their chords' midpoints INSIDE the exact
-    // Minkowski sum (a unit square inflated by 0.5: vertices at 0.501,
-    // chord midpoints at 0.49896), so a path may come up to the tolerance
-    // inside the planning radius (measured here: 4.7e-4, by FCL and by the
-    // brute force alike). world.h calls the inflation conservative; it is
-    // within the tolerance on both sides.
-    EXPECT_GE(*sum.min_path_fcl_clearance, -simulation.nav().def().arc_tolerance) << GetParam();
+    // Paths are planned for radius + margin with a conservative inflation:
+    // no planned path comes inside the planning radius (FCL's own tolerance aside).
+    EXPECT_GE(*sum.min_path_fcl_clearance, -1e-6) << GetParam();
   }
   ASSERT_EQ(simulation.ticks().size(), static_cast<std::size_t>(sum.frames));
   for (const TickReport& t : simulation.ticks()) ASSERT_LE(t.expansions, config.budget.expansions);
