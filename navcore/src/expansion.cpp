@@ -198,6 +198,51 @@ void VisibilityMesh::walk_ray(const FreeSpace& fs, IPoint q, std::uint32_t v, Re
   }
 }
 
+std::uint32_t VisibilityMesh::begin_query(const FreeSpace& fs, Scratch& scratch) const {
+  const std::size_t n = fs.locations().size();
+  if (scratch.stamp.size() < n) scratch.stamp.assign(n, 0);
+  if (++scratch.current == 0) {
+    std::fill(scratch.stamp.begin(), scratch.stamp.end(), 0);
+    scratch.current = 1;
+  }
+  scratch.stack.clear();
+  return scratch.current;
+}
+
+template <class Seen>
+void VisibilityMesh::expand_windows(const FreeSpace& fs, IPoint q, Scratch& scratch, Seen&& seen) const {
+  const auto locs = fs.locations();
+  auto& stack = scratch.stack;
+  auto vertex = [&](std::uint32_t h) { return tri_.triangles[h]; };
+  while (!stack.empty()) {
+    const auto item = stack.back();
+    stack.pop_back();
+    const std::uint32_t h = item.half_edge;  // x -> y; q looks from its right, y first
+    const std::uint32_t c = vertex(prev_half_edge(h));
+    const IPoint dc = sub(locs[c].p, q);
+    const int sr = cross_sign(item.right, dc), sl = cross_sign(dc, item.left);
+    const std::uint32_t right_edge = next_half_edge(h);  // y -> c
+    const std::uint32_t left_edge = prev_half_edge(h);   // c -> x
+    auto push_across = [&](std::uint32_t edge, IPoint right, IPoint left) {
+      const std::uint32_t twin = tri_.twins[edge];
+      if (twin == kNoIndex || tri_.constrained[edge]) return;
+      stack.push_back({twin, right, left});
+    };
+    if (sr > 0 && sl > 0) {
+      // Strictly inside the window: seen through triangle interiors and
+      // unconstrained edges only.
+      seen(c);
+      push_across(right_edge, item.right, dc);
+      push_across(left_edge, dc, item.left);
+    } else if (sr <= 0 && sl > 0) {
+      // c on or right of the window's right ray: the whole window looks through c -> x.
+      push_across(left_edge, item.right, item.left);
+    } else if (sl <= 0 && sr > 0) {
+      push_across(right_edge, item.right, item.left);
+    }
+  }
+}
+
 void VisibilityMesh::visible_nodes(const FreeSpace& fs, IPoint q, Scratch& scratch,
                                    std::vector<std::uint32_t>& out) const {
   const auto locs = fs.locations();
@@ -213,14 +258,8 @@ void VisibilityMesh::visible_nodes(const FreeSpace& fs, IPoint q, Scratch& scrat
     }
     return;
   }
-  if (scratch.stamp.size() < locs.size()) scratch.stamp.assign(locs.size(), 0);
-  if (++scratch.current == 0) {
-    std::fill(scratch.stamp.begin(), scratch.stamp.end(), 0);
-    scratch.current = 1;
-  }
-  const std::uint32_t cur = scratch.current;
+  const std::uint32_t cur = begin_query(fs, scratch);
   auto& stack = scratch.stack;
-  stack.clear();
   auto vertex = [&](std::uint32_t h) { return tri_.triangles[h]; };
   // Reports v the first time; false when it was already reported.
   auto mark = [&](std::uint32_t v) {
@@ -304,33 +343,78 @@ void VisibilityMesh::visible_nodes(const FreeSpace& fs, IPoint q, Scratch& scrat
     }
   }
 
-  while (!stack.empty()) {
-    const auto item = stack.back();
-    stack.pop_back();
-    const std::uint32_t h = item.half_edge;  // x -> y; q looks from its right, y first
-    const std::uint32_t c = vertex(prev_half_edge(h));
-    const IPoint dc = sub(locs[c].p, q);
-    const int sr = cross_sign(item.right, dc), sl = cross_sign(dc, item.left);
-    const std::uint32_t right_edge = next_half_edge(h);  // y -> c
-    const std::uint32_t left_edge = prev_half_edge(h);   // c -> x
-    auto push_across = [&](std::uint32_t edge, IPoint right, IPoint left) {
-      const std::uint32_t twin = tri_.twins[edge];
-      if (twin == kNoIndex || tri_.constrained[edge]) return;
-      stack.push_back({twin, right, left});
-    };
-    if (sr > 0 && sl > 0) {
-      // Strictly inside the window: seen through triangle interiors and
-      // unconstrained edges only.
-      seen(c);
-      push_across(right_edge, item.right, dc);
-      push_across(left_edge, dc, item.left);
-    } else if (sr <= 0 && sl > 0) {
-      // c on or right of the window's right ray: the whole window looks through c -> x.
-      push_across(left_edge, item.right, item.left);
-    } else if (sl <= 0 && sr > 0) {
-      push_across(right_edge, item.right, item.left);
-    }
+  expand_windows(fs, q, scratch, seen);
+}
+
+}  // namespace navcore::detail
+
+namespace navcore::detail {
+
+namespace {
+
+// d strictly inside the open cone (right, left) of less than 180 degrees.
+bool strictly_inside_cone(IPoint d, IPoint right, IPoint left) {
+  return cross_sign(right, d) > 0 && cross_sign(d, left) > 0;
+}
+
+bool same_direction_as(IPoint a, IPoint b) { return cross_sign(a, b) == 0 && dot(a.x, a.y, b.x, b.y) > 0; }
+
+// The intersection of two open cones, each under 180 degrees, into `out`;
+// false when it is empty. Two open arcs overlap iff one starts inside the
+// other or both start together; the overlap then starts at the later start
+// and ends at the earlier end (both within half a turn of each other).
+bool intersect_cones(IPoint r1, IPoint l1, IPoint r2, IPoint l2, IPoint* right, IPoint* left) {
+  if (!strictly_inside_cone(r2, r1, l1) && !strictly_inside_cone(r1, r2, l2) && !same_direction_as(r1, r2))
+    return false;
+  *right = cross_sign(r1, r2) > 0 ? r2 : r1;
+  *left = cross_sign(l1, l2) < 0 ? l2 : l1;
+  return cross_sign(*right, *left) > 0;
+}
+
+}  // namespace
+
+void VisibilityMesh::visible_nodes_from_vertex(const FreeSpace& fs, std::uint32_t v, const Cone* cone,
+                                               Scratch& scratch, std::vector<std::uint32_t>& out) const {
+  const auto locs = fs.locations();
+  const IPoint q = locs[v].p;
+  const std::uint32_t cur = begin_query(fs, scratch);
+  auto& stack = scratch.stack;
+  auto vertex = [&](std::uint32_t h) { return tri_.triangles[h]; };
+  auto mark = [&](std::uint32_t w) {
+    if (scratch.stamp[w] == cur) return false;
+    scratch.stamp[w] = cur;
+    if (locs[w].hull == HullKind::convex) out.push_back(w);
+    return true;
+  };
+  auto in_cone = [&](std::uint32_t w) {
+    return cone == nullptr || strictly_inside_cone(sub(locs[w].p, q), cone->right, cone->left);
+  };
+  auto seen = [&](std::uint32_t w) {
+    if (!mark(w)) return;
+    if (fs.passes_through(w, sub(locs[w].p, q))) walk_ray(fs, q, w, mark);
+  };
+  // As visible_nodes' on_vertex case, every window cut down to the cone, and
+  // neighbours along triangle edges only when they lie inside it.
+  for (std::uint32_t k = vertex_offsets_[v]; k < vertex_offsets_[v + 1]; ++k) {
+    const std::uint32_t h = vertex_triangles_[k];  // v -> a in triangle (v, a, b)
+    if (!free_[h / 3]) continue;
+    const std::uint32_t a = vertex(next_half_edge(h)), b = vertex(prev_half_edge(h));
+    if (in_cone(a)) seen(a);
+    if (in_cone(b)) seen(b);
+    const std::uint32_t across = next_half_edge(h);  // a -> b
+    const std::uint32_t twin = tri_.twins[across];
+    if (twin == kNoIndex || tri_.constrained[across]) continue;
+    IPoint right = sub(locs[a].p, q), left = sub(locs[b].p, q);
+    if (cone != nullptr && !intersect_cones(right, left, cone->right, cone->left, &right, &left)) continue;
+    stack.push_back({twin, right, left});
   }
+  for (std::uint32_t k = vertex_offsets_[v]; k < vertex_offsets_[v + 1]; ++k) {
+    const std::uint32_t h = vertex_triangles_[k];
+    if (tri_.twins[h] == kNoIndex && in_cone(vertex(next_half_edge(h)))) seen(vertex(next_half_edge(h)));
+    const std::uint32_t back = prev_half_edge(h);
+    if (tri_.twins[back] == kNoIndex && in_cone(vertex(back))) seen(vertex(back));
+  }
+  expand_windows(fs, q, scratch, seen);
 }
 
 }  // namespace navcore::detail

@@ -43,11 +43,33 @@ class VisibilityMesh {
   /// free direction (q itself must not be blocked). Appends nothing twice.
   void visible_nodes(const FreeSpace& fs, IPoint q, Scratch& scratch, std::vector<std::uint32_t>& out) const;
 
+  /// An open cone of directions, counter-clockwise from `right` to `left`,
+  /// spanning less than 180 degrees.
+  struct Cone {
+    IPoint right;
+    IPoint left;
+  };
+  /// The nodes seen from location `v` (a vertex of the mesh) as visible_nodes
+  /// would report them, restricted to sight lines leaving v in a direction
+  /// strictly inside `cone` (with `cone` null: every direction). Everything
+  /// appended is visible from v; every visible node strictly inside the cone
+  /// is appended (a few on its border may be too). The incremental update
+  /// (incremental.cpp) looks only towards the region that changed.
+  void visible_nodes_from_vertex(const FreeSpace& fs, std::uint32_t v, const Cone* cone, Scratch& scratch,
+                                 std::vector<std::uint32_t>& out) const;
+
  private:
   // Follows the ray from q through vertex v onwards, reporting the vertices on
   // it while each one lets the ray pass and no boundary edge is crossed.
   template <class Report>
   void walk_ray(const FreeSpace& fs, IPoint q, std::uint32_t v, Report&& report) const;
+
+  // The window loop shared by both entry points: pops windows off the
+  // scratch stack and expands them triangle by triangle.
+  template <class Seen>
+  void expand_windows(const FreeSpace& fs, IPoint q, Scratch& scratch, Seen&& seen) const;
+  // Resets the scratch's stamps for a new query; returns the query's stamp.
+  std::uint32_t begin_query(const FreeSpace& fs, Scratch& scratch) const;
 
   bool usable_ = false;
   Triangulation tri_;

@@ -215,5 +215,30 @@ Status build_roadmap(std::shared_ptr<const FreeSpace> space, const RoadmapOption
   return Status::success();
 }
 
+void order_adjacency_row(const Location& node, const std::vector<IPoint>& node_point,
+                         std::vector<std::uint32_t>& row) {
+  struct Entry {
+    std::uint32_t target;
+    int side;
+    IPoint d;
+  };
+  std::vector<Entry> entries;
+  entries.reserve(row.size());
+  for (std::uint32_t w : row) {
+    const IPoint d = sub(node_point[w], node.p);
+    entries.push_back({w, hull_side(node, d), d});
+  }
+  // The same order as build_roadmap's rows (see the comment there).
+  const IPoint start_right = node.hull_end, start_left{-node.hull_end.x, -node.hull_end.y};
+  std::sort(entries.begin(), entries.end(), [&](const Entry& x, const Entry& y) {
+    if (x.side != y.side) return x.side < y.side;
+    const IPoint base = x.side < 0 ? start_right : start_left;
+    if (angle_less_from(base, x.d, y.d)) return true;
+    if (angle_less_from(base, y.d, x.d)) return false;
+    return dot(x.d.x, x.d.y, x.d.x, x.d.y) < dot(y.d.x, y.d.y, y.d.x, y.d.y);
+  });
+  for (std::size_t k = 0; k < entries.size(); ++k) row[k] = entries[k].target;
+}
+
 }  // namespace detail
 }  // namespace navcore

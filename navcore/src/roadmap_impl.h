@@ -38,5 +38,11 @@ namespace detail {
 Status build_roadmap(std::shared_ptr<const FreeSpace> space, const RoadmapOptions& options,
                      std::uint64_t world_version, unsigned threads, std::unique_ptr<Roadmap::Impl>* out);
 
+/// Orders one node's neighbours (node indices) as build_roadmap lays out a
+/// row: by the side of the node's hull (right, then left), each side
+/// counter-clockwise from the start of its tangent range, ties by distance.
+void order_adjacency_row(const Location& node, const std::vector<IPoint>& node_point,
+                         std::vector<std::uint32_t>& row);
+
 }  // namespace detail
 }  // namespace navcore

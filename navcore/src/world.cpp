@@ -10,6 +10,7 @@
 #include "expansion.h"
 #include "free_space.h"
 #include "grid_trace.h"
+#include "incremental.h"
 #include "roadmap_impl.h"
 #include "search.h"
 
@@ -97,6 +98,9 @@ struct NavWorld::Impl {
   std::optional<Ring> boundary;
   std::optional<GridMap> grid;
   std::uint64_t version = 0;
+  // Bumped by changes a roadmap cannot follow incrementally (boundary, grid,
+  // a new scene): a roadmap built under another layout is rebuilt.
+  std::uint64_t layout = 0;
 
   struct SpaceEntry {
     double radius;
@@ -107,6 +111,7 @@ struct NavWorld::Impl {
   struct RoadmapEntry {
     RoadmapOptions options;
     std::shared_ptr<const Roadmap> roadmap;
+    std::uint64_t layout;
   };
   std::vector<SpaceEntry> spaces;
   std::vector<RoadmapEntry> roadmaps;
@@ -120,7 +125,13 @@ struct NavWorld::Impl {
     if (!s.alive || s.generation != id.generation()) return nullptr;
     return &s;
   }
+  ObstacleId insert(ObstacleDef obstacle);  // no version step (the caller's)
+  void erase(ObstacleId id);                // id must be live; no version step
   void changed() { ++version; }
+  void layout_changed() {
+    ++version;
+    ++layout;
+  }
   std::shared_ptr<const detail::FreeSpace> free_space(double radius, double* build_ms);
 };
 
@@ -253,7 +264,7 @@ Status NavWorld::load_scene(const Scene& scene, std::vector<ObstacleId>* ids) {
   impl_->slots.clear();
   impl_->free_slots.clear();
   impl_->boundary = scene.boundary;
-  impl_->changed();
+  impl_->layout_changed();
   std::vector<ObstacleId> out;
   out.reserve(scene.obstacles.size());
   for (const auto& o : scene.obstacles) {
@@ -268,13 +279,13 @@ Status NavWorld::load_scene(const Scene& scene, std::vector<ObstacleId>* ids) {
 Status NavWorld::set_boundary(const Ring& boundary) {
   if (Status st = validate_ring(boundary, "boundary"); !st) return st;
   impl_->boundary = boundary;
-  impl_->changed();
+  impl_->layout_changed();
   return Status::success();
 }
 
 void NavWorld::clear_boundary() {
   impl_->boundary.reset();
-  impl_->changed();
+  impl_->layout_changed();
 }
 
 const std::optional<Ring>& NavWorld::boundary() const { return impl_->boundary; }
@@ -294,56 +305,106 @@ Status NavWorld::set_grid(GridMap grid) {
     return Status::invalid("grid: origin and extent must be finite and within 1e9, cell_size > 0");
   }
   impl_->grid = std::move(grid);
-  impl_->changed();
+  impl_->layout_changed();
   return Status::success();
 }
 
 void NavWorld::clear_grid() {
   impl_->grid.reset();
-  impl_->changed();
+  impl_->layout_changed();
+}
+
+ObstacleId NavWorld::Impl::insert(ObstacleDef obstacle) {
+  std::uint32_t index;
+  if (!free_slots.empty()) {
+    index = free_slots.back();
+    free_slots.pop_back();
+  } else {
+    index = static_cast<std::uint32_t>(slots.size());
+    slots.emplace_back();
+  }
+  Slot& s = slots[index];
+  s.def = std::move(obstacle);
+  s.alive = true;
+  s.sequence = next_sequence++;
+  return ObstacleId{(static_cast<std::uint64_t>(s.generation) << 32) | (index + 1u)};
+}
+
+void NavWorld::Impl::erase(ObstacleId id) {
+  Slot& s = slots[id.index()];
+  s.alive = false;
+  s.def = ObstacleDef{};
+  ++s.generation;  // old handles stay invalid for ever
+  free_slots.push_back(id.index());
 }
 
 Status NavWorld::add_obstacle(ObstacleDef obstacle, ObstacleId* out) {
   if (Status st = validate_obstacle(obstacle, impl_->slots.size() - impl_->free_slots.size()); !st) return st;
-  std::uint32_t index;
-  if (!impl_->free_slots.empty()) {
-    index = impl_->free_slots.back();
-    impl_->free_slots.pop_back();
-  } else {
-    index = static_cast<std::uint32_t>(impl_->slots.size());
-    impl_->slots.emplace_back();
-  }
-  Slot& s = impl_->slots[index];
-  s.def = std::move(obstacle);
-  s.alive = true;
-  s.sequence = impl_->next_sequence++;
+  const ObstacleId id = impl_->insert(std::move(obstacle));
   impl_->changed();
-  if (out) out->value = (static_cast<std::uint64_t>(s.generation) << 32) | (index + 1u);
+  if (out) *out = id;
   return Status::success();
 }
 
+namespace {
+Status not_live(ObstacleId id) {
+  return Status::error(StatusCode::not_found, "obstacle handle " + std::to_string(id.value) + " is not live");
+}
+}  // namespace
+
 Status NavWorld::remove_obstacle(ObstacleId id) {
-  Slot* s = impl_->slot_of(id);
-  if (!s)
-    return Status::error(StatusCode::not_found,
-                         "obstacle handle " + std::to_string(id.value) + " is not live");
-  s->alive = false;
-  s->def = ObstacleDef{};
-  ++s->generation;  // old handles stay invalid for ever
-  impl_->free_slots.push_back(id.index());
+  if (!impl_->slot_of(id)) return not_live(id);
+  impl_->erase(id);
   impl_->changed();
   return Status::success();
 }
 
 Status NavWorld::move_obstacle(ObstacleId id, ObstacleDef new_shape) {
   Slot* s = impl_->slot_of(id);
-  if (!s)
-    return Status::error(StatusCode::not_found,
-                         "obstacle handle " + std::to_string(id.value) + " is not live");
+  if (!s) return not_live(id);
   if (new_shape.id.empty()) new_shape.id = s->def.id;
   if (Status st = validate_obstacle(new_shape, id.index()); !st) return st;
   s->def = std::move(new_shape);
   impl_->changed();
+  return Status::success();
+}
+
+Status NavWorld::apply_changes(std::span<const ObstacleChange> changes, std::vector<ObstacleId>* added) {
+  // Validate everything first: handles live and not removed earlier in the
+  // batch, shapes valid.
+  std::vector<std::uint64_t> removed;
+  for (std::size_t i = 0; i < changes.size(); ++i) {
+    const ObstacleChange& c = changes[i];
+    const std::string where = "change " + std::to_string(i) + ": ";
+    if (c.kind != ObstacleChange::Kind::add) {
+      if (!impl_->slot_of(c.id) || std::find(removed.begin(), removed.end(), c.id.value) != removed.end())
+        return Status::error(StatusCode::not_found, where + not_live(c.id).message);
+      if (c.kind == ObstacleChange::Kind::remove) removed.push_back(c.id.value);
+    }
+    if (c.kind != ObstacleChange::Kind::remove) {
+      if (Status st = validate_obstacle(c.shape, i); !st) return Status::error(st.code, where + st.message);
+    }
+  }
+  std::vector<ObstacleId> ids;
+  for (const ObstacleChange& c : changes) {
+    switch (c.kind) {
+      case ObstacleChange::Kind::add:
+        ids.push_back(impl_->insert(c.shape));
+        break;
+      case ObstacleChange::Kind::remove:
+        impl_->erase(c.id);
+        break;
+      case ObstacleChange::Kind::move: {
+        Slot& s = impl_->slots[c.id.index()];
+        std::string name = c.shape.id.empty() ? s.def.id : c.shape.id;
+        s.def = c.shape;
+        s.def.id = std::move(name);
+        break;
+      }
+    }
+  }
+  if (!changes.empty()) impl_->changed();
+  if (added) *added = std::move(ids);
   return Status::success();
 }
 
@@ -393,18 +454,32 @@ Status NavWorld::roadmap(const RoadmapOptions& options, std::shared_ptr<const Ro
   if (options.graph.kind != GraphKind::visibility && options.graph.cones < 2) {
     return Status::invalid("graph " + to_string(options.graph) + ": the cone count must be at least 2");
   }
+  const Impl::RoadmapEntry* previous = nullptr;
   for (const auto& e : impl_->roadmaps) {
     if (e.options.graph == options.graph && e.options.radius == options.radius &&
-        e.options.method == options.method && e.roadmap->world_version() == impl_->version) {
-      *out = e.roadmap;
-      return Status::success();
+        e.options.method == options.method) {
+      if (e.roadmap->world_version() == impl_->version) {
+        *out = e.roadmap;
+        return Status::success();
+      }
+      previous = &e;
     }
   }
   double space_ms = 0.0;
   auto space = impl_->free_space(options.radius, &space_ms);
   std::unique_ptr<Roadmap::Impl> rm;
-  if (Status st = detail::build_roadmap(space, options, impl_->version, impl_->def.build_threads, &rm); !st)
+  if (previous != nullptr && previous->layout == impl_->layout &&
+      detail::can_update_incrementally(previous->roadmap->impl(), *space)) {
+    // Only obstacles changed since the previous roadmap: carry it over. The
+    // previous Roadmap is left as it was (queries holding it stay consistent).
+    if (Status st = detail::update_visibility_roadmap(previous->roadmap->impl(), space, impl_->version,
+                                                      impl_->def.build_threads, &rm);
+        !st)
+      return st;
+  } else if (Status st = detail::build_roadmap(space, options, impl_->version, impl_->def.build_threads, &rm);
+             !st) {
     return st;
+  }
   rm->stats.free_space_ms = space_ms;
   auto roadmap = std::make_shared<const Roadmap>(std::move(rm));
   auto& list = impl_->roadmaps;
@@ -414,7 +489,7 @@ Status NavWorld::roadmap(const RoadmapOptions& options, std::shared_ptr<const Ro
                                      e.options.method == options.method;
                             }),
              list.end());
-  list.push_back({options, roadmap});
+  list.push_back({options, roadmap, impl_->layout});
   *out = std::move(roadmap);
   return Status::success();
 }

@@ -91,6 +91,18 @@ struct ObstacleId {
 class Roadmap;
 class SearchWorkspace;
 
+/// One edit of a batch (NavWorld::apply_changes).
+struct ObstacleChange {
+  enum class Kind : std::uint8_t { add, remove, move };
+  Kind kind = Kind::add;
+  ObstacleId id;      ///< remove, move: the obstacle
+  ObstacleDef shape;  ///< add, move: the (new) shape (move keeps the id string when empty)
+
+  static ObstacleChange add(ObstacleDef shape) { return {Kind::add, {}, std::move(shape)}; }
+  static ObstacleChange remove(ObstacleId id) { return {Kind::remove, id, {}}; }
+  static ObstacleChange move(ObstacleId id, ObstacleDef shape) { return {Kind::move, id, std::move(shape)}; }
+};
+
 enum class SearchAlgorithm : std::uint8_t { astar, dijkstra };
 
 /// One path request.
@@ -127,6 +139,9 @@ class Roadmap {
     double free_space_ms = 0.0;     ///< union / inflation / indexing time
     double graph_ms = 0.0;          ///< roadmap edge construction time
     std::size_t memory_bytes = 0;   ///< geometry + index + graph
+    /// Made by updating the previous roadmap for the obstacles that changed
+    /// (NavWorld does so when only obstacles changed), not by a full build.
+    bool incremental = false;
   };
 
   ~Roadmap();
@@ -211,6 +226,13 @@ class NavWorld {
   Status remove_obstacle(ObstacleId id);
   /// Replaces an obstacle's shape (its id string is kept when the new one is empty).
   Status move_obstacle(ObstacleId id, ObstacleDef new_shape);
+  /// Several edits as ONE change of the world: one version step, so queries
+  /// restart once and the next roadmap follows them in one incremental
+  /// update. Validated first, all or nothing: on error nothing changes and
+  /// the message names the change ("change 2: ..."). An obstacle removed in
+  /// the batch cannot be named again by a later change of it. Handles of the
+  /// added obstacles go to `added`, in batch order.
+  Status apply_changes(std::span<const ObstacleChange> changes, std::vector<ObstacleId>* added = nullptr);
   bool is_valid(ObstacleId id) const;
   const ObstacleDef* obstacle(ObstacleId id) const;
   /// The live obstacle with this id string (first added), or a null handle.

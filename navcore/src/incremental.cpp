@@ -1,0 +1,342 @@
+// incremental.cpp: carrying a visibility roadmap over to a changed free space
+// (see incremental.h for why this equals a rebuild).
+#include "incremental.h"
+
+#include <algorithm>
+#include <chrono>
+#include <thread>
+
+#include "expansion.h"
+
+namespace navcore::detail {
+
+namespace {
+
+/// A closed axis-aligned box of the fixed-point plane.
+struct Box {
+  i64 x0, y0, x1, y1;
+  void add(IPoint p) {
+    x0 = std::min(x0, p.x);
+    y0 = std::min(y0, p.y);
+    x1 = std::max(x1, p.x);
+    y1 = std::max(y1, p.y);
+  }
+  void add(const Box& b) {
+    add(IPoint{b.x0, b.y0});
+    add(IPoint{b.x1, b.y1});
+  }
+  bool overlaps(const Box& b) const { return x0 <= b.x1 && b.x0 <= x1 && y0 <= b.y1 && b.y0 <= y1; }
+  bool contains(IPoint p) const { return x0 <= p.x && p.x <= x1 && y0 <= p.y && p.y <= y1; }
+  Box padded(i64 d) const { return {x0 - d, y0 - d, x1 + d, y1 + d}; }
+};
+
+Box box_of(IPoint p) { return {p.x, p.y, p.x, p.y}; }
+
+/// Exact: the closed segment ab meets the closed box.
+bool segment_touches_box(IPoint a, IPoint b, const Box& box) {
+  if (std::max(a.x, b.x) < box.x0 || std::min(a.x, b.x) > box.x1 || std::max(a.y, b.y) < box.y0 ||
+      std::min(a.y, b.y) > box.y1)
+    return false;
+  // The bounding boxes overlap: the segment meets the box unless all four
+  // corners lie strictly on one side of its line.
+  const int s1 = orient(a, b, {box.x0, box.y0}), s2 = orient(a, b, {box.x1, box.y0});
+  const int s3 = orient(a, b, {box.x1, box.y1}), s4 = orient(a, b, {box.x0, box.y1});
+  return !((s1 > 0 && s2 > 0 && s3 > 0 && s4 > 0) || (s1 < 0 && s2 < 0 && s3 < 0 && s4 < 0));
+}
+
+/// The open cone of directions from q (outside the box) towards the box:
+/// bounded by the two corner directions every other corner lies between.
+VisibilityMesh::Cone cone_towards(IPoint q, const Box& box) {
+  const IPoint corners[4] = {sub({box.x0, box.y0}, q), sub({box.x1, box.y0}, q), sub({box.x1, box.y1}, q),
+                             sub({box.x0, box.y1}, q)};
+  VisibilityMesh::Cone cone{corners[0], corners[0]};
+  for (const IPoint& c : corners) {
+    if (cross_sign(cone.right, c) < 0) cone.right = c;
+    if (cross_sign(c, cone.left) < 0) cone.left = c;
+  }
+  return cone;
+}
+
+bool same_location(const FreeSpace& a, std::uint32_t i, const FreeSpace& b, std::uint32_t j) {
+  const Location& la = a.locations()[i];
+  const Location& lb = b.locations()[j];
+  if (!(la.p == lb.p) || la.wedge_count != lb.wedge_count) return false;
+  for (std::uint32_t k = 0; k < la.wedge_count; ++k) {
+    const Wedge& wa = a.wedges()[la.first_wedge + k];
+    const Wedge& wb = b.wedges()[lb.first_wedge + k];
+    if (!(wa.r1 == wb.r1) || !(wa.r2 == wb.r2)) return false;
+  }
+  return true;
+}
+
+/// A changed location's item box: its point and its incident boundary edges.
+/// A boundary edge is stored as its two end locations' wedges, so an edge
+/// with an unchanged end exists in both spaces; every edge that differs
+/// therefore has both ends among the changed locations and lies in their boxes.
+Box location_box(const FreeSpace& fs, std::uint32_t loc) {
+  Box b = box_of(fs.locations()[loc].p);
+  for (std::uint32_t e : fs.incident_edges(loc)) {
+    b.add(fs.edge_from(e));
+    b.add(fs.edge_to(e));
+  }
+  return b;
+}
+
+/// Groups item boxes into disjoint clusters (boxes that overlap are merged).
+std::vector<Box> merge_boxes(std::vector<Box> boxes) {
+  bool merged = true;
+  while (merged) {
+    merged = false;
+    std::sort(boxes.begin(), boxes.end(), [](const Box& a, const Box& b) { return a.x0 < b.x0; });
+    std::vector<Box> out;
+    for (const Box& b : boxes) {
+      bool joined = false;
+      for (auto it = out.rbegin(); it != out.rend(); ++it) {
+        if (it->overlaps(b)) {
+          it->add(b);
+          joined = merged = true;
+          break;
+        }
+      }
+      if (!joined) out.push_back(b);
+    }
+    boxes.swap(out);
+  }
+  // Many far-apart clusters: one box is cheaper than many cones.
+  if (boxes.size() > 16) {
+    Box all = boxes[0];
+    for (const Box& b : boxes) all.add(b);
+    boxes.assign(1, all);
+  }
+  return boxes;
+}
+
+std::size_t memory_of(const Roadmap::Impl& impl) {
+  return impl.space->memory_bytes() + impl.offsets.capacity() * 4 + impl.targets.capacity() * 4 +
+         impl.lengths.capacity() * 8 + impl.node_location.capacity() * 4 + impl.location_node.capacity() * 4 +
+         impl.node_point.capacity() * sizeof(IPoint) + impl.node_world.capacity() * sizeof(Vec2) +
+         impl.depart_side.capacity() + impl.arrive_side.capacity();
+}
+
+}  // namespace
+
+bool can_update_incrementally(const Roadmap::Impl& old, const FreeSpace& space) {
+  return old.options.graph.kind == GraphKind::visibility && old.space && old.space->mesh() != nullptr &&
+         space.mesh() != nullptr;
+}
+
+Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeSpace> space,
+                                 std::uint64_t world_version, unsigned threads,
+                                 std::unique_ptr<Roadmap::Impl>* out, IncrementalReport* report) {
+  if (!can_update_incrementally(old, *space))
+    return Status::invalid("incremental update: needs a visibility roadmap over triangulated free spaces");
+  const auto t0 = std::chrono::steady_clock::now();
+  const FreeSpace& fs0 = *old.space;
+  const FreeSpace& fs1 = *space;
+  const auto locs0 = fs0.locations();
+  const auto locs1 = fs1.locations();
+
+  // 1. Match locations (both sorted by point); unmatched or different ones
+  // are the changed items.
+  std::vector<std::int32_t> loc_new_of_old(locs0.size(), -1);
+  std::vector<std::uint8_t> loc1_unchanged(locs1.size(), 0);
+  std::vector<Box> item_boxes;
+  {
+    std::size_t i = 0, j = 0;
+    while (i < locs0.size() || j < locs1.size()) {
+      if (j == locs1.size() || (i < locs0.size() && locs0[i].p < locs1[j].p)) {
+        item_boxes.push_back(location_box(fs0, static_cast<std::uint32_t>(i++)));
+      } else if (i == locs0.size() || locs1[j].p < locs0[i].p) {
+        item_boxes.push_back(location_box(fs1, static_cast<std::uint32_t>(j++)));
+      } else {
+        if (same_location(fs0, static_cast<std::uint32_t>(i), fs1, static_cast<std::uint32_t>(j))) {
+          loc_new_of_old[i] = static_cast<std::int32_t>(j);
+          loc1_unchanged[j] = 1;
+        } else {
+          item_boxes.push_back(location_box(fs0, static_cast<std::uint32_t>(i)));
+          item_boxes.push_back(location_box(fs1, static_cast<std::uint32_t>(j)));
+        }
+        ++i;
+        ++j;
+      }
+    }
+  }
+  IncrementalReport rep;
+  rep.changed_items = item_boxes.size();
+  const std::vector<Box> boxes = merge_boxes(std::move(item_boxes));
+  rep.boxes = boxes.size();
+
+  // 2. The new nodes, and which old node each unchanged one was.
+  auto impl = std::make_unique<Roadmap::Impl>();
+  impl->options = old.options;
+  impl->world_version = world_version;
+  impl->location_node.assign(locs1.size(), -1);
+  for (std::uint32_t j = 0; j < locs1.size(); ++j) {
+    if (locs1[j].hull != HullKind::convex) continue;
+    impl->location_node[j] = static_cast<std::int32_t>(impl->node_location.size());
+    impl->node_location.push_back(j);
+    impl->node_point.push_back(locs1[j].p);
+    impl->node_world.push_back(to_world(locs1[j].p));
+  }
+  const std::size_t n = impl->node_location.size();
+  std::vector<std::int32_t> new_node_of_old(old.node_location.size(), -1);
+  std::vector<std::int32_t> old_node_of_new(n, -1);
+  for (std::uint32_t u0 = 0; u0 < old.node_location.size(); ++u0) {
+    const std::int32_t j = loc_new_of_old[old.node_location[u0]];
+    if (j < 0) continue;
+    const std::int32_t u1 = impl->location_node[static_cast<std::size_t>(j)];
+    new_node_of_old[u0] = u1;  // unchanged wedges: still convex, still a node
+    old_node_of_new[static_cast<std::size_t>(u1)] = static_cast<std::int32_t>(u0);
+  }
+
+  // 3. Per node, in parallel: a changed node's whole row by a full expansion;
+  // an unchanged node's old edges that miss every box, plus what it sees
+  // towards the boxes. `rows[u]` is filled only for rows that change.
+  const VisibilityMesh& mesh = *fs1.mesh();
+  std::vector<std::vector<std::uint32_t>> rows(n);
+  std::vector<std::uint8_t> row_changed(n, 0);
+  auto tangent = [&](std::uint32_t a, std::uint32_t b) {
+    const IPoint d = sub(locs1[b].p, locs1[a].p);
+    return fs1.passes_through(a, d) && fs1.passes_through(b, d);
+  };
+  auto touches_a_box = [&](IPoint a, IPoint b) {
+    for (const Box& box : boxes) {
+      if (segment_touches_box(a, b, box)) return true;
+    }
+    return false;
+  };
+  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  threads = std::min<unsigned>(threads, static_cast<unsigned>(std::max<std::size_t>(1, n / 256)));
+  auto work = [&](unsigned t) {
+    VisibilityMesh::Scratch scratch;
+    std::vector<std::uint32_t> seen;
+    std::vector<std::uint32_t> in_row(locs1.size(), 0);  // stamps: location already in the row
+    std::uint32_t stamp = 0;
+    for (std::size_t u = t; u < n; u += threads) {
+      const std::uint32_t loc = impl->node_location[u];
+      const IPoint p = locs1[loc].p;
+      std::vector<std::uint32_t>& row = rows[u];
+      const std::int32_t u0 = old_node_of_new[u];
+      if (u0 < 0) {
+        seen.clear();
+        mesh.visible_nodes_from_vertex(fs1, loc, nullptr, scratch, seen);
+        for (std::uint32_t w : seen) {
+          if (tangent(loc, w)) row.push_back(static_cast<std::uint32_t>(impl->location_node[w]));
+        }
+        row_changed[u] = 1;
+        continue;
+      }
+      ++stamp;
+      bool changed = false;
+      for (std::uint32_t k = old.offsets[static_cast<std::size_t>(u0)];
+           k < old.offsets[static_cast<std::size_t>(u0) + 1]; ++k) {
+        const std::int32_t v1 = new_node_of_old[old.targets[k]];
+        if (v1 < 0 || touches_a_box(p, impl->node_point[static_cast<std::size_t>(v1)])) {
+          changed = true;  // decided afresh below (a changed end: by that node's own row)
+          continue;
+        }
+        row.push_back(static_cast<std::uint32_t>(v1));
+        in_row[impl->node_location[static_cast<std::size_t>(v1)]] = stamp;
+      }
+      for (const Box& box : boxes) {
+        const Box around = box.padded(1);
+        const bool inside = around.contains(p);
+        const VisibilityMesh::Cone cone = inside ? VisibilityMesh::Cone{} : cone_towards(p, around);
+        seen.clear();
+        mesh.visible_nodes_from_vertex(fs1, loc, inside ? nullptr : &cone, scratch, seen);
+        for (std::uint32_t w : seen) {
+          if (in_row[w] == stamp || !loc1_unchanged[w] || !tangent(loc, w)) continue;
+          in_row[w] = stamp;
+          row.push_back(static_cast<std::uint32_t>(impl->location_node[w]));
+          changed = true;
+        }
+        if (inside) break;  // a full expansion saw every box
+      }
+      row_changed[u] = changed ? 1 : 0;
+      if (!changed) std::vector<std::uint32_t>().swap(row);
+    }
+  };
+  if (threads == 1) {
+    work(0);
+  } else {
+    std::vector<std::thread> pool;
+    for (unsigned t = 0; t < threads; ++t) pool.emplace_back(work, t);
+    for (auto& th : pool) th.join();
+  }
+  // Edges between a changed and an unchanged node were found from the
+  // changed side only: enter them in the unchanged node's row too.
+  for (std::size_t u = 0; u < n; ++u) {
+    if (old_node_of_new[u] >= 0) continue;
+    ++rep.changed_nodes;
+    for (std::uint32_t w : rows[u]) {
+      const std::int32_t w0 = old_node_of_new[w];
+      if (w0 < 0) continue;
+      if (!row_changed[w]) {
+        auto& r = rows[w];
+        for (std::uint32_t k = old.offsets[static_cast<std::size_t>(w0)];
+             k < old.offsets[static_cast<std::size_t>(w0) + 1]; ++k)
+          r.push_back(static_cast<std::uint32_t>(new_node_of_old[old.targets[k]]));
+        row_changed[w] = 1;
+      }
+      rows[w].push_back(static_cast<std::uint32_t>(u));
+    }
+  }
+  rep.looked_nodes = n - rep.changed_nodes;
+
+  // 4. Compressed rows: unchanged rows copied (targets renumbered; their
+  // angular order and sides only depend on points and hulls, which are the
+  // same), changed rows ordered and sided as build_roadmap does.
+  impl->offsets.assign(n + 1, 0);
+  for (std::size_t u = 0; u < n; ++u) {
+    const std::int32_t u0 = old_node_of_new[u];
+    const std::size_t len = row_changed[u] ? rows[u].size()
+                                           : old.offsets[static_cast<std::size_t>(u0) + 1] -
+                                                 old.offsets[static_cast<std::size_t>(u0)];
+    impl->offsets[u + 1] = impl->offsets[u] + static_cast<std::uint32_t>(len);
+  }
+  const std::size_t entries = impl->offsets[n];
+  impl->targets.resize(entries);
+  impl->lengths.resize(entries);
+  impl->depart_side.resize(entries);
+  impl->arrive_side.resize(entries);
+  for (std::size_t u = 0; u < n; ++u) {
+    const std::uint32_t b = impl->offsets[u];
+    if (!row_changed[u]) {
+      const std::uint32_t ob = old.offsets[static_cast<std::size_t>(old_node_of_new[u])];
+      const std::uint32_t len = impl->offsets[u + 1] - b;
+      for (std::uint32_t k = 0; k < len; ++k) {
+        impl->targets[b + k] = static_cast<std::uint32_t>(new_node_of_old[old.targets[ob + k]]);
+        impl->lengths[b + k] = old.lengths[ob + k];
+        impl->depart_side[b + k] = old.depart_side[ob + k];
+        impl->arrive_side[b + k] = old.arrive_side[ob + k];
+      }
+      continue;
+    }
+    ++rep.rebuilt_rows;
+    const Location& L = locs1[impl->node_location[u]];
+    auto& row = rows[u];
+    order_adjacency_row(L, impl->node_point, row);
+    for (std::uint32_t k = 0; k < row.size(); ++k) {
+      const std::uint32_t w = row[k];
+      const IPoint d = sub(impl->node_point[w], L.p);
+      impl->targets[b + k] = w;
+      impl->lengths[b + k] = world_distance(L.p, impl->node_point[w]);
+      impl->depart_side[b + k] = static_cast<std::int8_t>(hull_side(L, d));
+      impl->arrive_side[b + k] = static_cast<std::int8_t>(hull_side(locs1[impl->node_location[w]], d));
+    }
+  }
+  impl->stats.ring_vertices = locs1.size();
+  impl->stats.ring_edges = fs1.edges().size();
+  impl->stats.nodes = n;
+  impl->stats.edges = entries / 2;
+  impl->stats.graph_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  impl->space = std::move(space);
+  impl->stats.memory_bytes = memory_of(*impl);
+  impl->stats.incremental = true;
+  if (report) *report = rep;
+  *out = std::move(impl);
+  return Status::success();
+}
+
+}  // namespace navcore::detail

@@ -1,0 +1,256 @@
+// Incremental roadmaps (incremental.h) against rebuilds: random runs of
+// obstacle edits (adds, removes, moves, batches; overlapping, touching,
+// merging and splitting obstacles; with and without an agent radius, a
+// boundary, a grid layer). After every step the world's roadmap, carried
+// over from the previous one, must equal
+//  - build_roadmap over the same free space, array for array (nodes, rows in
+//    their order, lengths, sides), and
+//  - the roadmap of a fresh world holding the same obstacles (nodes and edges
+//    as point sets), built from nothing.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <set>
+
+#include "incremental.h"
+#include "navcore/world.h"
+#include "roadmap_impl.h"
+
+namespace {
+
+using namespace navcore;
+using namespace navcore::detail;
+
+struct Setup {
+  double radius = 0.0;
+  bool boundary = false;
+  bool grid = false;
+};
+
+GridMap random_grid(std::mt19937& rng) {
+  GridMap g;
+  g.width = 12 + static_cast<int>(rng() % 8);
+  g.height = 12 + static_cast<int>(rng() % 8);
+  g.cell_size = 2.0;
+  g.blocked.resize(static_cast<std::size_t>(g.width * g.height));
+  for (auto& c : g.blocked) c = (rng() % 100) < 12 ? 1 : 0;
+  return g;
+}
+
+// Obstacles on a coarse lattice (so that edges overlap, touch and meet
+// corners exactly) or anywhere; rectangles, triangles, circles, and now and
+// then a polygon with a hole.
+ObstacleDef random_obstacle(std::mt19937& rng) {
+  std::uniform_int_distribution<int> cell(0, 18), extent(1, 6);
+  std::uniform_real_distribution<double> any(0.0, 36.0), size(0.5, 6.0);
+  const bool lattice = rng() % 3 != 0;
+  const double x = lattice ? 2.0 * cell(rng) : any(rng), y = lattice ? 2.0 * cell(rng) : any(rng);
+  switch (rng() % 6) {
+    case 0:
+    case 1:
+    case 2: {
+      const double w = lattice ? 2.0 * extent(rng) : size(rng), h = lattice ? 2.0 * extent(rng) : size(rng);
+      return ObstacleDef::make_polygon("rect", {{x, y}, {x + w, y}, {x + w, y + h}, {x, y + h}});
+    }
+    case 3:
+      return ObstacleDef::make_polygon("tri", {{x, y}, {x + size(rng), y + 1.0}, {x + 1.0, y + size(rng)}});
+    case 4:
+      return ObstacleDef::make_circle("disc", {x, y}, 0.5 + size(rng) / 4.0);
+    default: {
+      const double w = 2.0 * extent(rng) + 4.0;
+      ObstacleDef d = ObstacleDef::make_polygon("ring", {{x, y}, {x + w, y}, {x + w, y + w}, {x, y + w}});
+      d.holes.push_back({{x + 1, y + 1}, {x + 1, y + w - 1}, {x + w - 1, y + w - 1}, {x + w - 1, y + 1}});
+      return d;
+    }
+  }
+}
+
+void apply_setup(NavWorld& world, const Setup& setup, const std::optional<GridMap>& grid) {
+  if (setup.boundary) {
+    ASSERT_TRUE(world.set_boundary({{-3, -3}, {43, -3}, {43, 43}, {-3, 43}}).is_ok());
+  }
+  if (grid) {
+    ASSERT_TRUE(world.set_grid(*grid).is_ok());
+  }
+}
+
+std::set<std::pair<std::pair<i64, i64>, std::pair<i64, i64>>> edge_points(const Roadmap::Impl& rm) {
+  std::set<std::pair<std::pair<i64, i64>, std::pair<i64, i64>>> out;
+  for (std::uint32_t u = 0; u + 1 < rm.offsets.size(); ++u) {
+    for (std::uint32_t k = rm.offsets[u]; k < rm.offsets[u + 1]; ++k) {
+      const IPoint a = rm.node_point[u], b = rm.node_point[rm.targets[k]];
+      if (a < b) out.insert({{a.x, a.y}, {b.x, b.y}});
+    }
+  }
+  return out;
+}
+
+void expect_equal_arrays(const Roadmap::Impl& got, const Roadmap::Impl& want, const std::string& what) {
+  ASSERT_EQ(got.node_point, want.node_point) << what;
+  ASSERT_EQ(got.offsets, want.offsets) << what;
+  ASSERT_EQ(got.targets, want.targets) << what;
+  ASSERT_EQ(got.lengths, want.lengths) << what;
+  ASSERT_EQ(got.depart_side, want.depart_side) << what;
+  ASSERT_EQ(got.arrive_side, want.arrive_side) << what;
+  ASSERT_EQ(got.location_node, want.location_node) << what;
+}
+
+// Checks the world's current roadmap against both references.
+// `expect_incremental`: the previous roadmap had a triangulation, so this one
+// must have been carried over from it if it has one too.
+void check_step(NavWorld& world, const Setup& setup, const std::optional<GridMap>& grid,
+                bool expect_incremental, const std::string& what) {
+  RoadmapOptions options;
+  options.radius = setup.radius;
+  std::shared_ptr<const Roadmap> rm;
+  ASSERT_TRUE(world.roadmap(options, &rm).is_ok()) << what;
+  if (expect_incremental && rm->impl().space->mesh() != nullptr) {
+    ASSERT_TRUE(rm->stats().incremental) << what;
+  }
+  std::unique_ptr<Roadmap::Impl> rebuilt;
+  ASSERT_TRUE(build_roadmap(rm->impl().space, options, world.version(), 1, &rebuilt).is_ok());
+  expect_equal_arrays(rm->impl(), *rebuilt, what + " (same free space)");
+  if (::testing::Test::HasFatalFailure()) return;
+
+  NavWorld fresh(world.def());
+  apply_setup(fresh, setup, grid);
+  for (ObstacleId id : world.obstacle_ids()) ASSERT_TRUE(fresh.add_obstacle(*world.obstacle(id)).is_ok());
+  std::shared_ptr<const Roadmap> ref;
+  ASSERT_TRUE(fresh.roadmap(options, &ref).is_ok());
+  ASSERT_EQ(rm->impl().node_point, ref->impl().node_point) << what << " (fresh world)";
+  ASSERT_EQ(edge_points(rm->impl()), edge_points(ref->impl())) << what << " (fresh world)";
+}
+
+void run_sequences(std::uint32_t seed, int sequences, int steps, const Setup& base) {
+  std::mt19937 rng(seed);
+  for (int s = 0; s < sequences; ++s) {
+    Setup setup = base;
+    std::optional<GridMap> grid;
+    if (setup.grid) grid = random_grid(rng);
+    WorldDef def;
+    def.build_threads = 1 + (s % 2);
+    // Coarser round joins and circles: fewer corners, same logic, faster test.
+    def.arc_tolerance = 0.02;
+    def.circle_tolerance = 0.02;
+    NavWorld world(def);
+    apply_setup(world, setup, grid);
+    std::vector<ObstacleId> live;
+    for (int k = 0; k < 3; ++k) {
+      ObstacleId id;
+      ASSERT_TRUE(world.add_obstacle(random_obstacle(rng), &id).is_ok());
+      live.push_back(id);
+    }
+    check_step(world, setup, grid, false, "seed " + std::to_string(seed) + " sequence " + std::to_string(s));
+    if (::testing::Test::HasFatalFailure()) return;
+    auto has_mesh = [&]() {
+      std::shared_ptr<const Roadmap> rm;
+      RoadmapOptions options;
+      options.radius = setup.radius;
+      return world.roadmap(options, &rm).is_ok() && rm->impl().space->mesh() != nullptr;
+    };
+    for (int step = 0; step < steps; ++step) {
+      const bool had_mesh = has_mesh();
+      const std::string what =
+          "seed " + std::to_string(seed) + " sequence " + std::to_string(s) + " step " + std::to_string(step);
+      const auto roll = rng() % 10;
+      if (roll < 3 || live.empty()) {
+        ObstacleId id;
+        ASSERT_TRUE(world.add_obstacle(random_obstacle(rng), &id).is_ok());
+        live.push_back(id);
+      } else if (roll < 5) {
+        const std::size_t k = rng() % live.size();
+        ASSERT_TRUE(world.remove_obstacle(live[k]).is_ok());
+        live.erase(live.begin() + static_cast<std::ptrdiff_t>(k));
+      } else if (roll < 8) {
+        const std::size_t k = rng() % live.size();
+        // A small push (stays merged with its neighbours, or splits off) or a jump.
+        ObstacleDef moved = *world.obstacle(live[k]);
+        if (rng() % 2 == 0) {
+          const double dx = 0.5 * static_cast<double>(static_cast<int>(rng() % 5) - 2);
+          const double dy = 0.5 * static_cast<double>(static_cast<int>(rng() % 5) - 2);
+          moved.center = {moved.center.x + dx, moved.center.y + dy};
+          for (auto& p : moved.polygon) p = {p.x + dx, p.y + dy};
+          for (auto& h : moved.holes)
+            for (auto& p : h) p = {p.x + dx, p.y + dy};
+        } else {
+          moved = random_obstacle(rng);
+        }
+        ASSERT_TRUE(world.move_obstacle(live[k], moved).is_ok());
+      } else {
+        // A batch: several edits in one commit.
+        std::vector<ObstacleChange> batch;
+        batch.push_back(ObstacleChange::add(random_obstacle(rng)));
+        const std::size_t k = rng() % live.size();
+        batch.push_back(ObstacleChange::move(live[k], random_obstacle(rng)));
+        if (live.size() > 1) {
+          const std::size_t r = (k + 1) % live.size();
+          batch.push_back(ObstacleChange::remove(live[r]));
+        }
+        const std::uint64_t before = world.version();
+        std::vector<ObstacleId> added;
+        ASSERT_TRUE(world.apply_changes(batch, &added).is_ok()) << what;
+        ASSERT_EQ(world.version(), before + 1) << what;
+        ASSERT_EQ(added.size(), 1u);
+        if (batch.size() == 3) {
+          live.erase(std::find(live.begin(), live.end(), batch[2].id));
+        }
+        live.push_back(added[0]);
+      }
+      check_step(world, setup, grid, had_mesh, what);
+      if (::testing::Test::HasFatalFailure()) return;
+    }
+  }
+}
+
+TEST(Incremental, PolygonEditsEqualRebuilds) { run_sequences(11, 120, 10, {}); }
+TEST(Incremental, BoundedPolygonEditsEqualRebuilds) { run_sequences(12, 80, 10, {0.0, true, false}); }
+TEST(Incremental, InflatedEditsEqualRebuilds) { run_sequences(13, 80, 10, {0.4, false, false}); }
+TEST(Incremental, GridLayerEditsEqualRebuilds) { run_sequences(14, 80, 10, {0.0, false, true}); }
+TEST(Incremental, InflatedGridLayerEditsEqualRebuilds) { run_sequences(15, 60, 10, {0.3, false, true}); }
+
+TEST(Incremental, OldRoadmapStaysAsItWas) {
+  NavWorld world;
+  ObstacleId wall;
+  ASSERT_TRUE(world.add_obstacle(ObstacleDef::make_polygon("a", {{0, 0}, {2, 0}, {2, 2}, {0, 2}})).is_ok());
+  std::shared_ptr<const Roadmap> before;
+  ASSERT_TRUE(world.roadmap({}, &before).is_ok());
+  const auto edges_before = before->edge_list();
+  const Vec2 from{-1, 5}, to{6, 5};
+  ASSERT_TRUE(before->segment_valid(from, to));
+  ASSERT_TRUE(
+      world.add_obstacle(ObstacleDef::make_polygon("wall", {{2, 3}, {3, 3}, {3, 8}, {2, 8}}), &wall).is_ok());
+  std::shared_ptr<const Roadmap> after;
+  ASSERT_TRUE(world.roadmap({}, &after).is_ok());
+  EXPECT_TRUE(after->stats().incremental);
+  EXPECT_NE(before.get(), after.get());
+  EXPECT_EQ(before->edge_list(), edges_before);  // the roadmap in flight is untouched
+  EXPECT_TRUE(before->segment_valid(from, to));
+  EXPECT_FALSE(after->segment_valid(from, to));
+  EXPECT_LT(before->world_version(), after->world_version());
+}
+
+TEST(Incremental, BatchIsAllOrNothing) {
+  NavWorld world;
+  ObstacleId a;
+  ASSERT_TRUE(
+      world.add_obstacle(ObstacleDef::make_polygon("a", {{0, 0}, {2, 0}, {2, 2}, {0, 2}}), &a).is_ok());
+  const std::uint64_t version = world.version();
+  std::vector<ObstacleChange> batch{ObstacleChange::remove(a),
+                                    ObstacleChange::add(ObstacleDef::make_polygon("bad", {{0, 0}, {1, 1}}))};
+  const Status st = world.apply_changes(batch);
+  EXPECT_FALSE(st.is_ok());
+  EXPECT_NE(st.message.find("change 1"), std::string::npos) << st.message;
+  EXPECT_TRUE(world.is_valid(a));
+  EXPECT_EQ(world.version(), version);
+  // Removing the same obstacle twice in one batch is refused too.
+  std::vector<ObstacleChange> twice{ObstacleChange::remove(a), ObstacleChange::remove(a)};
+  EXPECT_FALSE(world.apply_changes(twice).is_ok());
+  EXPECT_TRUE(world.is_valid(a));
+  std::vector<ObstacleChange> fine{ObstacleChange::remove(a)};
+  EXPECT_TRUE(world.apply_changes(fine).is_ok());
+  EXPECT_FALSE(world.is_valid(a));
+  EXPECT_EQ(world.version(), version + 1);
+}
+
+}  // namespace
