@@ -10,6 +10,24 @@ namespace navcore::detail {
 
 namespace {
 constexpr double kExactDoubleLimit = 9007199254740992.0;  // 2^53
+
+// A lower bound on the distance from q to the segment ab (fixed-point
+// units): the double computation, shrunk by more than its rounding error.
+double segment_distance_lower_bound(IPoint q, IPoint a, IPoint b) {
+  const double ax = static_cast<double>(a.x - q.x), ay = static_cast<double>(a.y - q.y);
+  const double bx = static_cast<double>(b.x - q.x), by = static_cast<double>(b.y - q.y);
+  const double dx = bx - ax, dy = by - ay;
+  const double len2 = dx * dx + dy * dy;
+  const double t = len2 > 0 ? std::clamp(-(ax * dx + ay * dy) / len2, 0.0, 1.0) : 0.0;
+  const double px = ax + t * dx, py = ay + t * dy;
+  const double scale = std::max({std::fabs(ax), std::fabs(ay), std::fabs(bx), std::fabs(by)});
+  return std::max(0.0, std::sqrt(px * px + py * py) - scale * 1e-12 - 4.0);
+}
+}  // namespace
+
+bool VisibilityMesh::Scratch::later(const Keyed& a, const Keyed& b) {
+  if (a.lower != b.lower) return a.lower > b.lower;
+  return a.item.half_edge > b.item.half_edge;
 }
 
 void VisibilityMesh::build(const FreeSpace& fs) {
@@ -198,51 +216,6 @@ void VisibilityMesh::walk_ray(const FreeSpace& fs, IPoint q, std::uint32_t v, Re
   }
 }
 
-std::uint32_t VisibilityMesh::begin_query(const FreeSpace& fs, Scratch& scratch) const {
-  const std::size_t n = fs.locations().size();
-  if (scratch.stamp.size() < n) scratch.stamp.assign(n, 0);
-  if (++scratch.current == 0) {
-    std::fill(scratch.stamp.begin(), scratch.stamp.end(), 0);
-    scratch.current = 1;
-  }
-  scratch.stack.clear();
-  return scratch.current;
-}
-
-template <class Seen>
-void VisibilityMesh::expand_windows(const FreeSpace& fs, IPoint q, Scratch& scratch, Seen&& seen) const {
-  const auto locs = fs.locations();
-  auto& stack = scratch.stack;
-  auto vertex = [&](std::uint32_t h) { return tri_.triangles[h]; };
-  while (!stack.empty()) {
-    const auto item = stack.back();
-    stack.pop_back();
-    const std::uint32_t h = item.half_edge;  // x -> y; q looks from its right, y first
-    const std::uint32_t c = vertex(prev_half_edge(h));
-    const IPoint dc = sub(locs[c].p, q);
-    const int sr = cross_sign(item.right, dc), sl = cross_sign(dc, item.left);
-    const std::uint32_t right_edge = next_half_edge(h);  // y -> c
-    const std::uint32_t left_edge = prev_half_edge(h);   // c -> x
-    auto push_across = [&](std::uint32_t edge, IPoint right, IPoint left) {
-      const std::uint32_t twin = tri_.twins[edge];
-      if (twin == kNoIndex || tri_.constrained[edge]) return;
-      stack.push_back({twin, right, left});
-    };
-    if (sr > 0 && sl > 0) {
-      // Strictly inside the window: seen through triangle interiors and
-      // unconstrained edges only.
-      seen(c);
-      push_across(right_edge, item.right, dc);
-      push_across(left_edge, dc, item.left);
-    } else if (sr <= 0 && sl > 0) {
-      // c on or right of the window's right ray: the whole window looks through c -> x.
-      push_across(left_edge, item.right, item.left);
-    } else if (sl <= 0 && sr > 0) {
-      push_across(right_edge, item.right, item.left);
-    }
-  }
-}
-
 void VisibilityMesh::visible_nodes(const FreeSpace& fs, IPoint q, Scratch& scratch,
                                    std::vector<std::uint32_t>& out) const {
   const auto locs = fs.locations();
@@ -258,19 +231,106 @@ void VisibilityMesh::visible_nodes(const FreeSpace& fs, IPoint q, Scratch& scrat
     }
     return;
   }
-  const std::uint32_t cur = begin_query(fs, scratch);
+  struct Collect {
+    const std::span<const Location> locs;
+    std::vector<std::uint32_t>& out;
+    void seen(std::uint32_t v) {
+      if (locs[v].hull == HullKind::convex) out.push_back(v);
+    }
+    static bool wanted(IPoint, IPoint, double) { return true; }
+  } collect{locs, out};
+  expand<false>(fs, q, scratch, collect);
+}
+
+bool VisibilityMesh::visible_nodes_best_first(const FreeSpace& fs, IPoint q, Scratch& scratch,
+                                              WindowVisitor& visitor) const {
+  if (std::abs(static_cast<double>(q.x)) >= kExactDoubleLimit ||
+      std::abs(static_cast<double>(q.y)) >= kExactDoubleLimit)
+    return false;
+  expand<true>(fs, q, scratch, visitor);
+  return true;
+}
+
+namespace {
+
+// d strictly inside the open cone (right, left) of less than 180 degrees.
+bool strictly_inside_cone(IPoint d, IPoint right, IPoint left) {
+  return cross_sign(right, d) > 0 && cross_sign(d, left) > 0;
+}
+
+// The intersection of two open cones, each under 180 degrees; false when it
+// is empty. Two open arcs overlap iff one starts inside the other or both
+// start together; the overlap then runs from the later start to the earlier
+// end (all four directions within half a turn of each other).
+bool intersect_cones(IPoint r1, IPoint l1, IPoint r2, IPoint l2, IPoint* right, IPoint* left) {
+  const bool same_start = cross_sign(r1, r2) == 0 && dot(r1.x, r1.y, r2.x, r2.y) > 0;
+  if (!strictly_inside_cone(r2, r1, l1) && !strictly_inside_cone(r1, r2, l2) && !same_start) return false;
+  *right = cross_sign(r1, r2) > 0 ? r2 : r1;
+  *left = cross_sign(l1, l2) < 0 ? l2 : l1;
+  return cross_sign(*right, *left) > 0;
+}
+
+}  // namespace
+
+void VisibilityMesh::visible_nodes_from_vertex(const FreeSpace& fs, std::uint32_t v, const Cone* cone,
+                                               Scratch& scratch, std::vector<std::uint32_t>& out) const {
+  const auto locs = fs.locations();
+  struct Collect {
+    const std::span<const Location> locs;
+    std::vector<std::uint32_t>& out;
+    void seen(std::uint32_t w) {
+      if (locs[w].hull == HullKind::convex) out.push_back(w);
+    }
+    static bool wanted(IPoint, IPoint, double) { return true; }
+  } collect{locs, out};
+  expand<false>(fs, locs[v].p, scratch, collect, cone);
+}
+
+template <bool kBestFirst, class Visitor>
+void VisibilityMesh::expand(const FreeSpace& fs, IPoint q, Scratch& scratch, Visitor& visitor,
+                            const Cone* cone) const {
+  const auto locs = fs.locations();
+  if (scratch.stamp.size() < locs.size()) scratch.stamp.assign(locs.size(), 0);
+  if (++scratch.current == 0) {
+    std::fill(scratch.stamp.begin(), scratch.stamp.end(), 0);
+    scratch.current = 1;
+  }
+  const std::uint32_t cur = scratch.current;
   auto& stack = scratch.stack;
+  auto& heap = scratch.heap;
+  stack.clear();
+  heap.clear();
+  // Best first: windows in order of a lower bound on the distance from q to
+  // anything seen through them (the distance to the window's edge), and only
+  // those the visitor still wants; depth first otherwise.
+  auto push = [&](const Scratch::Item& item) {
+    if constexpr (kBestFirst) {
+      const IPoint a = locs[tri_.triangles[item.half_edge]].p;
+      const IPoint b = locs[tri_.triangles[next_half_edge(item.half_edge)]].p;
+      const double lower = segment_distance_lower_bound(q, a, b);
+      if (!visitor.wanted(item.right, item.left, lower)) return;
+      heap.push_back({lower, item});
+      std::push_heap(heap.begin(), heap.end(), Scratch::later);
+    } else if (cone == nullptr) {
+      stack.push_back(item);
+    } else {
+      Scratch::Item cut = item;
+      if (intersect_cones(item.right, item.left, cone->right, cone->left, &cut.right, &cut.left))
+        stack.push_back(cut);
+    }
+  };
   auto vertex = [&](std::uint32_t h) { return tri_.triangles[h]; };
   // Reports v the first time; false when it was already reported.
   auto mark = [&](std::uint32_t v) {
     if (scratch.stamp[v] == cur) return false;
     scratch.stamp[v] = cur;
-    if (locs[v].hull == HullKind::convex) out.push_back(v);
+    visitor.seen(v);
     return true;
   };
   // A vertex seen with a clear open segment: report it, and follow the sight
   // line beyond it if the location lets it pass.
   auto seen = [&](std::uint32_t v) {
+    if (cone != nullptr && !strictly_inside_cone(sub(locs[v].p, q), cone->right, cone->left)) return;
     if (!mark(v)) return;
     if (fs.passes_through(v, sub(locs[v].p, q))) walk_ray(fs, q, v, mark);
   };
@@ -279,7 +339,7 @@ void VisibilityMesh::visible_nodes(const FreeSpace& fs, IPoint q, Scratch& scrat
   auto open_edge = [&](std::uint32_t h) {
     const std::uint32_t twin = tri_.twins[h];
     if (twin == kNoIndex || tri_.constrained[h]) return;  // hull, or a boundary edge: blocked beyond
-    stack.push_back({twin, sub(locs[vertex(h)].p, q), sub(locs[vertex(next_half_edge(h))].p, q)});
+    push({twin, sub(locs[vertex(h)].p, q), sub(locs[vertex(next_half_edge(h))].p, q)});
   };
 
   const TriangleLocation where = locate_point(tri_, to_world(q), hint_for(q));
@@ -337,84 +397,49 @@ void VisibilityMesh::visible_nodes(const FreeSpace& fs, IPoint q, Scratch& scrat
         if (orient(locs[x].p, locs[y].p, q) >= 0) continue;
         if (fs.segment_interior_clear(q, locs[x].p)) seen(x);
         if (fs.segment_interior_clear(q, locs[y].p)) seen(y);
-        if (!tri_.constrained[h]) stack.push_back({h, sub(locs[y].p, q), sub(locs[x].p, q)});
+        if (!tri_.constrained[h]) push({h, sub(locs[y].p, q), sub(locs[x].p, q)});
       }
       break;
     }
   }
 
-  expand_windows(fs, q, scratch, seen);
-}
-
-}  // namespace navcore::detail
-
-namespace navcore::detail {
-
-namespace {
-
-// d strictly inside the open cone (right, left) of less than 180 degrees.
-bool strictly_inside_cone(IPoint d, IPoint right, IPoint left) {
-  return cross_sign(right, d) > 0 && cross_sign(d, left) > 0;
-}
-
-bool same_direction_as(IPoint a, IPoint b) { return cross_sign(a, b) == 0 && dot(a.x, a.y, b.x, b.y) > 0; }
-
-// The intersection of two open cones, each under 180 degrees, into `out`;
-// false when it is empty. Two open arcs overlap iff one starts inside the
-// other or both start together; the overlap then starts at the later start
-// and ends at the earlier end (both within half a turn of each other).
-bool intersect_cones(IPoint r1, IPoint l1, IPoint r2, IPoint l2, IPoint* right, IPoint* left) {
-  if (!strictly_inside_cone(r2, r1, l1) && !strictly_inside_cone(r1, r2, l2) && !same_direction_as(r1, r2))
-    return false;
-  *right = cross_sign(r1, r2) > 0 ? r2 : r1;
-  *left = cross_sign(l1, l2) < 0 ? l2 : l1;
-  return cross_sign(*right, *left) > 0;
-}
-
-}  // namespace
-
-void VisibilityMesh::visible_nodes_from_vertex(const FreeSpace& fs, std::uint32_t v, const Cone* cone,
-                                               Scratch& scratch, std::vector<std::uint32_t>& out) const {
-  const auto locs = fs.locations();
-  const IPoint q = locs[v].p;
-  const std::uint32_t cur = begin_query(fs, scratch);
-  auto& stack = scratch.stack;
-  auto vertex = [&](std::uint32_t h) { return tri_.triangles[h]; };
-  auto mark = [&](std::uint32_t w) {
-    if (scratch.stamp[w] == cur) return false;
-    scratch.stamp[w] = cur;
-    if (locs[w].hull == HullKind::convex) out.push_back(w);
-    return true;
-  };
-  auto in_cone = [&](std::uint32_t w) {
-    return cone == nullptr || strictly_inside_cone(sub(locs[w].p, q), cone->right, cone->left);
-  };
-  auto seen = [&](std::uint32_t w) {
-    if (!mark(w)) return;
-    if (fs.passes_through(w, sub(locs[w].p, q))) walk_ray(fs, q, w, mark);
-  };
-  // As visible_nodes' on_vertex case, every window cut down to the cone, and
-  // neighbours along triangle edges only when they lie inside it.
-  for (std::uint32_t k = vertex_offsets_[v]; k < vertex_offsets_[v + 1]; ++k) {
-    const std::uint32_t h = vertex_triangles_[k];  // v -> a in triangle (v, a, b)
-    if (!free_[h / 3]) continue;
-    const std::uint32_t a = vertex(next_half_edge(h)), b = vertex(prev_half_edge(h));
-    if (in_cone(a)) seen(a);
-    if (in_cone(b)) seen(b);
-    const std::uint32_t across = next_half_edge(h);  // a -> b
-    const std::uint32_t twin = tri_.twins[across];
-    if (twin == kNoIndex || tri_.constrained[across]) continue;
-    IPoint right = sub(locs[a].p, q), left = sub(locs[b].p, q);
-    if (cone != nullptr && !intersect_cones(right, left, cone->right, cone->left, &right, &left)) continue;
-    stack.push_back({twin, right, left});
+  while (kBestFirst ? !heap.empty() : !stack.empty()) {
+    Scratch::Item item;
+    if constexpr (kBestFirst) {
+      std::pop_heap(heap.begin(), heap.end(), Scratch::later);
+      const Scratch::Keyed keyed = heap.back();
+      heap.pop_back();
+      // The visitor may have lost interest since the window was queued.
+      if (!visitor.wanted(keyed.item.right, keyed.item.left, keyed.lower)) continue;
+      item = keyed.item;
+    } else {
+      item = stack.back();
+      stack.pop_back();
+    }
+    const std::uint32_t h = item.half_edge;  // x -> y; q looks from its right, y first
+    const std::uint32_t c = vertex(prev_half_edge(h));
+    const IPoint dc = sub(locs[c].p, q);
+    const int sr = cross_sign(item.right, dc), sl = cross_sign(dc, item.left);
+    const std::uint32_t right_edge = next_half_edge(h);  // y -> c
+    const std::uint32_t left_edge = prev_half_edge(h);   // c -> x
+    auto push_across = [&](std::uint32_t edge, IPoint right, IPoint left) {
+      const std::uint32_t twin = tri_.twins[edge];
+      if (twin == kNoIndex || tri_.constrained[edge]) return;
+      push({twin, right, left});
+    };
+    if (sr > 0 && sl > 0) {
+      // Strictly inside the window: seen through triangle interiors and
+      // unconstrained edges only.
+      seen(c);
+      push_across(right_edge, item.right, dc);
+      push_across(left_edge, dc, item.left);
+    } else if (sr <= 0 && sl > 0) {
+      // c on or right of the window's right ray: the whole window looks through c -> x.
+      push_across(left_edge, item.right, item.left);
+    } else if (sl <= 0 && sr > 0) {
+      push_across(right_edge, item.right, item.left);
+    }
   }
-  for (std::uint32_t k = vertex_offsets_[v]; k < vertex_offsets_[v + 1]; ++k) {
-    const std::uint32_t h = vertex_triangles_[k];
-    if (tri_.twins[h] == kNoIndex && in_cone(vertex(next_half_edge(h)))) seen(vertex(next_half_edge(h)));
-    const std::uint32_t back = prev_half_edge(h);
-    if (tri_.twins[back] == kNoIndex && in_cone(vertex(back))) seen(vertex(back));
-  }
-  expand_windows(fs, q, scratch, seen);
 }
 
 }  // namespace navcore::detail

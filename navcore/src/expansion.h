@@ -34,14 +34,42 @@ class VisibilityMesh {
       std::uint32_t half_edge;  // entered through this half-edge (its triangle is the new one)
       IPoint right, left;       // open window: strictly counter-clockwise from right to left
     };
+    struct Keyed {
+      double lower;  // lower bound on the distance from q beyond the window (fixed-point units)
+      Item item;
+    };
+    /// Heap order of the best-first expansion: nearest window first, ties by half-edge.
+    static bool later(const Keyed& a, const Keyed& b);
     std::vector<Item> stack;
+    std::vector<Keyed> heap;
     std::vector<std::uint32_t> stamp;
     std::uint32_t current = 0;
+  };
+
+  /// What a best-first expansion reports to and asks of its caller.
+  class WindowVisitor {
+   public:
+    /// Location v is seen from q along a clear open segment (each once).
+    virtual void seen(std::uint32_t v) = 0;
+    /// Should the window strictly counter-clockwise from `right` to `left`
+    /// (directions from q) be looked through, given that everything beyond it
+    /// is at least `lower` away from q (fixed-point units)?
+    virtual bool wanted(IPoint right, IPoint left, double lower) = 0;
+
+   protected:
+    ~WindowVisitor() = default;
   };
 
   /// Every roadmap node w whose open segment from q is clear and leaves q in a
   /// free direction (q itself must not be blocked). Appends nothing twice.
   void visible_nodes(const FreeSpace& fs, IPoint q, Scratch& scratch, std::vector<std::uint32_t>& out) const;
+
+  /// The same expansion, nearest windows first and only through the windows
+  /// the visitor wants; every location seen is reported (not only nodes).
+  /// Windows are skipped, never cut, so a skipped window hides only what lies
+  /// beyond its lower bound. False (nothing done) when q is beyond 2^53.
+  bool visible_nodes_best_first(const FreeSpace& fs, IPoint q, Scratch& scratch,
+                                WindowVisitor& visitor) const;
 
   /// An open cone of directions, counter-clockwise from `right` to `left`,
   /// spanning less than 180 degrees.
@@ -49,27 +77,25 @@ class VisibilityMesh {
     IPoint right;
     IPoint left;
   };
-  /// The nodes seen from location `v` (a vertex of the mesh) as visible_nodes
-  /// would report them, restricted to sight lines leaving v in a direction
-  /// strictly inside `cone` (with `cone` null: every direction). Everything
-  /// appended is visible from v; every visible node strictly inside the cone
-  /// is appended (a few on its border may be too). The incremental update
-  /// (incremental.cpp) looks only towards the region that changed.
+  /// The nodes location `v` sees (as visible_nodes from its point), restricted
+  /// to sight lines leaving v strictly inside `cone` (null: every direction):
+  /// every window is cut down to the cone. Everything appended is visible
+  /// from v; every visible node strictly inside the cone is appended. The
+  /// incremental update (incremental.cpp) looks only towards what changed.
   void visible_nodes_from_vertex(const FreeSpace& fs, std::uint32_t v, const Cone* cone, Scratch& scratch,
                                  std::vector<std::uint32_t>& out) const;
 
  private:
   // Follows the ray from q through vertex v onwards, reporting the vertices on
   // it while each one lets the ray pass and no boundary edge is crossed.
+  // With `cone`, every window is cut down to it and only vertices strictly
+  // inside it are reported directly (depth-first expansion only).
+  template <bool kBestFirst, class Visitor>
+  void expand(const FreeSpace& fs, IPoint q, Scratch& scratch, Visitor& visitor,
+              const Cone* cone = nullptr) const;
+
   template <class Report>
   void walk_ray(const FreeSpace& fs, IPoint q, std::uint32_t v, Report&& report) const;
-
-  // The window loop shared by both entry points: pops windows off the
-  // scratch stack and expands them triangle by triangle.
-  template <class Seen>
-  void expand_windows(const FreeSpace& fs, IPoint q, Scratch& scratch, Seen&& seen) const;
-  // Resets the scratch's stamps for a new query; returns the query's stamp.
-  std::uint32_t begin_query(const FreeSpace& fs, Scratch& scratch) const;
 
   bool usable_ = false;
   Triangulation tri_;
