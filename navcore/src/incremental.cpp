@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <thread>
 
 #include "expansion.h"
@@ -166,6 +168,8 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
   const std::vector<Box> boxes = merge_boxes(std::move(item_boxes));
   rep.boxes = boxes.size();
 
+  const auto t_matched = std::chrono::steady_clock::now();
+  rep.match_ms = std::chrono::duration<double, std::milli>(t_matched - t0).count();
   // 2. The new nodes, and which old node each unchanged one was.
   auto impl = std::make_unique<Roadmap::Impl>();
   impl->options = old.options;
@@ -282,6 +286,8 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
     }
   }
   rep.looked_nodes = n - rep.changed_nodes;
+  const auto t_rows = std::chrono::steady_clock::now();
+  rep.rows_ms = std::chrono::duration<double, std::milli>(t_rows - t_matched).count();
 
   // 4. Compressed rows: unchanged rows copied (targets renumbered; their
   // angular order and sides only depend on points and hulls, which are the
@@ -329,12 +335,17 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
   impl->stats.ring_edges = fs1.edges().size();
   impl->stats.nodes = n;
   impl->stats.edges = entries / 2;
-  impl->stats.graph_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const auto t_end = std::chrono::steady_clock::now();
+  rep.assemble_ms = std::chrono::duration<double, std::milli>(t_end - t_rows).count();
+  impl->stats.graph_ms = std::chrono::duration<double, std::milli>(t_end - t0).count();
   impl->space = std::move(space);
   impl->stats.memory_bytes = memory_of(*impl);
   impl->stats.incremental = true;
   if (report) *report = rep;
+  if (std::getenv("NAVCORE_INCR_DEBUG"))
+    std::fprintf(stderr, "incr: items %zu boxes %zu changed %zu rows %zu | match %.2f rows %.2f asm %.2f\n",
+                 rep.changed_items, rep.boxes, rep.changed_nodes, rep.rebuilt_rows, rep.match_ms, rep.rows_ms,
+                 rep.assemble_ms);
   *out = std::move(impl);
   return Status::success();
 }

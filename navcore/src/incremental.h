@@ -30,6 +30,9 @@ struct IncrementalReport {
   std::size_t changed_nodes = 0;  ///< nodes new or with other wedges (full expansion)
   std::size_t looked_nodes = 0;   ///< unchanged nodes that looked towards a box
   std::size_t rebuilt_rows = 0;   ///< adjacency rows rebuilt (the others are copied)
+  double match_ms = 0.0;          ///< matching locations, boxing the changed items
+  double rows_ms = 0.0;           ///< expansions: the rows that change
+  double assemble_ms = 0.0;       ///< compressed rows, copied or rebuilt
 };
 
 /// True when `update_visibility_roadmap` can carry `old` over to `space`:

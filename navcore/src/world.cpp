@@ -185,6 +185,21 @@ std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radiu
         blocked.push_back(std::move(path));  // blocked on the left: outer rings positive, holes negative
       }
     }
+    // A grid without an explicit boundary: the walkable outline is the grid's
+    // rectangle G. Rather than subtracting the blocked region from G (a
+    // second, costly pass over every ring), a frame (a larger rectangle with
+    // G as its hole) joins the union, and afterwards only the rings inside G
+    // are kept: the frame's outer ring and anything outside G drop out, the
+    // holes and islands inside G are the free region's boundary (blocked on
+    // their left already).
+    const bool framed_grid = grid && !boundary;
+    const i64 grid_w = grid ? unit * grid->width : 0, grid_h = grid ? unit * grid->height : 0;
+    if (framed_grid) {
+      const i64 m = unit;
+      const i64 x0 = grid_origin.x, y0 = grid_origin.y, x1 = x0 + grid_w, y1 = y0 + grid_h;
+      blocked.push_back({{x0 - m, y0 - m}, {x1 + m, y0 - m}, {x1 + m, y1 + m}, {x0 - m, y1 + m}});
+      blocked.push_back({{x0, y0}, {x0, y1}, {x1, y1}, {x1, y0}});  // clockwise: the hole
+    }
     ClipperLib::Paths merged;
     {
       ClipperLib::Clipper c;
@@ -205,14 +220,19 @@ std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radiu
       merged.swap(grown);
     }
     std::optional<ClipperLib::Path> outline;
-    if (boundary) {
+    if (framed_grid) {
+      auto inside_grid = [&](const ClipperLib::Path& ring) {
+        return std::all_of(ring.begin(), ring.end(), [&](const ClipperLib::IntPoint& q) {
+          return q.X >= grid_origin.x && q.X <= grid_origin.x + grid_w && q.Y >= grid_origin.y &&
+                 q.Y <= grid_origin.y + grid_h;
+        });
+      };
+      merged.erase(std::remove_if(merged.begin(), merged.end(),
+                                  [&](const ClipperLib::Path& ring) { return !inside_grid(ring); }),
+                   merged.end());
+      fs->build(to_rings(merged, false), true);
+    } else if (boundary) {
       outline = to_path(*boundary);
-    } else if (grid) {
-      const i64 w = unit * grid->width, h = unit * grid->height;
-      outline = ClipperLib::Path{{grid_origin.x, grid_origin.y},
-                                 {grid_origin.x + w, grid_origin.y},
-                                 {grid_origin.x + w, grid_origin.y + h},
-                                 {grid_origin.x, grid_origin.y + h}};
     }
     if (outline) {
       make_positive(*outline);
@@ -233,7 +253,7 @@ std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radiu
       // Free-region rings have the free side on the left: reverse them so the
       // blocked side is on the left. An empty result: nothing is walkable.
       fs->build(to_rings(free_region, true), true);
-    } else {
+    } else if (!framed_grid) {
       fs->build(to_rings(merged, false), false);
     }
   }

@@ -207,6 +207,24 @@ int main(int argc, char** argv) {
     s.extent_x = grid.width * grid.cell_size;
     s.extent_y = grid.height * grid.cell_size;
     s.grid = std::move(grid);
+    // A small polygon obstacle in a free cell (3 x 3 free around it, from the
+    // middle row on), so that the free space is the union of the grid and
+    // polygons both before and after each edit.
+    const GridMap& g = *s.grid;
+    auto open_around = [&](int x, int y) {
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+          if (g.is_blocked(x + dx, y + dy)) return false;
+      return true;
+    };
+    for (int k = 0; k < g.height && s.obstacles.empty(); ++k) {
+      const int y = (g.height / 2 + k) % g.height;
+      for (int x = 0; x < g.width && s.obstacles.empty(); ++x) {
+        if (open_around(x, y))
+          s.obstacles.push_back(
+              square({g.origin.x + (x + 0.5) * g.cell_size, g.origin.y + (y + 0.5) * g.cell_size}, 0.25));
+      }
+    }
     run(s, def, radius, trials, repeat);
   }
   std::stringstream gs(gen);
