@@ -196,6 +196,31 @@ void FreeSpace::build(std::vector<std::vector<IPoint>> rings, bool bounded) {
     if (x.loc != y.loc) return x.loc < y.loc;
     return angle_less(x.w.r1, y.w.r1);
   });
+  // Where several corners meet, a blocked wedge runs from a leaving edge to
+  // the NEXT arriving edge counter-clockwise, whichever ring it belongs to.
+  // For rings that already pair up that way (each corner's wedge free of
+  // other edges) this changes nothing; it also reads the other way of
+  // splitting a pinch correctly: two holes of one blocked region touching at
+  // a vertex (as a Clipper union gives them) claim 270 degrees each, yet the
+  // sectors between their edges are the same two 90-degree blocked wedges.
+  std::vector<IPoint> arriving;
+  for (std::size_t i = 0; i < raw.size();) {
+    std::size_t j = i;
+    while (j < raw.size() && raw[j].loc == raw[i].loc) ++j;
+    if (j - i > 1) {
+      arriving.clear();
+      for (std::size_t a = i; a < j; ++a) arriving.push_back(raw[a].w.r2);
+      for (std::size_t a = i; a < j; ++a) {
+        const IPoint r1 = raw[a].w.r1;
+        IPoint best = raw[a].w.r2;
+        for (const IPoint& d : arriving) {
+          if (angle_less_from(r1, d, best) && !same_direction(d, r1)) best = d;
+        }
+        raw[a].w.r2 = best;
+      }
+    }
+    i = j;
+  }
   wedges_.clear();
   wedges_.reserve(raw.size());
   for (std::size_t i = 0; i < raw.size();) {

@@ -10,6 +10,7 @@
 #include "expansion.h"
 #include "free_space.h"
 #include "grid_trace.h"
+#include "grid_union.h"
 #include "incremental.h"
 #include "roadmap_impl.h"
 #include "search.h"
@@ -75,6 +76,21 @@ ClipperLib::Path circle_path(Vec2 c, double r, double tolerance) {
   return path;
 }
 
+// An obstacle's blocked interior as fixed-point paths: outer rings positive,
+// holes negative.
+ClipperLib::Paths obstacle_paths(const ObstacleDef& d, double circle_tolerance) {
+  if (d.kind == ObstacleDef::Kind::circle) return {circle_path(d.center, d.radius, circle_tolerance)};
+  ClipperLib::Path outer = to_path(d.polygon);
+  make_positive(outer);
+  if (d.holes.empty()) return {std::move(outer)};
+  ClipperLib::Clipper c;
+  c.AddPath(outer, ClipperLib::ptSubject, true);
+  for (const auto& h : d.holes) c.AddPath(to_path(h), ClipperLib::ptClip, true);
+  ClipperLib::Paths pieces;
+  c.Execute(ClipperLib::ctDifference, pieces, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+  return pieces;
+}
+
 std::vector<std::vector<IPoint>> to_rings(const ClipperLib::Paths& paths, bool reverse) {
   std::vector<std::vector<IPoint>> rings;
   rings.reserve(paths.size());
@@ -114,6 +130,8 @@ struct NavWorld::Impl {
     std::uint64_t layout;
   };
   std::vector<SpaceEntry> spaces;
+  std::unique_ptr<detail::GridUnion> grid_union;  // radius 0, grid without boundary
+  std::uint64_t grid_union_layout = 0;
   std::vector<RoadmapEntry> roadmaps;
   SearchWorkspace workspace;
 
@@ -152,6 +170,19 @@ std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radiu
     // The grid alone: its traced rings (outside the rectangle counts as
     // blocked) already are the free region's boundary.
     fs->build(detail::trace_grid_rings(*grid, true, unit, grid_origin), true);
+  } else if (grid && radius == 0.0 && !boundary) {
+    // Grid and polygons: the grid's union is kept, only the groups of rings
+    // and obstacles that changed are unioned again (grid_union.h).
+    if (!grid_union || grid_union_layout != layout) {
+      grid_union = std::make_unique<detail::GridUnion>();
+      grid_union->build(*grid, unit, grid_origin);
+      grid_union_layout = layout;
+    }
+    std::vector<ClipperLib::Paths> obstacles;
+    for (const auto& s : slots) {
+      if (s.alive) obstacles.push_back(obstacle_paths(s.def, def.circle_tolerance));
+    }
+    fs->build(grid_union->rings_with(obstacles), true);
   } else {
     // Union of every obstacle interior, in fixed point (Clipper, exact integer
     // topology, intersections rounded to the grid), then inflation by the
@@ -159,23 +190,8 @@ std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radiu
     ClipperLib::Paths blocked;
     for (const auto& s : slots) {
       if (!s.alive) continue;
-      const ObstacleDef& d = s.def;
-      if (d.kind == ObstacleDef::Kind::circle) {
-        blocked.push_back(circle_path(d.center, d.radius, def.circle_tolerance));
-        continue;
-      }
-      ClipperLib::Path outer = to_path(d.polygon);
-      make_positive(outer);
-      if (d.holes.empty()) {
-        blocked.push_back(std::move(outer));
-        continue;
-      }
-      ClipperLib::Clipper c;
-      c.AddPath(outer, ClipperLib::ptSubject, true);
-      for (const auto& h : d.holes) c.AddPath(to_path(h), ClipperLib::ptClip, true);
-      ClipperLib::Paths piece;
-      c.Execute(ClipperLib::ctDifference, piece, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
-      blocked.insert(blocked.end(), piece.begin(), piece.end());
+      ClipperLib::Paths paths = obstacle_paths(s.def, def.circle_tolerance);
+      blocked.insert(blocked.end(), paths.begin(), paths.end());
     }
     if (grid) {
       for (auto& r : detail::trace_grid_rings(*grid, false, unit, grid_origin)) {

@@ -209,6 +209,35 @@ TEST(Incremental, InflatedEditsEqualRebuilds) { run_sequences(13, 80, 10, {0.4, 
 TEST(Incremental, GridLayerEditsEqualRebuilds) { run_sequences(14, 80, 10, {0.0, false, true}); }
 TEST(Incremental, InflatedGridLayerEditsEqualRebuilds) { run_sequences(15, 60, 10, {0.3, false, true}); }
 
+// The local union of a grid and obstacles (grid_union.h) against the global
+// one: the same world with the grid's rectangle given as an explicit
+// boundary takes the global path (union, then the outline minus it).
+TEST(Incremental, LocalGridUnionEqualsTheGlobalUnion) {
+  std::mt19937 rng(77);
+  for (int iter = 0; iter < 150; ++iter) {
+    const GridMap grid = random_grid(rng);
+    NavWorld local, global;
+    ASSERT_TRUE(local.set_grid(grid).is_ok());
+    ASSERT_TRUE(global.set_grid(grid).is_ok());
+    const double w = grid.width * grid.cell_size, h = grid.height * grid.cell_size;
+    ASSERT_TRUE(global.set_boundary({{0, 0}, {w, 0}, {w, h}, {0, h}}).is_ok());
+    const int count = 1 + static_cast<int>(rng() % 6);
+    for (int k = 0; k < count; ++k) {
+      ObstacleDef o = random_obstacle(rng);
+      if (k == 0 && iter % 4 == 0)
+        o = ObstacleDef::make_polygon("out", {{-5, 10}, {3, 10}, {3, 12}, {-5, 12}});
+      if (k == 0 && iter % 4 == 1) o = ObstacleDef::make_circle("far", {w + 20, h + 20}, 2);
+      ASSERT_TRUE(local.add_obstacle(o).is_ok());
+      ASSERT_TRUE(global.add_obstacle(o).is_ok());
+    }
+    std::shared_ptr<const Roadmap> a, b;
+    ASSERT_TRUE(local.roadmap({}, &a).is_ok());
+    ASSERT_TRUE(global.roadmap({}, &b).is_ok());
+    ASSERT_EQ(a->impl().node_point, b->impl().node_point) << "iteration " << iter;
+    ASSERT_EQ(edge_points(a->impl()), edge_points(b->impl())) << "iteration " << iter;
+  }
+}
+
 TEST(Incremental, OldRoadmapStaysAsItWas) {
   NavWorld world;
   ObstacleId wall;

@@ -1,0 +1,274 @@
+// grid_union.cpp: the local union of a grid layer and polygon obstacles
+// (see grid_union.h).
+#include "grid_union.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "grid_trace.h"
+
+namespace navcore::detail {
+
+namespace {
+
+using ClipperLib::IntPoint;
+using ClipperLib::Path;
+using ClipperLib::Paths;
+
+bool path_less(const Path& a, const Path& b) {
+  return std::lexicographical_compare(
+      a.begin(), a.end(), b.begin(), b.end(),
+      [](const IntPoint& p, const IntPoint& q) { return p.X < q.X || (p.X == q.X && p.Y < q.Y); });
+}
+
+bool same_paths(const Paths& a, const Paths& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i].size() != b[i].size()) return false;
+    for (std::size_t k = 0; k < a[i].size(); ++k) {
+      if (a[i][k].X != b[i][k].X || a[i][k].Y != b[i][k].Y) return false;
+    }
+  }
+  return true;
+}
+
+struct UnionFind {
+  std::vector<std::uint32_t> parent;
+  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
+  std::uint32_t find(std::uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  void unite(std::uint32_t a, std::uint32_t b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+};
+
+}  // namespace
+
+void GridUnion::build(const GridMap& grid, i64 unit, IPoint origin) {
+  grid_ = grid;
+  unit_ = unit;
+  origin_ = origin;
+  width_ = unit * grid.width;
+  height_ = unit * grid.height;
+  previous_.clear();
+  Paths in;
+  for (const auto& r : trace_grid_rings(grid, false, unit, origin)) {
+    Path path;
+    path.reserve(r.size());
+    for (const auto& q : r) path.emplace_back(q.x, q.y);
+    in.push_back(std::move(path));  // blocked on the left: outer rings positive, holes negative
+  }
+  // The frame: a rectangle one cell beyond G with G as its hole.
+  const i64 x0 = origin.x, y0 = origin.y, x1 = x0 + width_, y1 = y0 + height_, m = unit;
+  in.push_back({{x0 - m, y0 - m}, {x1 + m, y0 - m}, {x1 + m, y1 + m}, {x0 - m, y1 + m}});
+  in.push_back({{x0, y0}, {x0, y1}, {x1, y1}, {x1, y0}});
+  ClipperLib::PolyTree tree;
+  {
+    ClipperLib::Clipper c;
+    c.StrictlySimple(true);
+    c.AddPaths(in, ClipperLib::ptSubject, true);
+    c.Execute(ClipperLib::ctUnion, tree, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+  }
+  // Flatten the tree: rings in tree order, each hole knowing its outer ring.
+  rings_.clear();
+  parent_.clear();
+  holes_.clear();
+  struct Pending {
+    const ClipperLib::PolyNode* node;
+    std::int32_t parent;
+  };
+  std::vector<Pending> stack;
+  for (const ClipperLib::PolyNode* child : tree.Childs) stack.push_back({child, -1});
+  while (!stack.empty()) {
+    const Pending p = stack.back();
+    stack.pop_back();
+    const auto index = static_cast<std::int32_t>(rings_.size());
+    rings_.push_back(p.node->Contour);
+    parent_.push_back(p.node->IsHole() ? p.parent : -1);
+    holes_.emplace_back();
+    if (p.node->IsHole() && p.parent >= 0)
+      holes_[static_cast<std::size_t>(p.parent)].push_back(static_cast<std::uint32_t>(index));
+    for (const ClipperLib::PolyNode* child : p.node->Childs) stack.push_back({child, index});
+  }
+  // Edge buckets over the frame, about one edge per bucket.
+  std::size_t edges = 0;
+  for (const auto& r : rings_) edges += r.size();
+  bucket_x0_ = x0 - m;
+  bucket_y0_ = y0 - m;
+  const double w = static_cast<double>(width_ + 2 * m), h = static_cast<double>(height_ + 2 * m);
+  const double side = std::max({std::sqrt(w * h / static_cast<double>(std::max<std::size_t>(edges, 1))),
+                                std::max(w, h) / 1024.0, static_cast<double>(unit)});
+  bucket_ = std::max<i64>(1, static_cast<i64>(side));
+  bucket_cols_ = static_cast<int>((width_ + 2 * m) / bucket_) + 1;
+  bucket_rows_ = static_cast<int>((height_ + 2 * m) / bucket_) + 1;
+  const std::size_t cells = static_cast<std::size_t>(bucket_cols_) * static_cast<std::size_t>(bucket_rows_);
+  auto col = [&](i64 x) {
+    return static_cast<int>(std::clamp<i64>((x - bucket_x0_) / bucket_, 0, bucket_cols_ - 1));
+  };
+  auto row = [&](i64 y) {
+    return static_cast<int>(std::clamp<i64>((y - bucket_y0_) / bucket_, 0, bucket_rows_ - 1));
+  };
+  auto each_cell = [&](const IntPoint& a, const IntPoint& b, auto&& f) {
+    for (int r = row(std::min(a.Y, b.Y)); r <= row(std::max(a.Y, b.Y)); ++r)
+      for (int c = col(std::min(a.X, b.X)); c <= col(std::max(a.X, b.X)); ++c)
+        f(static_cast<std::size_t>(r) * static_cast<std::size_t>(bucket_cols_) + static_cast<std::size_t>(c));
+  };
+  bucket_offsets_.assign(cells + 1, 0);
+  for (const auto& r : rings_)
+    for (std::size_t e = 0; e < r.size(); ++e)
+      each_cell(r[e], r[(e + 1) % r.size()], [&](std::size_t cell) { ++bucket_offsets_[cell + 1]; });
+  for (std::size_t c = 0; c < cells; ++c) bucket_offsets_[c + 1] += bucket_offsets_[c];
+  bucket_items_.resize(bucket_offsets_[cells]);
+  std::vector<std::uint32_t> fill(bucket_offsets_.begin(), bucket_offsets_.end() - 1);
+  for (std::uint32_t ri = 0; ri < rings_.size(); ++ri) {
+    const auto& r = rings_[ri];
+    for (std::uint32_t e = 0; e < r.size(); ++e)
+      each_cell(r[e], r[(e + 1) % r.size()], [&](std::size_t cell) {
+        bucket_items_[fill[cell]++] = {ri, e};
+      });
+  }
+}
+
+template <class F>
+void GridUnion::for_each_ring_near(const Box& b, F&& f) const {
+  if (b.x1 < bucket_x0_ || b.y1 < bucket_y0_) return;
+  const int c0 = static_cast<int>(std::clamp<i64>((b.x0 - bucket_x0_) / bucket_, 0, bucket_cols_ - 1));
+  const int c1 = static_cast<int>(std::clamp<i64>((b.x1 - bucket_x0_) / bucket_, 0, bucket_cols_ - 1));
+  const int r0 = static_cast<int>(std::clamp<i64>((b.y0 - bucket_y0_) / bucket_, 0, bucket_rows_ - 1));
+  const int r1 = static_cast<int>(std::clamp<i64>((b.y1 - bucket_y0_) / bucket_, 0, bucket_rows_ - 1));
+  for (int r = r0; r <= r1; ++r) {
+    for (int c = c0; c <= c1; ++c) {
+      const std::size_t cell =
+          static_cast<std::size_t>(r) * static_cast<std::size_t>(bucket_cols_) + static_cast<std::size_t>(c);
+      for (std::uint32_t k = bucket_offsets_[cell]; k < bucket_offsets_[cell + 1]; ++k) {
+        const EdgeRef ref = bucket_items_[k];
+        const Path& ring = rings_[ref.ring];
+        const IntPoint& p = ring[ref.edge];
+        const IntPoint& q = ring[(ref.edge + 1) % ring.size()];
+        const Box eb{std::min(p.X, q.X), std::min(p.Y, q.Y), std::max(p.X, q.X), std::max(p.Y, q.Y)};
+        if (eb.overlaps(b)) f(ref.ring);
+      }
+    }
+  }
+}
+
+bool GridUnion::blocked_at(IPoint p) const {
+  // p lies strictly inside a face, so it is not on a boundary between a
+  // blocked and a free cell: the cell it is in (either one, on a cell line)
+  // decides. On or beyond G's outline it is in the frame's blocked part.
+  if (p.x <= origin_.x || p.y <= origin_.y || p.x >= origin_.x + width_ || p.y >= origin_.y + height_)
+    return true;
+  const auto cx = static_cast<int>((p.x - origin_.x) / unit_),
+             cy = static_cast<int>((p.y - origin_.y) / unit_);
+  return grid_.is_blocked(std::min(cx, grid_.width - 1), std::min(cy, grid_.height - 1));
+}
+
+std::vector<std::vector<IPoint>> GridUnion::rings_with(const std::vector<Paths>& obstacles) {
+  const std::size_t k = obstacles.size(), R = rings_.size();
+  // Nodes 0..k-1 are obstacles, k..k+R-1 the U0 rings.
+  UnionFind sets(k + R);
+  std::vector<Box> boxes(k);
+  std::vector<std::uint8_t> keep(k, 0), ring_grouped(R, 0);
+  std::vector<std::uint32_t> grouped_rings;
+  auto group_ring = [&](std::uint32_t ring, std::uint32_t with) {
+    sets.unite(with, static_cast<std::uint32_t>(k) + ring);
+    if (!ring_grouped[ring]) {
+      ring_grouped[ring] = 1;
+      grouped_rings.push_back(ring);
+    }
+  };
+  for (std::size_t i = 0; i < k; ++i) {
+    bool any = false;
+    Box b{0, 0, 0, 0};
+    for (const Path& path : obstacles[i]) {
+      for (const IntPoint& q : path) {
+        if (!any) b = {q.X, q.Y, q.X, q.Y};
+        any = true;
+        b = {std::min(b.x0, q.X), std::min(b.y0, q.Y), std::max(b.x1, q.X), std::max(b.y1, q.Y)};
+      }
+    }
+    if (!any) continue;
+    boxes[i] = b;
+    bool touched = false;
+    for_each_ring_near(b, [&](std::uint32_t ring) {
+      group_ring(ring, static_cast<std::uint32_t>(i));
+      touched = true;
+    });
+    const IntPoint& v = obstacles[i].front().front();
+    keep[i] = touched || !blocked_at({v.X, v.Y}) ? 1 : 0;
+  }
+  for (std::size_t i = 0; i < k; ++i) {
+    if (!keep[i]) continue;
+    for (std::size_t j = i + 1; j < k; ++j) {
+      if (keep[j] && boxes[i].overlaps(boxes[j]))
+        sets.unite(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j));
+    }
+  }
+  // Closure: a grouped hole brings its outer ring, a grouped outer ring its holes.
+  for (std::size_t g = 0; g < grouped_rings.size(); ++g) {
+    const std::uint32_t ring = grouped_rings[g];
+    const auto with = static_cast<std::uint32_t>(k) + ring;
+    if (parent_[ring] >= 0) group_ring(static_cast<std::uint32_t>(parent_[ring]), with);
+    for (std::uint32_t h : holes_[ring]) group_ring(h, with);
+  }
+  // Gather the groups (keyed by their root).
+  std::vector<std::int32_t> group_of_root(k + R, -1);
+  std::vector<Group> groups;
+  auto group_for = [&](std::uint32_t node) -> Group& {
+    const std::uint32_t root = sets.find(node);
+    if (group_of_root[root] < 0) {
+      group_of_root[root] = static_cast<std::int32_t>(groups.size());
+      groups.emplace_back();
+    }
+    return groups[static_cast<std::size_t>(group_of_root[root])];
+  };
+  for (std::size_t i = 0; i < k; ++i) {
+    if (!keep[i]) continue;
+    Group& g = group_for(static_cast<std::uint32_t>(i));
+    g.obstacle_paths.insert(g.obstacle_paths.end(), obstacles[i].begin(), obstacles[i].end());
+  }
+  for (std::uint32_t ring : grouped_rings)
+    group_for(static_cast<std::uint32_t>(k) + ring).rings.push_back(ring);
+  auto inside_grid = [&](const Path& ring) {
+    return std::all_of(ring.begin(), ring.end(), [&](const IntPoint& q) {
+      return q.X >= origin_.x && q.X <= origin_.x + width_ && q.Y >= origin_.y && q.Y <= origin_.y + height_;
+    });
+  };
+  std::vector<std::vector<IPoint>> out;
+  auto emit = [&](const Path& ring) {
+    if (!inside_grid(ring)) return;
+    std::vector<IPoint> r;
+    r.reserve(ring.size());
+    for (const IntPoint& q : ring) r.push_back({q.X, q.Y});
+    out.push_back(std::move(r));
+  };
+  for (std::uint32_t ring = 0; ring < R; ++ring) {
+    if (!ring_grouped[ring]) emit(rings_[ring]);
+  }
+  for (Group& g : groups) {
+    std::sort(g.rings.begin(), g.rings.end());
+    std::sort(g.obstacle_paths.begin(), g.obstacle_paths.end(), path_less);
+    const auto same = std::find_if(previous_.begin(), previous_.end(), [&](const Group& p) {
+      return p.rings == g.rings && same_paths(p.obstacle_paths, g.obstacle_paths);
+    });
+    if (same != previous_.end()) {
+      g.output = same->output;
+    } else {
+      ClipperLib::Clipper c;
+      c.StrictlySimple(true);
+      for (std::uint32_t ring : g.rings) c.AddPath(rings_[ring], ClipperLib::ptSubject, true);
+      c.AddPaths(g.obstacle_paths, ClipperLib::ptSubject, true);
+      c.Execute(ClipperLib::ctUnion, g.output, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+    }
+    for (const Path& ring : g.output) emit(ring);
+  }
+  previous_ = std::move(groups);
+  return out;
+}
+
+}  // namespace navcore::detail

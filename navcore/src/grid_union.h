@@ -1,0 +1,84 @@
+// grid_union.h (internal): the blocked region of a grid layer plus polygon
+// obstacles, unioned locally (agent radius 0, no explicit boundary).
+//
+// The grid's own union U0 (its blocked cells and a frame around its
+// rectangle G, Clipper, StrictlySimple, as a tree of outer rings and holes)
+// is made once per grid and kept. The obstacles are then grouped:
+//  - with the U0 rings they may touch (a ring edge's bounding box meets the
+//    obstacle's) and with each other (bounding boxes meet);
+//  - a hole in a group brings its outer ring, an outer ring its holes, so
+//    that every group's rings have the right winding on their own.
+// Each group alone is unioned; every U0 ring outside all groups passes
+// through unchanged. An obstacle that touches no ring lies inside one face
+// of U0: kept when that face is free, dropped when it is blocked. Rings
+// outside G are dropped at the end (the frame's outer ring among them).
+//
+// The result is a deterministic function of the grid and the SET of
+// obstacle shapes (groups are connected components, their inputs sorted by
+// content), so a world that changes obstacles one by one and a fresh world
+// holding the same obstacles get the same rings, and only the groups that an
+// edit touches need a new Clipper union (the last call's are kept). An
+// obstacle touching a wall of the component around the grid's frame pulls
+// in that whole component (every room's outline): that case is as costly as
+// a full union; a crate inside a room, or one touching a free-standing
+// block, stays local.
+#pragma once
+
+#include <clipper.hpp>
+
+#include <cstdint>
+#include <vector>
+
+#include "exact.h"
+#include "navcore/grid.h"
+
+namespace navcore::detail {
+
+class GridUnion {
+ public:
+  /// Unions the grid's blocked cells with a frame around its rectangle
+  /// (lattice point (x, y) at origin + unit * (x, y)).
+  void build(const GridMap& grid, i64 unit, IPoint origin);
+
+  /// The rings (blocked on the left) of the free region's boundary inside
+  /// the grid rectangle, with the obstacles added to the blocked region (one
+  /// entry per obstacle: its outer rings positive, its holes negative).
+  std::vector<std::vector<IPoint>> rings_with(const std::vector<ClipperLib::Paths>& obstacles);
+
+ private:
+  struct Box {
+    ClipperLib::cInt x0, y0, x1, y1;
+    bool overlaps(const Box& b) const { return x0 <= b.x1 && b.x0 <= x1 && y0 <= b.y1 && b.y0 <= y1; }
+  };
+  // Calls f(ring) for every U0 ring with an edge whose bounding box meets `b` (repeats possible).
+  template <class F>
+  void for_each_ring_near(const Box& b, F&& f) const;
+  // Whether a point strictly inside a face of U0 is blocked.
+  bool blocked_at(IPoint p) const;
+
+  GridMap grid_;
+  IPoint origin_;
+  i64 unit_ = 1, width_ = 0, height_ = 0;
+  ClipperLib::Paths rings_;                        // U0
+  std::vector<std::int32_t> parent_;               // a hole's outer ring (-1 for outer rings)
+  std::vector<std::vector<std::uint32_t>> holes_;  // an outer ring's holes
+  // Buckets of ring edges: a uniform grid of square buckets over the frame.
+  i64 bucket_ = 1, bucket_x0_ = 0, bucket_y0_ = 0;
+  int bucket_cols_ = 0, bucket_rows_ = 0;
+  struct EdgeRef {
+    std::uint32_t ring;
+    std::uint32_t edge;
+  };
+  std::vector<std::uint32_t> bucket_offsets_;
+  std::vector<EdgeRef> bucket_items_;
+  // The last call's groups and their unions, reused when a group's inputs
+  // are the same again.
+  struct Group {
+    std::vector<std::uint32_t> rings;
+    ClipperLib::Paths obstacle_paths;  // sorted by content
+    ClipperLib::Paths output;
+  };
+  std::vector<Group> previous_;
+};
+
+}  // namespace navcore::detail
