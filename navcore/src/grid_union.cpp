@@ -67,34 +67,13 @@ void GridUnion::build(const GridMap& grid, i64 unit, IPoint origin) {
   const i64 x0 = origin.x, y0 = origin.y, x1 = x0 + width_, y1 = y0 + height_, m = unit;
   in.push_back({{x0 - m, y0 - m}, {x1 + m, y0 - m}, {x1 + m, y1 + m}, {x0 - m, y1 + m}});
   in.push_back({{x0, y0}, {x0, y1}, {x1, y1}, {x1, y0}});
-  ClipperLib::PolyTree tree;
   {
     ClipperLib::Clipper c;
     c.StrictlySimple(true);
     c.AddPaths(in, ClipperLib::ptSubject, true);
-    c.Execute(ClipperLib::ctUnion, tree, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+    c.Execute(ClipperLib::ctUnion, rings_, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
   }
-  // Flatten the tree: rings in tree order, each hole knowing its outer ring.
-  rings_.clear();
-  parent_.clear();
-  holes_.clear();
-  struct Pending {
-    const ClipperLib::PolyNode* node;
-    std::int32_t parent;
-  };
-  std::vector<Pending> stack;
-  for (const ClipperLib::PolyNode* child : tree.Childs) stack.push_back({child, -1});
-  while (!stack.empty()) {
-    const Pending p = stack.back();
-    stack.pop_back();
-    const auto index = static_cast<std::int32_t>(rings_.size());
-    rings_.push_back(p.node->Contour);
-    parent_.push_back(p.node->IsHole() ? p.parent : -1);
-    holes_.emplace_back();
-    if (p.node->IsHole() && p.parent >= 0)
-      holes_[static_cast<std::size_t>(p.parent)].push_back(static_cast<std::uint32_t>(index));
-    for (const ClipperLib::PolyNode* child : p.node->Childs) stack.push_back({child, index});
-  }
+  find_nesting();
   // Edge buckets over the frame, about one edge per bucket.
   std::size_t edges = 0;
   for (const auto& r : rings_) edges += r.size();
@@ -131,6 +110,48 @@ void GridUnion::build(const GridMap& grid, i64 unit, IPoint origin) {
       each_cell(r[e], r[(e + 1) % r.size()], [&](std::size_t cell) {
         bucket_items_[fill[cell]++] = {ri, e};
       });
+  }
+}
+
+void GridUnion::find_nesting() {
+  // Clipper's PolyTree would give the nesting, but building it is quadratic
+  // in the number of holes (minutes on a large map): each hole's outer ring
+  // is found here as the smallest outer ring that contains one of its
+  // vertices strictly (rings of a union cross nowhere and share at most
+  // isolated vertices, so some vertex of the hole is off the outer ring).
+  const std::size_t n = rings_.size();
+  std::vector<double> area(n);
+  std::vector<Box> box(n);
+  std::vector<std::uint32_t> outers;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    area[i] = ClipperLib::Area(rings_[i]);
+    const Path& r = rings_[i];
+    box[i] = {r[0].X, r[0].Y, r[0].X, r[0].Y};
+    for (const IntPoint& q : r)
+      box[i] = {std::min(box[i].x0, q.X), std::min(box[i].y0, q.Y), std::max(box[i].x1, q.X),
+                std::max(box[i].y1, q.Y)};
+    if (area[i] > 0) outers.push_back(i);
+  }
+  std::sort(outers.begin(), outers.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return area[a] < area[b]; });
+  parent_.assign(n, -1);
+  holes_.assign(n, {});
+  for (std::uint32_t h = 0; h < n; ++h) {
+    if (area[h] > 0) continue;
+    for (std::uint32_t o : outers) {
+      const Box& ob = box[o];
+      const Box& hb = box[h];
+      if (hb.x0 < ob.x0 || hb.y0 < ob.y0 || hb.x1 > ob.x1 || hb.y1 > ob.y1) continue;
+      // PointInPolygon: 1 inside, 0 outside, -1 on the ring.
+      int inside = -1;
+      for (std::size_t v = 0; v < rings_[h].size() && inside < 0; ++v)
+        inside = ClipperLib::PointInPolygon(rings_[h][v], rings_[o]);
+      if (inside == 1) {
+        parent_[h] = static_cast<std::int32_t>(o);
+        holes_[o].push_back(h);
+        break;
+      }
+    }
   }
 }
 

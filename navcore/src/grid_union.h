@@ -2,7 +2,7 @@
 // obstacles, unioned locally (agent radius 0, no explicit boundary).
 //
 // The grid's own union U0 (its blocked cells and a frame around its
-// rectangle G, Clipper, StrictlySimple, as a tree of outer rings and holes)
+// rectangle G, Clipper, StrictlySimple; each hole knows its outer ring)
 // is made once per grid and kept. The obstacles are then grouped:
 //  - with the U0 rings they may touch (a ring edge's bounding box meets the
 //    obstacle's) and with each other (bounding boxes meet);
@@ -53,6 +53,8 @@ class GridUnion {
   // Calls f(ring) for every U0 ring with an edge whose bounding box meets `b` (repeats possible).
   template <class F>
   void for_each_ring_near(const Box& b, F&& f) const;
+  // parent_ and holes_ from the rings' orientation and containment.
+  void find_nesting();
   // Whether a point strictly inside a face of U0 is blocked.
   bool blocked_at(IPoint p) const;
 

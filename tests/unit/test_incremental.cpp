@@ -26,15 +26,16 @@ struct Setup {
   double radius = 0.0;
   bool boundary = false;
   bool grid = false;
+  unsigned grid_density = 12;  // percent of blocked cells
 };
 
-GridMap random_grid(std::mt19937& rng) {
+GridMap random_grid(std::mt19937& rng, unsigned density = 12) {
   GridMap g;
   g.width = 12 + static_cast<int>(rng() % 8);
   g.height = 12 + static_cast<int>(rng() % 8);
   g.cell_size = 2.0;
   g.blocked.resize(static_cast<std::size_t>(g.width * g.height));
-  for (auto& c : g.blocked) c = (rng() % 100) < 12 ? 1 : 0;
+  for (auto& c : g.blocked) c = (rng() % 100) < density ? 1 : 0;
   return g;
 }
 
@@ -127,7 +128,7 @@ void run_sequences(std::uint32_t seed, int sequences, int steps, const Setup& ba
   for (int s = 0; s < sequences; ++s) {
     Setup setup = base;
     std::optional<GridMap> grid;
-    if (setup.grid) grid = random_grid(rng);
+    if (setup.grid) grid = random_grid(rng, setup.grid_density);
     WorldDef def;
     def.build_threads = 1 + (s % 2);
     // Coarser round joins and circles: fewer corners, same logic, faster test.
@@ -207,6 +208,7 @@ TEST(Incremental, PolygonEditsEqualRebuilds) { run_sequences(11, 120, 10, {}); }
 TEST(Incremental, BoundedPolygonEditsEqualRebuilds) { run_sequences(12, 80, 10, {0.0, true, false}); }
 TEST(Incremental, InflatedEditsEqualRebuilds) { run_sequences(13, 80, 10, {0.4, false, false}); }
 TEST(Incremental, GridLayerEditsEqualRebuilds) { run_sequences(14, 80, 10, {0.0, false, true}); }
+TEST(Incremental, DenseGridLayerEditsEqualRebuilds) { run_sequences(16, 40, 10, {0.0, false, true, 45}); }
 TEST(Incremental, InflatedGridLayerEditsEqualRebuilds) { run_sequences(15, 60, 10, {0.3, false, true}); }
 
 // The local union of a grid and obstacles (grid_union.h) against the global
@@ -214,8 +216,9 @@ TEST(Incremental, InflatedGridLayerEditsEqualRebuilds) { run_sequences(15, 60, 1
 // boundary takes the global path (union, then the outline minus it).
 TEST(Incremental, LocalGridUnionEqualsTheGlobalUnion) {
   std::mt19937 rng(77);
-  for (int iter = 0; iter < 150; ++iter) {
-    const GridMap grid = random_grid(rng);
+  for (int iter = 0; iter < 200; ++iter) {
+    // Dense grids too: blocks with rooms inside them, rooms in those, pinches.
+    const GridMap grid = random_grid(rng, iter % 2 == 0 ? 12u : 45u);
     NavWorld local, global;
     ASSERT_TRUE(local.set_grid(grid).is_ok());
     ASSERT_TRUE(global.set_grid(grid).is_ok());
