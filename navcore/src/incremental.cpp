@@ -4,8 +4,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <thread>
 
 #include "expansion.h"
@@ -342,10 +340,6 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
   impl->stats.memory_bytes = memory_of(*impl);
   impl->stats.incremental = true;
   if (report) *report = rep;
-  if (std::getenv("NAVCORE_INCR_DEBUG"))
-    std::fprintf(stderr, "incr: items %zu boxes %zu changed %zu rows %zu | match %.2f rows %.2f asm %.2f\n",
-                 rep.changed_items, rep.boxes, rep.changed_nodes, rep.rebuilt_rows, rep.match_ms, rep.rows_ms,
-                 rep.assemble_ms);
   *out = std::move(impl);
   return Status::success();
 }

@@ -14,6 +14,7 @@
 #include <set>
 
 #include "incremental.h"
+#include "navcore/query_service.h"
 #include "navcore/world.h"
 #include "roadmap_impl.h"
 
@@ -239,6 +240,102 @@ TEST(Incremental, LocalGridUnionEqualsTheGlobalUnion) {
     ASSERT_EQ(a->impl().node_point, b->impl().node_point) << "iteration " << iter;
     ASSERT_EQ(edge_points(a->impl()), edge_points(b->impl())) << "iteration " << iter;
   }
+}
+
+// Θ / Yao roadmaps are rebuilt on the (incrementally made) free space: after
+// edits they equal those of a fresh world.
+TEST(Incremental, ConeRoadmapsAfterEditsEqualFreshWorlds) {
+  std::mt19937 rng(91);
+  for (int s = 0; s < 20; ++s) {
+    const std::optional<GridMap> grid = s % 2 == 0 ? std::optional<GridMap>(random_grid(rng)) : std::nullopt;
+    NavWorld world;
+    if (grid) {
+      ASSERT_TRUE(world.set_grid(*grid).is_ok());
+    }
+    std::vector<ObstacleId> live;
+    for (int step = 0; step < 6; ++step) {
+      if (live.empty() || rng() % 3 != 0) {
+        ObstacleId id;
+        ASSERT_TRUE(world.add_obstacle(random_obstacle(rng), &id).is_ok());
+        live.push_back(id);
+      } else {
+        ASSERT_TRUE(world.move_obstacle(live[rng() % live.size()], random_obstacle(rng)).is_ok());
+      }
+      for (const char* spec : {"theta:8", "yao:6"}) {
+        RoadmapOptions options;
+        ASSERT_TRUE(parse_graph_spec(spec, &options.graph).is_ok());
+        std::shared_ptr<const Roadmap> rm, ref;
+        ASSERT_TRUE(world.roadmap(options, &rm).is_ok());
+        NavWorld fresh;
+        if (grid) {
+          ASSERT_TRUE(fresh.set_grid(*grid).is_ok());
+        }
+        for (ObstacleId id : world.obstacle_ids())
+          ASSERT_TRUE(fresh.add_obstacle(*world.obstacle(id)).is_ok());
+        ASSERT_TRUE(fresh.roadmap(options, &ref).is_ok());
+        ASSERT_EQ(rm->impl().node_point, ref->impl().node_point)
+            << spec << " scene " << s << " step " << step;
+        ASSERT_EQ(edge_points(rm->impl()), edge_points(ref->impl()))
+            << spec << " scene " << s << " step " << step;
+      }
+    }
+  }
+}
+
+// Requests in flight while obstacles come, go and move (single edits and
+// batches between ticks): every result is reported on the roadmap of the
+// world as it stands, valid there and as long as a fresh search, so no path
+// through a new obstacle is ever returned.
+TEST(Incremental, QueryServiceResultsFollowEdits) {
+  std::mt19937 rng(5);
+  NavWorld world;
+  ASSERT_TRUE(world.set_grid(random_grid(rng)).is_ok());
+  std::vector<ObstacleId> live;
+  for (int k = 0; k < 4; ++k) {
+    ObstacleId id;
+    ASSERT_TRUE(world.add_obstacle(random_obstacle(rng), &id).is_ok());
+    live.push_back(id);
+  }
+  QueryService service(world);
+  std::uniform_real_distribution<double> coord(0.0, 38.0);
+  std::vector<RequestId> open;
+  int checked = 0;
+  for (int tick = 0; tick < 120; ++tick) {
+    while (open.size() < 6)
+      open.push_back(service.request({coord(rng), coord(rng)}, {coord(rng), coord(rng)}));
+    if (tick % 3 == 1) {
+      std::vector<ObstacleChange> batch{
+          ObstacleChange::move(live[rng() % live.size()], random_obstacle(rng))};
+      if (rng() % 2 == 0) batch.push_back(ObstacleChange::add(random_obstacle(rng)));
+      std::vector<ObstacleId> added;
+      ASSERT_TRUE(world.apply_changes(batch, &added).is_ok());
+      live.insert(live.end(), added.begin(), added.end());
+    } else if (tick % 7 == 3 && live.size() > 2) {
+      const std::size_t k = rng() % live.size();
+      ASSERT_TRUE(world.remove_obstacle(live[k]).is_ok());
+      live.erase(live.begin() + static_cast<std::ptrdiff_t>(k));
+    }
+    service.tick(TickBudget{40});
+    std::shared_ptr<const Roadmap> rm;
+    ASSERT_TRUE(world.roadmap({}, &rm).is_ok());
+    for (std::size_t i = 0; i < open.size();) {
+      const PathResult* r = service.result(open[i]);
+      if (r == nullptr) {
+        ++i;
+        continue;
+      }
+      EXPECT_EQ(r->roadmap_version, world.version());
+      if (r->status == StatusCode::ok) {
+        EXPECT_TRUE(rm->path_valid(r->path)) << "tick " << tick;
+        const PathResult fresh = world.find_path({r->start_used, r->goal_used});
+        EXPECT_NEAR(r->length, fresh.length, 1e-9) << "tick " << tick;
+        ++checked;
+      }
+      service.release(open[i]);
+      open.erase(open.begin() + static_cast<std::ptrdiff_t>(i));
+    }
+  }
+  EXPECT_GT(checked, 50);
 }
 
 TEST(Incremental, OldRoadmapStaysAsItWas) {

@@ -6,6 +6,17 @@
 // caller-owned SearchWorkspace, so any number of threads may query one
 // roadmap at once (one workspace per thread). Mutating the world is not
 // thread-safe against anything: do it between queries.
+//
+// Obstacle edits (add, remove, move, apply_changes batches) do not rebuild a
+// visibility roadmap: the next roadmap() call carries the previous one over,
+// touching only the rows whose edges the change can affect, and the result
+// is exactly the roadmap a rebuild gives (Roadmap::Stats::incremental tells
+// which happened). The previous Roadmap object is never modified, so queries
+// holding it stay consistent; a new world version makes the query service
+// restart its searches. Boundary and grid changes, and Θ / Yao roadmaps, are
+// rebuilt. With a grid layer at radius 0 the union of the grid and the
+// obstacles is local too (only the obstacle groups that changed are unioned
+// again); otherwise the free space is rebuilt and the graph carried over.
 #pragma once
 
 #include <cstdint>
