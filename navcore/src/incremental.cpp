@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "expansion.h"
+#include "visibility.h"
 
 namespace navcore::detail {
 
@@ -55,6 +56,24 @@ VisibilityMesh::Cone cone_towards(IPoint q, const Box& box) {
     if (cross_sign(c, cone.left) < 0) cone.left = c;
   }
   return cone;
+}
+
+/// Can an edge leaving a node in a direction strictly inside `cone` be
+/// tangent to the node's hull (tangent_ranges: two closed ranges)? When not,
+/// no edge of the node passes through the cone's box, and it need not look.
+bool cone_meets_tangent_ranges(const FreeSpace& fs, std::uint32_t loc, const VisibilityMesh::Cone& cone) {
+  DirectionRange ranges[2];
+  tangent_ranges(fs, loc, ranges);
+  auto in_cone = [&](IPoint d) { return cross_sign(cone.right, d) > 0 && cross_sign(d, cone.left) > 0; };
+  for (const DirectionRange& r : ranges) {
+    // A closed range and an open cone share a direction iff an end of the
+    // range lies inside the cone, or the cone starts in [from, to).
+    const bool starts_inside =
+        (cross_sign(r.from, cone.right) == 0 && dot(r.from.x, r.from.y, cone.right.x, cone.right.y) > 0) ||
+        angle_less_from(r.from, cone.right, r.to);
+    if (in_cone(r.from) || in_cone(r.to) || starts_inside) return true;
+  }
+  return false;
 }
 
 bool same_location(const FreeSpace& a, std::uint32_t i, const FreeSpace& b, std::uint32_t j) {
@@ -244,6 +263,7 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
         const Box around = box.padded(1);
         const bool inside = around.contains(p);
         const VisibilityMesh::Cone cone = inside ? VisibilityMesh::Cone{} : cone_towards(p, around);
+        if (!inside && !cone_meets_tangent_ranges(fs1, loc, cone)) continue;
         seen.clear();
         mesh.visible_nodes_from_vertex(fs1, loc, inside ? nullptr : &cone, scratch, seen);
         for (std::uint32_t w : seen) {
