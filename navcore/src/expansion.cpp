@@ -251,8 +251,44 @@ bool VisibilityMesh::visible_nodes_best_first(const FreeSpace& fs, IPoint q, Scr
   return true;
 }
 
+namespace {
+
+// d strictly inside the open cone (right, left) of less than 180 degrees.
+bool strictly_inside_cone(IPoint d, IPoint right, IPoint left) {
+  return cross_sign(right, d) > 0 && cross_sign(d, left) > 0;
+}
+
+// The intersection of two open cones, each under 180 degrees; false when it
+// is empty. Two open arcs overlap iff one starts inside the other or both
+// start together; the overlap then runs from the later start to the earlier
+// end (all four directions within half a turn of each other).
+bool intersect_cones(IPoint r1, IPoint l1, IPoint r2, IPoint l2, IPoint* right, IPoint* left) {
+  const bool same_start = cross_sign(r1, r2) == 0 && dot(r1.x, r1.y, r2.x, r2.y) > 0;
+  if (!strictly_inside_cone(r2, r1, l1) && !strictly_inside_cone(r1, r2, l2) && !same_start) return false;
+  *right = cross_sign(r1, r2) > 0 ? r2 : r1;
+  *left = cross_sign(l1, l2) < 0 ? l2 : l1;
+  return cross_sign(*right, *left) > 0;
+}
+
+}  // namespace
+
+void VisibilityMesh::visible_nodes_from_vertex(const FreeSpace& fs, std::uint32_t v, const Cone* cone,
+                                               Scratch& scratch, std::vector<std::uint32_t>& out) const {
+  const auto locs = fs.locations();
+  struct Collect {
+    const std::span<const Location> locs;
+    std::vector<std::uint32_t>& out;
+    void seen(std::uint32_t w) {
+      if (locs[w].hull == HullKind::convex) out.push_back(w);
+    }
+    static bool wanted(IPoint, IPoint, double) { return true; }
+  } collect{locs, out};
+  expand<false>(fs, locs[v].p, scratch, collect, cone);
+}
+
 template <bool kBestFirst, class Visitor>
-void VisibilityMesh::expand(const FreeSpace& fs, IPoint q, Scratch& scratch, Visitor& visitor) const {
+void VisibilityMesh::expand(const FreeSpace& fs, IPoint q, Scratch& scratch, Visitor& visitor,
+                            const Cone* cone) const {
   const auto locs = fs.locations();
   if (scratch.stamp.size() < locs.size()) scratch.stamp.assign(locs.size(), 0);
   if (++scratch.current == 0) {
@@ -275,8 +311,12 @@ void VisibilityMesh::expand(const FreeSpace& fs, IPoint q, Scratch& scratch, Vis
       if (!visitor.wanted(item.right, item.left, lower)) return;
       heap.push_back({lower, item});
       std::push_heap(heap.begin(), heap.end(), Scratch::later);
-    } else {
+    } else if (cone == nullptr) {
       stack.push_back(item);
+    } else {
+      Scratch::Item cut = item;
+      if (intersect_cones(item.right, item.left, cone->right, cone->left, &cut.right, &cut.left))
+        stack.push_back(cut);
     }
   };
   auto vertex = [&](std::uint32_t h) { return tri_.triangles[h]; };
@@ -290,6 +330,7 @@ void VisibilityMesh::expand(const FreeSpace& fs, IPoint q, Scratch& scratch, Vis
   // A vertex seen with a clear open segment: report it, and follow the sight
   // line beyond it if the location lets it pass.
   auto seen = [&](std::uint32_t v) {
+    if (cone != nullptr && !strictly_inside_cone(sub(locs[v].p, q), cone->right, cone->left)) return;
     if (!mark(v)) return;
     if (!fs.passes_through(v, sub(locs[v].p, q))) return;
     if constexpr (kBestFirst) {

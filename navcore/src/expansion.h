@@ -71,11 +71,28 @@ class VisibilityMesh {
   bool visible_nodes_best_first(const FreeSpace& fs, IPoint q, Scratch& scratch,
                                 WindowVisitor& visitor) const;
 
+  /// An open cone of directions, counter-clockwise from `right` to `left`,
+  /// spanning less than 180 degrees.
+  struct Cone {
+    IPoint right;
+    IPoint left;
+  };
+  /// The nodes location `v` sees (as visible_nodes from its point), restricted
+  /// to sight lines leaving v strictly inside `cone` (null: every direction):
+  /// every window is cut down to the cone. Everything appended is visible
+  /// from v; every visible node strictly inside the cone is appended. The
+  /// incremental update (incremental.cpp) looks only towards what changed.
+  void visible_nodes_from_vertex(const FreeSpace& fs, std::uint32_t v, const Cone* cone, Scratch& scratch,
+                                 std::vector<std::uint32_t>& out) const;
+
  private:
   // Follows the ray from q through vertex v onwards, reporting the vertices on
   // it while each one lets the ray pass and no boundary edge is crossed.
+  // With `cone`, every window is cut down to it and only vertices strictly
+  // inside it are reported directly (depth-first expansion only).
   template <bool kBestFirst, class Visitor>
-  void expand(const FreeSpace& fs, IPoint q, Scratch& scratch, Visitor& visitor) const;
+  void expand(const FreeSpace& fs, IPoint q, Scratch& scratch, Visitor& visitor,
+              const Cone* cone = nullptr) const;
 
   template <class Report>
   void walk_ray(const FreeSpace& fs, IPoint q, std::uint32_t v, Report&& report) const;

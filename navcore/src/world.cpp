@@ -10,6 +10,8 @@
 #include "expansion.h"
 #include "free_space.h"
 #include "grid_trace.h"
+#include "grid_union.h"
+#include "incremental.h"
 #include "offmesh.h"
 #include "point_roadmap.h"
 #include "roadmap_impl.h"
@@ -76,6 +78,21 @@ ClipperLib::Path circle_path(Vec2 c, double r, double tolerance) {
   return path;
 }
 
+// An obstacle's blocked interior as fixed-point paths: outer rings positive,
+// holes negative.
+ClipperLib::Paths obstacle_paths(const ObstacleDef& d, double circle_tolerance) {
+  if (d.kind == ObstacleDef::Kind::circle) return {circle_path(d.center, d.radius, circle_tolerance)};
+  ClipperLib::Path outer = to_path(d.polygon);
+  make_positive(outer);
+  if (d.holes.empty()) return {std::move(outer)};
+  ClipperLib::Clipper c;
+  c.AddPath(outer, ClipperLib::ptSubject, true);
+  for (const auto& h : d.holes) c.AddPath(to_path(h), ClipperLib::ptClip, true);
+  ClipperLib::Paths pieces;
+  c.Execute(ClipperLib::ctDifference, pieces, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+  return pieces;
+}
+
 std::vector<std::vector<IPoint>> to_rings(const ClipperLib::Paths& paths, bool reverse) {
   std::vector<std::vector<IPoint>> rings;
   rings.reserve(paths.size());
@@ -100,6 +117,9 @@ struct NavWorld::Impl {
   std::optional<GridMap> grid;
   std::vector<Vec2> waypoints;
   std::uint64_t version = 0;
+  // Bumped by changes a roadmap cannot follow incrementally (boundary, grid,
+  // a new scene): a roadmap built under another layout is rebuilt.
+  std::uint64_t layout = 0;
 
   struct SpaceEntry {
     double radius;
@@ -110,8 +130,11 @@ struct NavWorld::Impl {
   struct RoadmapEntry {
     RoadmapOptions options;
     std::shared_ptr<const Roadmap> roadmap;
+    std::uint64_t layout;
   };
   std::vector<SpaceEntry> spaces;
+  std::unique_ptr<detail::GridUnion> grid_union;  // radius 0, grid without boundary
+  std::uint64_t grid_union_layout = 0;
   std::vector<RoadmapEntry> roadmaps;
   SearchWorkspace workspace;
   detail::WorldLinks links;  // off-mesh links (offmesh.h)
@@ -124,7 +147,13 @@ struct NavWorld::Impl {
     if (!s.alive || s.generation != id.generation()) return nullptr;
     return &s;
   }
+  ObstacleId insert(ObstacleDef obstacle);  // no version step (the caller's)
+  void erase(ObstacleId id);                // id must be live; no version step
   void changed() { ++version; }
+  void layout_changed() {
+    ++version;
+    ++layout;
+  }
   std::shared_ptr<const detail::FreeSpace> free_space(double radius, double* build_ms);
 };
 
@@ -145,6 +174,19 @@ std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radiu
     // The grid alone: its traced rings (outside the rectangle counts as
     // blocked) already are the free region's boundary.
     fs->build(detail::trace_grid_rings(*grid, true, unit, grid_origin), true);
+  } else if (grid && radius == 0.0 && !boundary) {
+    // Grid and polygons: the grid's union is kept, only the groups of rings
+    // and obstacles that changed are unioned again (grid_union.h).
+    if (!grid_union || grid_union_layout != layout) {
+      grid_union = std::make_unique<detail::GridUnion>();
+      grid_union->build(*grid, unit, grid_origin);
+      grid_union_layout = layout;
+    }
+    std::vector<ClipperLib::Paths> obstacles;
+    for (const auto& s : slots) {
+      if (s.alive) obstacles.push_back(obstacle_paths(s.def, def.circle_tolerance));
+    }
+    fs->build(grid_union->rings_with(obstacles), true);
   } else {
     // Union of every obstacle interior, in fixed point (Clipper, exact integer
     // topology, intersections rounded to the grid), then inflation by the
@@ -152,23 +194,8 @@ std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radiu
     ClipperLib::Paths blocked;
     for (const auto& s : slots) {
       if (!s.alive) continue;
-      const ObstacleDef& d = s.def;
-      if (d.kind == ObstacleDef::Kind::circle) {
-        blocked.push_back(circle_path(d.center, d.radius, def.circle_tolerance));
-        continue;
-      }
-      ClipperLib::Path outer = to_path(d.polygon);
-      make_positive(outer);
-      if (d.holes.empty()) {
-        blocked.push_back(std::move(outer));
-        continue;
-      }
-      ClipperLib::Clipper c;
-      c.AddPath(outer, ClipperLib::ptSubject, true);
-      for (const auto& h : d.holes) c.AddPath(to_path(h), ClipperLib::ptClip, true);
-      ClipperLib::Paths piece;
-      c.Execute(ClipperLib::ctDifference, piece, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
-      blocked.insert(blocked.end(), piece.begin(), piece.end());
+      ClipperLib::Paths paths = obstacle_paths(s.def, def.circle_tolerance);
+      blocked.insert(blocked.end(), paths.begin(), paths.end());
     }
     if (grid) {
       for (auto& r : detail::trace_grid_rings(*grid, false, unit, grid_origin)) {
@@ -177,6 +204,21 @@ std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radiu
         for (const auto& q : r) path.emplace_back(q.x, q.y);
         blocked.push_back(std::move(path));  // blocked on the left: outer rings positive, holes negative
       }
+    }
+    // A grid without an explicit boundary: the walkable outline is the grid's
+    // rectangle G. Rather than subtracting the blocked region from G (a
+    // second, costly pass over every ring), a frame (a larger rectangle with
+    // G as its hole) joins the union, and afterwards only the rings inside G
+    // are kept: the frame's outer ring and anything outside G drop out, the
+    // holes and islands inside G are the free region's boundary (blocked on
+    // their left already).
+    const bool framed_grid = grid && !boundary;
+    const i64 grid_w = grid ? unit * grid->width : 0, grid_h = grid ? unit * grid->height : 0;
+    if (framed_grid) {
+      const i64 m = unit;
+      const i64 x0 = grid_origin.x, y0 = grid_origin.y, x1 = x0 + grid_w, y1 = y0 + grid_h;
+      blocked.push_back({{x0 - m, y0 - m}, {x1 + m, y0 - m}, {x1 + m, y1 + m}, {x0 - m, y1 + m}});
+      blocked.push_back({{x0, y0}, {x0, y1}, {x1, y1}, {x1, y0}});  // clockwise: the hole
     }
     ClipperLib::Paths merged;
     {
@@ -203,14 +245,19 @@ std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radiu
       merged.swap(grown);
     }
     std::optional<ClipperLib::Path> outline;
-    if (boundary) {
+    if (framed_grid) {
+      auto inside_grid = [&](const ClipperLib::Path& ring) {
+        return std::all_of(ring.begin(), ring.end(), [&](const ClipperLib::IntPoint& q) {
+          return q.X >= grid_origin.x && q.X <= grid_origin.x + grid_w && q.Y >= grid_origin.y &&
+                 q.Y <= grid_origin.y + grid_h;
+        });
+      };
+      merged.erase(std::remove_if(merged.begin(), merged.end(),
+                                  [&](const ClipperLib::Path& ring) { return !inside_grid(ring); }),
+                   merged.end());
+      fs->build(to_rings(merged, false), true);
+    } else if (boundary) {
       outline = to_path(*boundary);
-    } else if (grid) {
-      const i64 w = unit * grid->width, h = unit * grid->height;
-      outline = ClipperLib::Path{{grid_origin.x, grid_origin.y},
-                                 {grid_origin.x + w, grid_origin.y},
-                                 {grid_origin.x + w, grid_origin.y + h},
-                                 {grid_origin.x, grid_origin.y + h}};
     }
     if (outline) {
       make_positive(*outline);
@@ -231,7 +278,7 @@ std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radiu
       // Free-region rings have the free side on the left: reverse them so the
       // blocked side is on the left. An empty result: nothing is walkable.
       fs->build(to_rings(free_region, true), true);
-    } else {
+    } else if (!framed_grid) {
       fs->build(to_rings(merged, false), false);
     }
   }
@@ -263,7 +310,7 @@ Status NavWorld::load_scene(const Scene& scene, std::vector<ObstacleId>* ids) {
   impl_->free_slots.clear();
   impl_->boundary = scene.boundary;
   impl_->waypoints = scene.waypoints;
-  impl_->changed();
+  impl_->layout_changed();
   impl_->links.clear();
   for (const auto& link : scene.links) {
     if (Status st = impl_->links.add(link, nullptr); !st) return st;
@@ -282,13 +329,13 @@ Status NavWorld::load_scene(const Scene& scene, std::vector<ObstacleId>* ids) {
 Status NavWorld::set_boundary(const Ring& boundary) {
   if (Status st = validate_ring(boundary, "boundary"); !st) return st;
   impl_->boundary = boundary;
-  impl_->changed();
+  impl_->layout_changed();
   return Status::success();
 }
 
 void NavWorld::clear_boundary() {
   impl_->boundary.reset();
-  impl_->changed();
+  impl_->layout_changed();
 }
 
 const std::optional<Ring>& NavWorld::boundary() const { return impl_->boundary; }
@@ -308,56 +355,106 @@ Status NavWorld::set_grid(GridMap grid) {
     return Status::invalid("grid: origin and extent must be finite and within 1e9, cell_size > 0");
   }
   impl_->grid = std::move(grid);
-  impl_->changed();
+  impl_->layout_changed();
   return Status::success();
 }
 
 void NavWorld::clear_grid() {
   impl_->grid.reset();
-  impl_->changed();
+  impl_->layout_changed();
+}
+
+ObstacleId NavWorld::Impl::insert(ObstacleDef obstacle) {
+  std::uint32_t index;
+  if (!free_slots.empty()) {
+    index = free_slots.back();
+    free_slots.pop_back();
+  } else {
+    index = static_cast<std::uint32_t>(slots.size());
+    slots.emplace_back();
+  }
+  Slot& s = slots[index];
+  s.def = std::move(obstacle);
+  s.alive = true;
+  s.sequence = next_sequence++;
+  return ObstacleId{(static_cast<std::uint64_t>(s.generation) << 32) | (index + 1u)};
+}
+
+void NavWorld::Impl::erase(ObstacleId id) {
+  Slot& s = slots[id.index()];
+  s.alive = false;
+  s.def = ObstacleDef{};
+  ++s.generation;  // old handles stay invalid for ever
+  free_slots.push_back(id.index());
 }
 
 Status NavWorld::add_obstacle(ObstacleDef obstacle, ObstacleId* out) {
   if (Status st = validate_obstacle(obstacle, impl_->slots.size() - impl_->free_slots.size()); !st) return st;
-  std::uint32_t index;
-  if (!impl_->free_slots.empty()) {
-    index = impl_->free_slots.back();
-    impl_->free_slots.pop_back();
-  } else {
-    index = static_cast<std::uint32_t>(impl_->slots.size());
-    impl_->slots.emplace_back();
-  }
-  Slot& s = impl_->slots[index];
-  s.def = std::move(obstacle);
-  s.alive = true;
-  s.sequence = impl_->next_sequence++;
+  const ObstacleId id = impl_->insert(std::move(obstacle));
   impl_->changed();
-  if (out) out->value = (static_cast<std::uint64_t>(s.generation) << 32) | (index + 1u);
+  if (out) *out = id;
   return Status::success();
 }
 
+namespace {
+Status not_live(ObstacleId id) {
+  return Status::error(StatusCode::not_found, "obstacle handle " + std::to_string(id.value) + " is not live");
+}
+}  // namespace
+
 Status NavWorld::remove_obstacle(ObstacleId id) {
-  Slot* s = impl_->slot_of(id);
-  if (!s)
-    return Status::error(StatusCode::not_found,
-                         "obstacle handle " + std::to_string(id.value) + " is not live");
-  s->alive = false;
-  s->def = ObstacleDef{};
-  ++s->generation;  // old handles stay invalid for ever
-  impl_->free_slots.push_back(id.index());
+  if (!impl_->slot_of(id)) return not_live(id);
+  impl_->erase(id);
   impl_->changed();
   return Status::success();
 }
 
 Status NavWorld::move_obstacle(ObstacleId id, ObstacleDef new_shape) {
   Slot* s = impl_->slot_of(id);
-  if (!s)
-    return Status::error(StatusCode::not_found,
-                         "obstacle handle " + std::to_string(id.value) + " is not live");
+  if (!s) return not_live(id);
   if (new_shape.id.empty()) new_shape.id = s->def.id;
   if (Status st = validate_obstacle(new_shape, id.index()); !st) return st;
   s->def = std::move(new_shape);
   impl_->changed();
+  return Status::success();
+}
+
+Status NavWorld::apply_changes(std::span<const ObstacleChange> changes, std::vector<ObstacleId>* added) {
+  // Validate everything first: handles live and not removed earlier in the
+  // batch, shapes valid.
+  std::vector<std::uint64_t> removed;
+  for (std::size_t i = 0; i < changes.size(); ++i) {
+    const ObstacleChange& c = changes[i];
+    const std::string where = "change " + std::to_string(i) + ": ";
+    if (c.kind != ObstacleChange::Kind::add) {
+      if (!impl_->slot_of(c.id) || std::find(removed.begin(), removed.end(), c.id.value) != removed.end())
+        return Status::error(StatusCode::not_found, where + not_live(c.id).message);
+      if (c.kind == ObstacleChange::Kind::remove) removed.push_back(c.id.value);
+    }
+    if (c.kind != ObstacleChange::Kind::remove) {
+      if (Status st = validate_obstacle(c.shape, i); !st) return Status::error(st.code, where + st.message);
+    }
+  }
+  std::vector<ObstacleId> ids;
+  for (const ObstacleChange& c : changes) {
+    switch (c.kind) {
+      case ObstacleChange::Kind::add:
+        ids.push_back(impl_->insert(c.shape));
+        break;
+      case ObstacleChange::Kind::remove:
+        impl_->erase(c.id);
+        break;
+      case ObstacleChange::Kind::move: {
+        Slot& s = impl_->slots[c.id.index()];
+        std::string name = c.shape.id.empty() ? s.def.id : c.shape.id;
+        s.def = c.shape;
+        s.def.id = std::move(name);
+        break;
+      }
+    }
+  }
+  if (!changes.empty()) impl_->changed();
+  if (added) *added = std::move(ids);
   return Status::success();
 }
 
@@ -416,26 +513,41 @@ Status NavWorld::roadmap(const RoadmapOptions& options, std::shared_ptr<const Ro
   if (uses_cones(options.graph.kind) && options.graph.cones < 2) {
     return Status::invalid("graph " + to_string(options.graph) + ": the cone count must be at least 2");
   }
+  const Impl::RoadmapEntry* previous = nullptr;
   for (const auto& e : impl_->roadmaps) {
     if (e.options.graph == options.graph && e.options.radius == options.radius &&
-        e.options.method == options.method && e.roadmap->world_version() == impl_->version) {
-      *out = e.roadmap;
-      return Status::success();
+        e.options.method == options.method) {
+      if (e.roadmap->world_version() == impl_->version) {
+        *out = e.roadmap;
+        return Status::success();
+      }
+      previous = &e;
     }
   }
   double space_ms = 0.0;
   auto space = impl_->free_space(options.radius, &space_ms);
   std::unique_ptr<Roadmap::Impl> rm;
-  const GraphKind kind = options.graph.kind;
-  double axis_ms = 0.0;  // clearance roadmaps of a radius > 0 also use the free space of radius 0
-  const Status built =
-      kind == GraphKind::clearance ? detail::build_clearance_roadmap(
-                                         space, options.radius > 0 ? impl_->free_space(0.0, &axis_ms) : space,
-                                         options, impl_->version, impl_->def.clearance_spacing, &rm)
-      : kind == GraphKind::gabriel || kind == GraphKind::rng
-          ? detail::build_waypoint_roadmap(space, options, impl_->version, impl_->waypoints, &rm)
-          : detail::build_roadmap(space, options, impl_->version, impl_->def.build_threads, &rm);
-  if (!built) return built;
+  if (previous != nullptr && previous->layout == impl_->layout &&
+      detail::can_update_incrementally(previous->roadmap->impl(), *space)) {
+    // Only obstacles changed since the previous roadmap: carry it over. The
+    // previous Roadmap is left as it was (queries holding it stay consistent).
+    if (Status st = detail::update_visibility_roadmap(previous->roadmap->impl(), space, impl_->version,
+                                                      impl_->def.build_threads, &rm);
+        !st)
+      return st;
+  } else {
+    const GraphKind kind = options.graph.kind;
+    double axis_ms = 0.0;  // clearance roadmaps of a radius > 0 also use the free space of radius 0
+    const Status built =
+        kind == GraphKind::clearance
+            ? detail::build_clearance_roadmap(space,
+                                              options.radius > 0 ? impl_->free_space(0.0, &axis_ms) : space,
+                                              options, impl_->version, impl_->def.clearance_spacing, &rm)
+        : kind == GraphKind::gabriel || kind == GraphKind::rng
+            ? detail::build_waypoint_roadmap(space, options, impl_->version, impl_->waypoints, &rm)
+            : detail::build_roadmap(space, options, impl_->version, impl_->def.build_threads, &rm);
+    if (!built) return built;
+  }
   rm->stats.free_space_ms = space_ms;
   auto roadmap = std::make_shared<const Roadmap>(std::move(rm));
   auto& list = impl_->roadmaps;
@@ -445,7 +557,7 @@ Status NavWorld::roadmap(const RoadmapOptions& options, std::shared_ptr<const Ro
                                      e.options.method == options.method;
                             }),
              list.end());
-  list.push_back({options, roadmap});
+  list.push_back({options, roadmap, impl_->layout});
   *out = std::move(roadmap);
   return Status::success();
 }

@@ -6,6 +6,17 @@
 // caller-owned SearchWorkspace, so any number of threads may query one
 // roadmap at once (one workspace per thread). Mutating the world is not
 // thread-safe against anything: do it between queries.
+//
+// Obstacle edits (add, remove, move, apply_changes batches) do not rebuild a
+// visibility roadmap: the next roadmap() call carries the previous one over,
+// touching only the rows whose edges the change can affect, and the result
+// is exactly the roadmap a rebuild gives (Roadmap::Stats::incremental tells
+// which happened). The previous Roadmap object is never modified, so queries
+// holding it stay consistent; a new world version makes the query service
+// restart its searches. Boundary and grid changes, and Θ / Yao roadmaps, are
+// rebuilt. With a grid layer at radius 0 the union of the grid and the
+// obstacles is local too (only the obstacle groups that changed are unioned
+// again); otherwise the free space is rebuilt and the graph carried over.
 #pragma once
 
 #include <cstdint>
@@ -121,6 +132,18 @@ class SearchWorkspace;
 /// A world's off-mesh links joined to one roadmap (opaque; NavWorld::offmesh_links).
 class OffMeshLinks;
 
+/// One edit of a batch (NavWorld::apply_changes).
+struct ObstacleChange {
+  enum class Kind : std::uint8_t { add, remove, move };
+  Kind kind = Kind::add;
+  ObstacleId id;      ///< remove, move: the obstacle
+  ObstacleDef shape;  ///< add, move: the (new) shape (move keeps the id string when empty)
+
+  static ObstacleChange add(ObstacleDef shape) { return {Kind::add, {}, std::move(shape)}; }
+  static ObstacleChange remove(ObstacleId id) { return {Kind::remove, id, {}}; }
+  static ObstacleChange move(ObstacleId id, ObstacleDef shape) { return {Kind::move, id, std::move(shape)}; }
+};
+
 enum class SearchAlgorithm : std::uint8_t { astar, dijkstra };
 
 /// One path request.
@@ -182,6 +205,9 @@ class Roadmap {
     double free_space_ms = 0.0;     ///< union / inflation / indexing time
     double graph_ms = 0.0;          ///< roadmap edge construction time
     std::size_t memory_bytes = 0;   ///< geometry + index + graph
+    /// Made by updating the previous roadmap for the obstacles that changed
+    /// (NavWorld does so when only obstacles changed), not by a full build.
+    bool incremental = false;
     /// Clearance roadmaps: boundary samples whose Voronoi diagram gave the
     /// medial axis (0 for the other kinds).
     std::size_t boundary_samples = 0;
@@ -276,6 +302,13 @@ class NavWorld {
   Status remove_obstacle(ObstacleId id);
   /// Replaces an obstacle's shape (its id string is kept when the new one is empty).
   Status move_obstacle(ObstacleId id, ObstacleDef new_shape);
+  /// Several edits as ONE change of the world: one version step, so queries
+  /// restart once and the next roadmap follows them in one incremental
+  /// update. Validated first, all or nothing: on error nothing changes and
+  /// the message names the change ("change 2: ..."). An obstacle removed in
+  /// the batch cannot be named again by a later change of it. Handles of the
+  /// added obstacles go to `added`, in batch order.
+  Status apply_changes(std::span<const ObstacleChange> changes, std::vector<ObstacleId>* added = nullptr);
   bool is_valid(ObstacleId id) const;
   const ObstacleDef* obstacle(ObstacleId id) const;
   /// The live obstacle with this id string (first added), or a null handle.
