@@ -20,10 +20,15 @@ TEST(ScriptsIncremental, EditsReachTheRoadmapIncrementallyAndEqualARebuild) {
     io::Script script;
     ASSERT_TRUE(io::load_script_file(entry.path().string(), &script).is_ok()) << file;
     bool first = true;
+    std::uint64_t last_version = 0;
     const Status played = io::play_script(script, [&](const io::TickLine& line) {
       std::shared_ptr<const Roadmap> rm;
       ASSERT_TRUE(line.world->roadmap(script.roadmap, &rm).is_ok()) << file;
-      if (line.world_changed && !first) {
+      // Off-mesh link toggles change the tick's output but not the geometry
+      // (no roadmap change at all): only geometry edits count here.
+      const bool geometry_changed = line.world->version() != last_version;
+      last_version = line.world->version();
+      if (line.world_changed && geometry_changed && !first) {
         ++changed_ticks;
         EXPECT_TRUE(rm->stats().incremental) << file << " tick " << line.tick;
       }
