@@ -25,6 +25,18 @@ double segment_distance_lower_bound(IPoint q, IPoint a, IPoint b) {
 }
 }  // namespace
 
+namespace {
+// The depth-first expansion's visitor: every roadmap node seen, every window.
+struct CollectNodes {
+  const std::span<const Location> locs;
+  std::vector<std::uint32_t>& out;
+  void seen(std::uint32_t v) {
+    if (locs[v].hull == HullKind::convex) out.push_back(v);
+  }
+  static bool wanted(IPoint, IPoint, double) { return true; }
+};
+}  // namespace
+
 bool VisibilityMesh::Scratch::later(const Keyed& a, const Keyed& b) {
   if (a.lower != b.lower) return a.lower > b.lower;
   return a.item.half_edge > b.item.half_edge;
@@ -231,14 +243,7 @@ void VisibilityMesh::visible_nodes(const FreeSpace& fs, IPoint q, Scratch& scrat
     }
     return;
   }
-  struct Collect {
-    const std::span<const Location> locs;
-    std::vector<std::uint32_t>& out;
-    void seen(std::uint32_t v) {
-      if (locs[v].hull == HullKind::convex) out.push_back(v);
-    }
-    static bool wanted(IPoint, IPoint, double) { return true; }
-  } collect{locs, out};
+  CollectNodes collect{locs, out};
   expand<false>(fs, q, scratch, collect);
 }
 
@@ -275,14 +280,7 @@ bool intersect_cones(IPoint r1, IPoint l1, IPoint r2, IPoint l2, IPoint* right, 
 void VisibilityMesh::visible_nodes_from_vertex(const FreeSpace& fs, std::uint32_t v, const Cone* cone,
                                                Scratch& scratch, std::vector<std::uint32_t>& out) const {
   const auto locs = fs.locations();
-  struct Collect {
-    const std::span<const Location> locs;
-    std::vector<std::uint32_t>& out;
-    void seen(std::uint32_t w) {
-      if (locs[w].hull == HullKind::convex) out.push_back(w);
-    }
-    static bool wanted(IPoint, IPoint, double) { return true; }
-  } collect{locs, out};
+  CollectNodes collect{locs, out};
   expand<false>(fs, locs[v].p, scratch, collect, cone);
 }
 

@@ -182,35 +182,16 @@ Status build_roadmap(std::shared_ptr<const FreeSpace> space, const RoadmapOption
   // from the start of its tangent range (ties by distance). A taut successor
   // must be in the group of the side the path arrived with, and within that
   // group the taut ones are a prefix or a suffix (search.cpp bisects for it).
+  // The incremental update orders its rows with the same function.
+  std::vector<std::uint32_t> row;
   for (std::size_t u = 0; u < n; ++u) {
-    const Location& L = locs[impl->node_location[u]];
     const std::uint32_t b = impl->offsets[u], e = impl->offsets[u + 1];
-    struct Entry {
-      std::uint32_t target;
-      double length;
-      int side;
-      IPoint d;
-    };
-    std::vector<Entry> row;
-    row.reserve(e - b);
+    row.assign(impl->targets.begin() + b, impl->targets.begin() + e);
+    order_adjacency_row(locs[impl->node_location[u]], impl->node_point, row);
     for (std::uint32_t k = b; k < e; ++k) {
-      const IPoint d = sub(impl->node_point[impl->targets[k]], L.p);
-      row.push_back({impl->targets[k], impl->lengths[k], hull_side(L, d), d});
-    }
-    // The tangent ranges (visibility.cpp, tangent_ranges): with the hull on
-    // the right (-1) directions run from hull_end to -hull_start, on the left
-    // (+1) from -hull_end to hull_start.
-    const IPoint start_right = L.hull_end, start_left{-L.hull_end.x, -L.hull_end.y};
-    std::sort(row.begin(), row.end(), [&](const Entry& x, const Entry& y) {
-      if (x.side != y.side) return x.side < y.side;
-      const IPoint base = x.side < 0 ? start_right : start_left;
-      if (angle_less_from(base, x.d, y.d)) return true;
-      if (angle_less_from(base, y.d, x.d)) return false;
-      return dot(x.d.x, x.d.y, x.d.x, x.d.y) < dot(y.d.x, y.d.y, y.d.x, y.d.y);
-    });
-    for (std::uint32_t k = b; k < e; ++k) {
-      impl->targets[k] = row[k - b].target;
-      impl->lengths[k] = row[k - b].length;
+      impl->targets[k] = row[k - b];
+      // world_distance is symmetric: the same length as computed above.
+      impl->lengths[k] = world_distance(impl->node_point[u], impl->node_point[row[k - b]]);
     }
   }
   // The sides serve the taut-successor pruning only.
@@ -255,7 +236,9 @@ void order_adjacency_row(const Location& node, const std::vector<IPoint>& node_p
     const IPoint d = sub(node_point[w], node.p);
     entries.push_back({w, hull_side(node, d), d});
   }
-  // The same order as build_roadmap's rows (see the comment there).
+  // The tangent ranges (visibility.cpp, tangent_ranges): with the hull on
+  // the right (-1) directions run from hull_end to -hull_start, on the left
+  // (+1) from -hull_end to hull_start.
   const IPoint start_right = node.hull_end, start_left{-node.hull_end.x, -node.hull_end.y};
   std::sort(entries.begin(), entries.end(), [&](const Entry& x, const Entry& y) {
     if (x.side != y.side) return x.side < y.side;
