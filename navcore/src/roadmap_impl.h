@@ -12,6 +12,7 @@ namespace navcore {
 namespace detail {
 class ConeFrame;
 struct PointNodeIndex;
+struct LandmarkTable;
 }  // namespace detail
 
 struct Roadmap::Impl {
@@ -47,6 +48,9 @@ struct Roadmap::Impl {
   // them by exact segment tests, taut_pruning is off (every neighbour counts),
   // and node_location, location_node and the side arrays stay empty.
   std::shared_ptr<const detail::PointNodeIndex> point_nodes;
+  // Graph distances from a few landmark nodes, for A*'s lower bounds
+  // (landmarks.h); null when the world's WorldDef::landmarks is 0.
+  std::shared_ptr<const detail::LandmarkTable> landmarks;
 };
 
 namespace detail {
@@ -64,6 +68,46 @@ Status build_roadmap(std::shared_ptr<const FreeSpace> space, const RoadmapOption
 /// counter-clockwise from the start of its tangent range, ties by distance.
 void order_adjacency_row(const Location& node, const std::vector<IPoint>& node_point,
                          std::vector<std::uint32_t>& row);
+
+/// The taut successors of node u on a path that arrives along from -> u with
+/// u's hull on `side` (+1 left, -1 right): a contiguous range [*first, *last)
+/// of u's adjacency row. A shortest path bends at u around u's hull, so it
+/// leaves with the hull on the side it arrived with, turning towards it. A
+/// successor w failing this has d(w) < g(u) + |uw| (the bend at u can be
+/// cut), so it is never on a shortest path through u, whichever of u's
+/// optimal parents was recorded: pruning it keeps a search exact.
+inline void taut_successors(const Roadmap::Impl& rm, std::uint32_t u, IPoint from, int side,
+                            std::uint32_t* first, std::uint32_t* last) {
+  const IPoint at = rm.node_point[u];
+  // The neighbours of the arrival side form one group, and in it the taut
+  // ones a prefix or a suffix (roadmap.cpp): find its bounds by bisection.
+  std::uint32_t b = rm.offsets[u], e = rm.offsets[u + 1];
+  if (side > 0) {
+    while (b < e && rm.depart_side[b] < 0) ++b;  // the right group comes first
+  } else {
+    while (e > b && rm.depart_side[e - 1] > 0) --e;
+  }
+  auto taut = [&](std::uint32_t k) { return orient(from, at, rm.node_point[rm.targets[k]]) * side >= 0; };
+  if (b < e) {
+    const bool head = taut(b), tail = taut(e - 1);
+    if (!head && !tail) {
+      b = e;
+    } else if (head != tail) {
+      std::uint32_t lo = b, hi = e - 1;  // taut(lo) == head, taut(hi) == tail
+      while (hi - lo > 1) {
+        const std::uint32_t mid = lo + (hi - lo) / 2;
+        (taut(mid) == head ? lo : hi) = mid;
+      }
+      if (head) {
+        e = hi;
+      } else {
+        b = hi;
+      }
+    }
+  }
+  *first = b;
+  *last = e;
+}
 
 }  // namespace detail
 }  // namespace navcore

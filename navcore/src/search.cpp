@@ -22,18 +22,13 @@ SearchWorkspace& SearchWorkspace::operator=(SearchWorkspace&&) noexcept = defaul
 
 void SearchWorkspace::Impl::prepare(std::size_t n) {
   const std::size_t total = n + 2;
-  if (g.size() < total) {
-    g.resize(total);
-    parent.resize(total);
-    arrive_side.resize(total);
-    seen_stamp.resize(total, 0);
-    closed_stamp.resize(total, 0);
+  if (state.size() < total) {
+    state.resize(total, VertexState{0.0, 0.0, 0, 0, 0, 0});
     goal_length.resize(total);
     goal_stamp.resize(total, 0);
   }
   if (++stamp == 0) {  // wrapped: reset every stamp once in 2^32 queries
-    std::fill(seen_stamp.begin(), seen_stamp.end(), 0);
-    std::fill(closed_stamp.begin(), closed_stamp.end(), 0);
+    for (VertexState& v : state) v.seen = v.closed = 0;
     std::fill(goal_stamp.begin(), goal_stamp.end(), 0);
     stamp = 1;
   }
@@ -105,6 +100,8 @@ void SlicedSearch::start_common(const Roadmap& roadmap, SearchWorkspace::Impl& w
   max_expansions_ = std::numeric_limits<std::uint64_t>::max();
   closest_distance_ = std::numeric_limits<double>::infinity();
   listener_ = nullptr;
+  alt_ = nullptr;
+  alt_used_ = 0;
   workspace.start_ends.clear();
   workspace.shortcuts.clear();
 }
@@ -192,9 +189,7 @@ void SlicedSearch::begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspac
       ws.goal_length[node] = len;
       ws.goal_stamp[node] = stamp_;
     }
-    ws.g[S_] = 0.0;
-    ws.seen_stamp[S_] = stamp_;
-    ws.heap.push_back({heuristic(S_), 0.0, S_});
+    seed_source();
     return;
   }
   const auto locs = fs.locations();
@@ -249,13 +244,37 @@ void SlicedSearch::begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspac
   // Join the goal the same way, as a per-node edge table.
   std::size_t goal_links = 0;
   visible_from(t_);
+  const LandmarkTable* alt = astar_ && !links_ ? rm_->landmarks.get() : nullptr;
+  double alt_goal[kMaxLandmarks];
+  if (alt) std::fill(alt_goal, alt_goal + alt->count, std::numeric_limits<double>::infinity());
   for (std::uint32_t loc : ws.visible) {
     const IPoint d = sub(locs[loc].p, t_);
-    if (!fs.direction_free(ct, d) || !joinable(loc, IPoint{-d.x, -d.y})) continue;
+    if (!fs.direction_free(ct, d) || rm_->location_node[loc] < 0) continue;
     const auto node = static_cast<std::uint32_t>(rm_->location_node[loc]);
-    ws.goal_length[node] = world_distance(t_, locs[loc].p);
-    ws.goal_stamp[node] = stamp_;
-    ++goal_links;
+    const bool joined = joinable(loc, IPoint{-d.x, -d.y});
+    if (joined) {
+      ws.goal_length[node] = world_distance(t_, locs[loc].p);
+      ws.goal_stamp[node] = stamp_;
+      ++goal_links;
+    }
+    if (alt && joined) {
+      // The goal's landmark distances, over its join: the distances in the
+      // query's own graph (landmarks.h).
+      const double* from_landmarks = &alt->distance[static_cast<std::size_t>(node) * alt->count];
+      const double length = world_distance(t_, locs[loc].p);
+      for (unsigned k = 0; k < alt->count; ++k)
+        alt_goal[k] = std::min(alt_goal[k], from_landmarks[k] + length);
+    }
+  }
+  alt_ = nullptr;
+  alt_used_ = 0;
+  if (alt) {
+    for (unsigned k = 0; k < alt->count; ++k) {
+      if (!std::isfinite(alt_goal[k])) continue;  // the goal is not connected to that landmark
+      alt_index_[alt_used_] = k;
+      alt_goal_[alt_used_++] = alt_goal[k];
+    }
+    if (alt_used_ > 0) alt_ = alt;
   }
   if (links_) goal_links += begin_links(cs, ct);
   const bool start_joined = !ws.start_edges.empty() || !ws.start_ends.empty() || direct_;
@@ -264,9 +283,15 @@ void SlicedSearch::begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspac
   }
   smooth_ = query.smooth;
   closest_ = S_;
-  ws.g[S_] = 0.0;
-  ws.seen_stamp[S_] = stamp_;
-  ws.heap.push_back({heuristic(S_), 0.0, S_});
+  seed_source();
+}
+
+void SlicedSearch::seed_source() {
+  SearchWorkspace::Impl::VertexState& s = ws_->state[S_];
+  s.g = 0.0;
+  s.h = heuristic(S_);
+  s.seen = stamp_;
+  ws_->heap.push_back({s.h, 0.0, S_});
 }
 
 double SlicedSearch::heuristic(std::uint32_t v) const {
@@ -280,6 +305,16 @@ double SlicedSearch::heuristic(std::uint32_t v) const {
   double h = distance(p, result_.goal_used);
   // Through a shortcut link a goal may be nearer than in the plane.
   for (const auto& sc : ws_->shortcuts) h = std::min(h, distance(p, sc.entry) + sc.to_goal);
+  if (alt_ && v < S_) {
+    // Landmark bounds, less a relative 1e-12 for the rounding of the summed
+    // lengths (so they never exceed the exact bound the search's sums meet).
+    const double* from_landmarks = &alt_->distance[static_cast<std::size_t>(v) * alt_->count];
+    for (unsigned i = 0; i < alt_used_; ++i) {
+      const double dv = from_landmarks[alt_index_[i]], dt = alt_goal_[i];
+      if (!std::isfinite(dv)) continue;  // v is not connected to the landmark (nor to the goal)
+      h = std::max(h, dt - dv - 1e-12 * (dv + dt));
+    }
+  }
   return h;
 }
 
@@ -294,14 +329,19 @@ bool SlicedSearch::heap_greater(const SearchWorkspace::Impl::HeapItem& a,
 
 void SlicedSearch::relax(std::uint32_t from, std::uint32_t to, double len, std::int8_t side) {
   SearchWorkspace::Impl& ws = *ws_;
-  if (ws.closed_stamp[to] == stamp_) return;
-  const double g = ws.g[from] + len;
-  if (ws.seen_stamp[to] == stamp_ && ws.g[to] <= g) return;
-  ws.seen_stamp[to] = stamp_;
-  ws.g[to] = g;
-  ws.parent[to] = from;
-  ws.arrive_side[to] = side;
-  ws.heap.push_back({g + heuristic(to), g, to});
+  SearchWorkspace::Impl::VertexState& t = ws.state[to];
+  if (t.closed == stamp_) return;
+  const double g = ws.state[from].g + len;
+  if (t.seen == stamp_) {
+    if (t.g <= g) return;
+  } else {
+    t.seen = stamp_;
+    t.h = heuristic(to);
+  }
+  t.g = g;
+  t.parent = from;
+  t.arrive_side = side;
+  ws.heap.push_back({g + t.h, g, to});
   std::push_heap(ws.heap.begin(), ws.heap.end(), heap_greater);
 }
 
@@ -332,8 +372,9 @@ std::uint64_t SlicedSearch::step(std::uint64_t max_expansions) {
     const auto item = ws.heap.back();
     ws.heap.pop_back();
     const std::uint32_t u = item.node;
-    if (ws.closed_stamp[u] == stamp_ || item.g > ws.g[u]) continue;  // stale entry
-    ws.closed_stamp[u] = stamp_;
+    SearchWorkspace::Impl::VertexState& us = ws.state[u];
+    if (us.closed == stamp_ || item.g > us.g) continue;  // stale entry
+    us.closed = stamp_;
     if (u == G_) {
       finish_found();
       return done;
@@ -361,41 +402,9 @@ std::uint64_t SlicedSearch::step(std::uint64_t max_expansions) {
       if (ws.goal_stamp[u] == stamp_) relax(u, G_, ws.goal_length[u], 0);
       continue;
     }
-    // Taut successors only: a shortest path bends at u around u's hull, so it
-    // leaves with the hull on the side it arrived with, turning towards it. A
-    // successor w failing this has d(w) < g(u) + |uw| (the bend at u can be
-    // cut), so it is never on a shortest path through u, whichever of u's
-    // optimal parents was recorded: pruning it keeps A* exact.
-    const std::int8_t side = ws.arrive_side[u];
-    const std::uint32_t p = ws.parent[u];
-    const IPoint from = vertex_point(p);
-    const IPoint at = rm.node_point[u];
-    // The neighbours of the arrival side form one group, and in it the taut
-    // ones a prefix or a suffix (roadmap.cpp): find its bounds by bisection.
-    std::uint32_t b = rm.offsets[u], e = rm.offsets[u + 1];
-    if (side > 0) {
-      while (b < e && rm.depart_side[b] < 0) ++b;  // the right group comes first
-    } else {
-      while (e > b && rm.depart_side[e - 1] > 0) --e;
-    }
-    auto taut = [&](std::uint32_t k) { return orient(from, at, rm.node_point[rm.targets[k]]) * side >= 0; };
-    if (b < e) {
-      const bool first = taut(b), last = taut(e - 1);
-      if (!first && !last) {
-        b = e;
-      } else if (first != last) {
-        std::uint32_t lo = b, hi = e - 1;  // taut(lo) == first, taut(hi) == last
-        while (hi - lo > 1) {
-          const std::uint32_t mid = lo + (hi - lo) / 2;
-          (taut(mid) == first ? lo : hi) = mid;
-        }
-        if (first) {
-          e = hi;
-        } else {
-          b = hi;
-        }
-      }
-    }
+    // Taut successors only (taut_successors in roadmap_impl.h says why).
+    std::uint32_t b = 0, e = 0;
+    taut_successors(rm, u, vertex_point(us.parent), us.arrive_side, &b, &e);
     for (std::uint32_t k = b; k < e; ++k) relax(u, rm.targets[k], rm.lengths[k], rm.arrive_side[k]);
     if (ws.goal_stamp[u] == stamp_) relax(u, G_, ws.goal_length[u], 0);
     if (links_) relax_node_ends(u);
@@ -405,7 +414,7 @@ std::uint64_t SlicedSearch::step(std::uint64_t max_expansions) {
 
 void SlicedSearch::finish_found() {
   read_path(G_);
-  result_.length = ws_->g[G_];
+  result_.length = ws_->state[G_].g;
   result_.unsmoothed_length = result_.length;
   if (smooth_ && result_.path.size() > 2) smooth_path();
   finish(StatusCode::ok, nullptr);

@@ -6,6 +6,7 @@
 
 #include "expansion.h"
 #include "free_space.h"
+#include "landmarks.h"
 #include "navcore/world.h"
 #include "offmesh.h"
 #include "roadmap_impl.h"
@@ -22,13 +23,19 @@ struct SearchWorkspace::Impl {
   detail::SweepScratch sweep;
   detail::VisibilityMesh::Scratch expansion;
   std::vector<std::uint32_t> visible;
-  // Per node (roadmap nodes, then the virtual start and goal), valid when the
-  // node's stamp equals the current query's: no clearing between queries.
-  std::vector<double> g;
-  std::vector<std::uint32_t> parent;
-  std::vector<std::int8_t> arrive_side;  // side of the node's hull on the line it was reached along
-  std::vector<std::uint32_t> seen_stamp;
-  std::vector<std::uint32_t> closed_stamp;
+  // Per search vertex (roadmap nodes, then the virtual start and goal, then
+  // link ends), valid when its stamp equals the current query's: no clearing
+  // between queries. One record per vertex, so that relaxing an edge touches
+  // one cache line of the workspace, not five.
+  struct VertexState {
+    double g;                 // best known cost, valid when seen == stamp
+    double h;                 // the A* heuristic, computed once per query, valid when seen == stamp
+    std::uint32_t seen;       // stamp of the query that reached the vertex
+    std::uint32_t closed;     // stamp of the query that expanded it
+    std::uint32_t parent;     // predecessor on the best known path
+    std::int8_t arrive_side;  // side of the node's hull on the line it was reached along
+  };
+  std::vector<VertexState> state;
   std::vector<double> goal_length;  // length of the edge node -> goal, when goal_stamp matches
   std::vector<std::uint32_t> goal_stamp;
   std::vector<std::pair<std::uint32_t, double>> start_edges;
@@ -106,9 +113,9 @@ class SlicedSearch {
   // so reached by walking it may only take its link; an end in the open may
   // bend any way.
   std::uint32_t source_vertex() const { return S_; }
-  bool is_closed(std::uint32_t v) const { return ws_->closed_stamp[v] == stamp_; }
-  double cost(std::uint32_t v) const { return ws_->g[v]; }
-  std::uint32_t parent(std::uint32_t v) const { return ws_->parent[v]; }
+  bool is_closed(std::uint32_t v) const { return ws_->state[v].closed == stamp_; }
+  double cost(std::uint32_t v) const { return ws_->state[v].g; }
+  std::uint32_t parent(std::uint32_t v) const { return ws_->state[v].parent; }
   /// Reached from its parent by taking an off-mesh link (v is a link end).
   bool arrived_by_link(std::uint32_t v) const { return v >= G_ + 1 + end_total(); }
   std::uint32_t end_total() const { return links_ ? static_cast<std::uint32_t>(links_->end_count()) : 0; }
@@ -140,6 +147,8 @@ class SlicedSearch {
                            const SearchWorkspace::Impl::HeapItem& b);
   double heuristic(std::uint32_t v) const;
   void relax(std::uint32_t from, std::uint32_t to, double len, std::int8_t side);
+  /// Marks the source vertex reached at cost 0 and queues it.
+  void seed_source();
   void finish(StatusCode code, const char* message);
   void finish_found();
   void smooth_path();
@@ -160,6 +169,13 @@ class SlicedSearch {
   std::uint32_t closest_ = 0;  // partial results: the closed vertex nearest the goal
   double closest_distance_ = 0.0;
   ClosedListener* listener_ = nullptr;
+  // Landmark bounds (landmarks.h), when the roadmap has them and the search is
+  // an A* without off-mesh links: the landmarks whose distance to the goal is
+  // finite, and that distance.
+  const LandmarkTable* alt_ = nullptr;
+  unsigned alt_used_ = 0;
+  unsigned alt_index_[kMaxLandmarks] = {};
+  double alt_goal_[kMaxLandmarks] = {};
   std::uint64_t expanded_ = 0;
   PathResult result_;
 };

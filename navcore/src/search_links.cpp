@@ -129,9 +129,7 @@ void SlicedSearch::begin_tree(const Roadmap& roadmap, SearchWorkspace::Impl& wor
   direct_ = false;
   allow_partial_ = false;
   closest_ = S_;
-  ws.g[S_] = 0.0;
-  ws.seen_stamp[S_] = stamp_;
-  ws.heap.push_back({0.0, 0.0, S_});
+  seed_source();
 }
 
 void SlicedSearch::relax_start_extras() {
@@ -157,7 +155,7 @@ void SlicedSearch::relax_node_ends(std::uint32_t u) {
 }
 
 void SlicedSearch::note_closed(std::uint32_t u) {
-  if (listener_) listener_->closed(u, ws_->g[u]);
+  if (listener_) listener_->closed(u, ws_->state[u].g);
   if (allow_partial_) {
     const Vec2 p = vertex_world(u);
     const double d = std::hypot(p.x - result_.goal_used.x, p.y - result_.goal_used.y);
@@ -170,11 +168,11 @@ void SlicedSearch::note_closed(std::uint32_t u) {
 
 void SlicedSearch::read_path(std::uint32_t last) {
   std::size_t count = 1;
-  for (std::uint32_t v = last; v != S_; v = ws_->parent[v]) ++count;
+  for (std::uint32_t v = last; v != S_; v = ws_->state[v].parent) ++count;
   result_.path.resize(count);
   result_.links.clear();
   std::size_t index = count - 1;
-  for (std::uint32_t v = last;; v = ws_->parent[v], --index) {
+  for (std::uint32_t v = last;; v = ws_->state[v].parent, --index) {
     result_.path[index] = vertex_world(v);
     if (arrived_by_link(v)) result_.links.push_back({static_cast<std::uint32_t>(index - 1), link_of(v)});
     if (v == S_) break;
@@ -183,7 +181,7 @@ void SlicedSearch::read_path(std::uint32_t last) {
 }
 
 void SlicedSearch::finish_partial(StatusCode cause) {
-  double length = ws_->g[closest_];
+  double length = ws_->state[closest_].g;
   std::uint32_t via = closest_;
   if (closest_ < S_) {
     // A node's cost is that of the paths that go on past it (tangent to its
@@ -193,8 +191,8 @@ void SlicedSearch::finish_partial(StatusCode cause) {
     const IPoint p = rm_->node_point[closest_];
     const PointContext cp = fs_->classify(p);
     auto consider = [&](std::uint32_t from, double piece) {
-      if (from != closest_ && is_closed(from) && ws.g[from] + piece < length) {
-        length = ws.g[from] + piece;
+      if (from != closest_ && is_closed(from) && ws.state[from].g + piece < length) {
+        length = ws.state[from].g + piece;
         via = from;
       }
     };

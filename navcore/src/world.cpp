@@ -12,6 +12,7 @@
 #include "grid_trace.h"
 #include "grid_union.h"
 #include "incremental.h"
+#include "landmarks.h"
 #include "offmesh.h"
 #include "point_roadmap.h"
 #include "roadmap_impl.h"
@@ -548,6 +549,9 @@ Status NavWorld::roadmap(const RoadmapOptions& options, std::shared_ptr<const Ro
             : detail::build_roadmap(space, options, impl_->version, impl_->def.build_threads, &rm);
     if (!built) return built;
   }
+  rm->stats.landmarks_ms = detail::attach_landmarks(*rm, impl_->def.landmarks, impl_->def.build_threads);
+  rm->stats.landmarks = rm->landmarks ? rm->landmarks->count : 0;
+  rm->stats.graph_ms += rm->stats.landmarks_ms;
   rm->stats.free_space_ms = space_ms;
   auto roadmap = std::make_shared<const Roadmap>(std::move(rm));
   auto& list = impl_->roadmaps;

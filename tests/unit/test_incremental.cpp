@@ -247,10 +247,13 @@ TEST(Incremental, LocalGridUnionEqualsTheGlobalUnion) {
 TEST(Incremental, ConeRoadmapsAfterEditsEqualFreshWorlds) {
   std::mt19937 rng(91);
   for (int s = 0; s < 20; ++s) {
-    const std::optional<GridMap> grid = s % 2 == 0 ? std::optional<GridMap>(random_grid(rng)) : std::nullopt;
+    // Every other scene has a grid layer (a plain flag and value: GCC 12
+    // warns falsely about std::optional<GridMap> here).
+    const bool has_grid = s % 2 == 0;
+    const GridMap grid = has_grid ? random_grid(rng) : GridMap{};
     NavWorld world;
-    if (grid) {
-      ASSERT_TRUE(world.set_grid(*grid).is_ok());
+    if (has_grid) {
+      ASSERT_TRUE(world.set_grid(grid).is_ok());
     }
     std::vector<ObstacleId> live;
     for (int step = 0; step < 6; ++step) {
@@ -267,8 +270,8 @@ TEST(Incremental, ConeRoadmapsAfterEditsEqualFreshWorlds) {
         std::shared_ptr<const Roadmap> rm, ref;
         ASSERT_TRUE(world.roadmap(options, &rm).is_ok());
         NavWorld fresh;
-        if (grid) {
-          ASSERT_TRUE(fresh.set_grid(*grid).is_ok());
+        if (has_grid) {
+          ASSERT_TRUE(fresh.set_grid(grid).is_ok());
         }
         for (ObstacleId id : world.obstacle_ids())
           ASSERT_TRUE(fresh.add_obstacle(*world.obstacle(id)).is_ok());

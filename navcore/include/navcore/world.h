@@ -106,6 +106,12 @@ struct WorldDef {
   /// finer spacing follows the medial axis more closely through narrow gaps.
   /// [Units: world] [Limit: >= 0]
   double clearance_spacing = 0.0;
+  /// Landmarks per corner roadmap (visibility, theta, yao) for A*'s
+  /// heuristic: each is a node with its roadmap distance to every node (one
+  /// Dijkstra at build, 8 bytes per node), giving lower bounds that cut the
+  /// nodes A* expands where the straight line misleads. 0 = the Euclidean
+  /// heuristic alone. Paths are the same either way. [Limit: 0..16; more is 16]
+  unsigned landmarks = 8;
 };
 
 /// Opaque, generational obstacle handle. Zero is null. Stable while the
@@ -214,6 +220,10 @@ class Roadmap {
     /// Clearance roadmaps: the smallest distance from a roadmap edge to the
     /// free space's boundary, i.e. beyond the agent radius (0 for the others).
     double min_clearance = 0.0;
+    /// Landmarks kept for A* (WorldDef::landmarks) and the time their
+    /// distance tables took (included in graph_ms).
+    std::size_t landmarks = 0;
+    double landmarks_ms = 0.0;
   };
 
   ~Roadmap();

@@ -1,0 +1,104 @@
+// landmarks.cpp: choosing landmarks and computing their distance tables
+// (landmarks.h says why the bounds they give are admissible and consistent).
+#include "landmarks.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <thread>
+
+#include "parallel.h"
+#include "search.h"
+
+namespace navcore::detail {
+
+void roadmap_distances(const Roadmap::Impl& rm, std::uint32_t source, std::vector<double>& dist) {
+  const std::size_t n = rm.node_point.size();
+  dist.assign(n, std::numeric_limits<double>::infinity());
+  std::vector<std::uint8_t> closed(n, 0);
+  using Item = std::pair<double, std::uint32_t>;
+  std::vector<Item> heap;
+  heap.reserve(n);
+  auto reach = [&](std::uint32_t w, double d) {
+    if (closed[w] || d >= dist[w]) return;
+    dist[w] = d;
+    heap.push_back({d, w});
+    std::push_heap(heap.begin(), heap.end(), std::greater<Item>());
+  };
+  // The source is a path's start, not a bend: it is joined like a query
+  // start, to every node it sees (roadmap edges are tangent at both ends,
+  // and a path may leave its start in a direction no edge takes).
+  dist[source] = 0.0;
+  closed[source] = 1;
+  {
+    SearchWorkspace::Impl scratch;
+    std::vector<JoinEdge> joins;
+    const IPoint p = rm.node_point[source];
+    join_point(rm, scratch, p, rm.space->classify(p), joins);
+    for (const JoinEdge& j : joins) {
+      if (j.to != source) reach(j.to, j.length);
+    }
+  }
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), std::greater<Item>());
+    const auto [d, u] = heap.back();
+    heap.pop_back();
+    if (closed[u] || d > dist[u]) continue;
+    closed[u] = 1;
+    // Every edge, no taut pruning: that keeps only what can be on a path to
+    // a free goal, and these are distances to the nodes themselves.
+    for (std::uint32_t k = rm.offsets[u]; k < rm.offsets[u + 1]; ++k) reach(rm.targets[k], d + rm.lengths[k]);
+  }
+}
+
+double attach_landmarks(Roadmap::Impl& rm, unsigned count, unsigned threads) {
+  rm.landmarks.reset();
+  const std::size_t n = rm.node_point.size();
+  count = std::min(count, kMaxLandmarks);
+  if (count == 0 || n == 0 || rm.point_nodes) return 0.0;
+  const auto t0 = std::chrono::steady_clock::now();
+  // The extreme node in each of `count` directions around the nodes' centre.
+  double cx = 0.0, cy = 0.0;
+  for (const Vec2& p : rm.node_world) {
+    cx += p.x;
+    cy += p.y;
+  }
+  cx /= static_cast<double>(n);
+  cy /= static_cast<double>(n);
+  auto table = std::make_shared<LandmarkTable>();
+  for (unsigned k = 0; k < count; ++k) {
+    const double a = 2.0 * std::numbers::pi * k / count;
+    const double dx = std::cos(a), dy = std::sin(a);
+    std::uint32_t best = 0;
+    double best_dot = -std::numeric_limits<double>::infinity();
+    for (std::uint32_t v = 0; v < n; ++v) {
+      const double dot = (rm.node_world[v].x - cx) * dx + (rm.node_world[v].y - cy) * dy;
+      if (dot > best_dot) {
+        best_dot = dot;
+        best = v;
+      }
+    }
+    if (std::find(table->nodes.begin(), table->nodes.end(), best) == table->nodes.end())
+      table->nodes.push_back(best);
+  }
+  const auto m = static_cast<unsigned>(table->nodes.size());
+  std::vector<std::vector<double>> columns(m);
+  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  threads = std::min(threads, m);
+  run_on_threads(threads, [&](unsigned t) {
+    for (unsigned k = t; k < m; k += threads) roadmap_distances(rm, table->nodes[k], columns[k]);
+  });
+  table->count = m;
+  table->geodesic = rm.taut_pruning;  // visibility graphs: roadmap distance == geodesic distance
+  table->distance.resize(n * m);
+  for (std::size_t v = 0; v < n; ++v) {
+    for (unsigned k = 0; k < m; ++k) table->distance[v * m + k] = columns[k][v];
+  }
+  rm.stats.memory_bytes += table->memory_bytes();
+  rm.landmarks = std::move(table);
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace navcore::detail

@@ -1,0 +1,137 @@
+// test_landmarks.cpp: the landmark tables against a brute-force twin, and
+// A* with landmark bounds against A* without (same lengths, never more
+// expansions than Dijkstra).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <string>
+
+#include "cone_roadmap.h"
+#include "landmarks.h"
+#include "navcore/navcore.h"
+#include "random_grid.h"
+#include "roadmap_impl.h"
+
+namespace navcore {
+namespace {
+
+GraphSpec graph_of(int which) {
+  GraphSpec g;
+  if (which == 1) {
+    g.kind = GraphKind::theta;
+    g.cones = 8;
+  } else if (which == 2) {
+    g.kind = GraphKind::yao;
+    g.cones = 12;
+  }
+  return g;
+}
+
+// Each table entry is the landmark-to-node distance of a brute-force twin:
+// the landmark's point joined to every node by exact segment tests (the
+// query start's rule), then Floyd-Warshall over the roadmap's edges. On a
+// visibility roadmap it is never below the geodesic distance find_path gives.
+TEST(Landmarks, TablesEqualABruteForceShortestPath) {
+  for (std::uint32_t seed = 1; seed <= 10; ++seed) {
+    for (int which = 0; which < 2; ++which) {
+      const GridMap grid = test::random_grid(seed, 12, 30);
+      NavWorld world(WorldDef{.landmarks = 4}), plain(WorldDef{.landmarks = 0});
+      ASSERT_TRUE(world.set_grid(grid));
+      ASSERT_TRUE(plain.set_grid(grid));
+      RoadmapOptions options;
+      options.graph = graph_of(which);
+      std::shared_ptr<const Roadmap> rm;
+      ASSERT_TRUE(world.roadmap(options, &rm));
+      const auto& impl = rm->impl();
+      ASSERT_TRUE(impl.landmarks);
+      const detail::LandmarkTable& table = *impl.landmarks;
+      EXPECT_EQ(rm->stats().landmarks, table.count);
+      const detail::FreeSpace& fs = *impl.space;
+      const auto locs = fs.locations();
+      const std::size_t n = impl.node_point.size();
+      const double inf = std::numeric_limits<double>::infinity();
+      std::vector<double> d(n * n, inf);
+      for (std::size_t v = 0; v < n; ++v) {
+        d[v * n + v] = 0.0;
+        for (std::uint32_t k = impl.offsets[v]; k < impl.offsets[v + 1]; ++k)
+          d[v * n + impl.targets[k]] = std::min(d[v * n + impl.targets[k]], impl.lengths[k]);
+      }
+      for (std::size_t m = 0; m < n; ++m)
+        for (std::size_t a = 0; a < n; ++a)
+          for (std::size_t b = 0; b < n; ++b)
+            d[a * n + b] = std::min(d[a * n + b], d[a * n + m] + d[m * n + b]);
+      for (unsigned k = 0; k < table.count; ++k) {
+        const std::uint32_t source = table.nodes[k];
+        const detail::IPoint q = impl.node_point[source];
+        const detail::PointContext cq = fs.classify(q);
+        std::vector<double> expected(n, inf);
+        expected[source] = 0.0;
+        for (std::size_t w = 0; w < n; ++w) {
+          const std::uint32_t loc = impl.node_location[w];
+          const detail::IPoint dir = detail::sub(locs[loc].p, q);
+          if (w == source || !fs.direction_free(cq, dir) || !fs.segment_interior_clear_naive(q, locs[loc].p))
+            continue;
+          const bool joins = which == 0 ? fs.passes_through(loc, dir)
+                                        : detail::outside_hull(locs[loc], detail::IPoint{-dir.x, -dir.y});
+          if (!joins) continue;
+          const double first = detail::world_distance(q, locs[loc].p);
+          for (std::size_t v = 0; v < n; ++v) expected[v] = std::min(expected[v], first + d[w * n + v]);
+        }
+        for (std::size_t v = 0; v < n; ++v) {
+          const double got = table.distance[v * table.count + k];
+          const std::string where = "seed " + std::to_string(seed) + " graph " + std::to_string(which) +
+                                    " landmark " + std::to_string(k) + " node " + std::to_string(v);
+          if (std::isinf(expected[v])) {
+            EXPECT_TRUE(std::isinf(got)) << where;
+            continue;
+          }
+          EXPECT_NEAR(got, expected[v], 1e-9 * (1 + expected[v])) << where;
+          if (which == 0) {
+            PathQuery query;
+            query.start = impl.node_world[source];
+            query.goal = impl.node_world[v];
+            const PathResult r = plain.find_path(query, options);
+            ASSERT_EQ(r.status, StatusCode::ok) << where;
+            EXPECT_GE(got, r.length - 1e-9 * (1 + r.length)) << where;
+          }
+        }
+      }
+    }
+  }
+}
+
+// A* with landmark bounds returns the lengths of A* without them, on the
+// visibility graph and on spanners, and expands no more than Dijkstra.
+TEST(Landmarks, SearchLengthsEqualTheEuclideanSearch) {
+  std::mt19937 rng(7);
+  for (std::uint32_t seed = 1; seed <= 40; ++seed) {
+    const GridMap grid = test::random_grid(seed, 24, 35);
+    for (int which = 0; which < 3; ++which) {
+      NavWorld with_landmarks(WorldDef{.landmarks = 6}), plain(WorldDef{.landmarks = 0});
+      ASSERT_TRUE(with_landmarks.set_grid(grid));
+      ASSERT_TRUE(plain.set_grid(grid));
+      RoadmapOptions options;
+      options.graph = graph_of(which);
+      for (int i = 0; i < 40; ++i) {
+        PathQuery q;
+        q.start = {static_cast<double>(rng() % 25), static_cast<double>(rng() % 25)};
+        q.goal = {static_cast<double>(rng() % 25), static_cast<double>(rng() % 25)};
+        const PathResult a = with_landmarks.find_path(q, options);
+        const PathResult b = plain.find_path(q, options);
+        ASSERT_EQ(a.status, b.status) << "seed " << seed << " graph " << which << " query " << i;
+        if (a.status != StatusCode::ok) continue;
+        EXPECT_NEAR(a.length, b.length, 1e-9 * (1 + b.length))
+            << "seed " << seed << " graph " << which << " query " << i << " from (" << q.start.x << ", "
+            << q.start.y << ") to (" << q.goal.x << ", " << q.goal.y << ")";
+        q.algorithm = SearchAlgorithm::dijkstra;
+        const PathResult c = plain.find_path(q, options);
+        EXPECT_LE(a.expanded, c.expanded + 1) << "seed " << seed << " graph " << which << " query " << i;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace navcore
