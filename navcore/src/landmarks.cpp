@@ -91,10 +91,74 @@ double attach_landmarks(Roadmap::Impl& rm, unsigned count, unsigned threads) {
     for (unsigned k = t; k < m; k += threads) roadmap_distances(rm, table->nodes[k], columns[k]);
   });
   table->count = m;
-  table->geodesic = rm.taut_pruning;  // visibility graphs: roadmap distance == geodesic distance
   table->distance.resize(n * m);
   for (std::size_t v = 0; v < n; ++v) {
     for (unsigned k = 0; k < m; ++k) table->distance[v * m + k] = columns[k][v];
+  }
+  rm.stats.memory_bytes += table->memory_bytes();
+  rm.landmarks = std::move(table);
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double repair_landmarks(const Roadmap::Impl& old, Roadmap::Impl& rm) {
+  rm.landmarks.reset();
+  if (!old.landmarks || rm.point_nodes || rm.node_point.empty()) return 0.0;
+  const auto t0 = std::chrono::steady_clock::now();
+  const LandmarkTable& before = *old.landmarks;
+  const unsigned m = before.count;
+  const std::size_t n = rm.node_point.size();
+  const double inf = std::numeric_limits<double>::infinity();
+  auto table = std::make_shared<LandmarkTable>();
+  table->count = m;
+  table->nodes = before.nodes;
+  table->repairs = before.repairs + 1;
+  table->distance.assign(n * m, inf);
+  // Nodes are in location order, which is point order: match by merging.
+  for (std::size_t i = 0, j = 0; i < old.node_point.size() && j < n;) {
+    if (old.node_point[i] < rm.node_point[j]) {
+      ++i;
+    } else if (rm.node_point[j] < old.node_point[i]) {
+      ++j;
+    } else {
+      std::copy_n(&before.distance[i * m], m, &table->distance[j * m]);
+      ++i;
+      ++j;
+    }
+  }
+  // Lower every potential to min(P(w), P(u) + |uw|) until no edge is
+  // violated: a Dijkstra per landmark seeded at the violated edges' far ends
+  // (everything else keeps its value, so the work is local to the change).
+  using Item = std::pair<double, std::uint32_t>;
+  std::vector<Item> heap;
+  for (unsigned k = 0; k < m; ++k) {
+    auto P = [&](std::size_t v) -> double& { return table->distance[v * m + k]; };
+    heap.clear();
+    for (std::uint32_t u = 0; u < n; ++u) {
+      const double pu = P(u);
+      if (pu == inf) continue;
+      for (std::uint32_t e = rm.offsets[u]; e < rm.offsets[u + 1]; ++e) {
+        const std::uint32_t w = rm.targets[e];
+        if (pu + rm.lengths[e] < P(w)) {
+          P(w) = pu + rm.lengths[e];
+          heap.push_back({P(w), w});
+        }
+      }
+    }
+    std::make_heap(heap.begin(), heap.end(), std::greater<Item>());
+    while (!heap.empty()) {
+      std::pop_heap(heap.begin(), heap.end(), std::greater<Item>());
+      const auto [d, u] = heap.back();
+      heap.pop_back();
+      if (d > P(u)) continue;  // lowered again since
+      for (std::uint32_t e = rm.offsets[u]; e < rm.offsets[u + 1]; ++e) {
+        const std::uint32_t w = rm.targets[e];
+        if (d + rm.lengths[e] < P(w)) {
+          P(w) = d + rm.lengths[e];
+          heap.push_back({P(w), w});
+          std::push_heap(heap.begin(), heap.end(), std::greater<Item>());
+        }
+      }
+    }
   }
   rm.stats.memory_bytes += table->memory_bytes();
   rm.landmarks = std::move(table);

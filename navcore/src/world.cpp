@@ -549,7 +549,12 @@ Status NavWorld::roadmap(const RoadmapOptions& options, std::shared_ptr<const Ro
             : detail::build_roadmap(space, options, impl_->version, impl_->def.build_threads, &rm);
     if (!built) return built;
   }
-  rm->stats.landmarks_ms = detail::attach_landmarks(*rm, impl_->def.landmarks, impl_->def.build_threads);
+  // Landmarks: repaired from the previous roadmap's after an incremental
+  // update (local work), computed afresh after a full build.
+  rm->stats.landmarks_ms =
+      rm->stats.incremental && previous != nullptr
+          ? detail::repair_landmarks(previous->roadmap->impl(), *rm)
+          : detail::attach_landmarks(*rm, impl_->def.landmarks, impl_->def.build_threads);
   rm->stats.landmarks = rm->landmarks ? rm->landmarks->count : 0;
   rm->stats.graph_ms += rm->stats.landmarks_ms;
   rm->stats.free_space_ms = space_ms;

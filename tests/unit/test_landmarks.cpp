@@ -133,5 +133,102 @@ TEST(Landmarks, SearchLengthsEqualTheEuclideanSearch) {
   }
 }
 
+// After incremental updates the repaired potentials stay 1-Lipschitz on every
+// edge of the new roadmap (what admissibility needs, landmarks.h), and A*
+// with them returns the lengths of a world without landmarks.
+TEST(Landmarks, RepairedPotentialsStayValidThroughEdits) {
+  std::mt19937 rng(23);
+  auto obstacle = [&]() {
+    const double x = static_cast<double>(rng() % 30), y = static_cast<double>(rng() % 30);
+    const double w = 1.0 + static_cast<double>(rng() % 6), h = 1.0 + static_cast<double>(rng() % 6);
+    return ObstacleDef::make_polygon("box", {{x, y}, {x + w, y}, {x + w, y + h}, {x, y + h}});
+  };
+  int repaired = 0;
+  for (int scene = 0; scene < 8; ++scene) {
+    NavWorld world(WorldDef{.landmarks = 5}), plain(WorldDef{.landmarks = 0});
+    world.set_boundary({{0, 0}, {36, 0}, {36, 36}, {0, 36}});
+    plain.set_boundary({{0, 0}, {36, 0}, {36, 36}, {0, 36}});
+    std::vector<ObstacleId> live, plain_live;
+    for (int i = 0; i < 10; ++i) {
+      const ObstacleDef o = obstacle();
+      ObstacleId a, b;
+      ASSERT_TRUE(world.add_obstacle(o, &a));
+      ASSERT_TRUE(plain.add_obstacle(o, &b));
+      live.push_back(a);
+      plain_live.push_back(b);
+    }
+    std::shared_ptr<const Roadmap> rm;
+    ASSERT_TRUE(world.roadmap({}, &rm));
+    for (int step = 0; step < 12; ++step) {
+      const std::size_t i = rng() % live.size();
+      switch (rng() % 3) {
+        case 0: {  // remove
+          ASSERT_TRUE(world.remove_obstacle(live[i]));
+          ASSERT_TRUE(plain.remove_obstacle(plain_live[i]));
+          live.erase(live.begin() + static_cast<std::ptrdiff_t>(i));
+          plain_live.erase(plain_live.begin() + static_cast<std::ptrdiff_t>(i));
+          if (live.empty()) {
+            ObstacleId a, b;
+            const ObstacleDef o = obstacle();
+            ASSERT_TRUE(world.add_obstacle(o, &a));
+            ASSERT_TRUE(plain.add_obstacle(o, &b));
+            live.push_back(a);
+            plain_live.push_back(b);
+          }
+          break;
+        }
+        case 1: {  // move
+          const ObstacleDef o = obstacle();
+          ASSERT_TRUE(world.move_obstacle(live[i], o));
+          ASSERT_TRUE(plain.move_obstacle(plain_live[i], o));
+          break;
+        }
+        default: {  // add
+          const ObstacleDef o = obstacle();
+          ObstacleId a, b;
+          ASSERT_TRUE(world.add_obstacle(o, &a));
+          ASSERT_TRUE(plain.add_obstacle(o, &b));
+          live.push_back(a);
+          plain_live.push_back(b);
+        }
+      }
+      ASSERT_TRUE(world.roadmap({}, &rm));
+      const auto& impl = rm->impl();
+      ASSERT_TRUE(impl.landmarks);
+      const detail::LandmarkTable& table = *impl.landmarks;
+      if (rm->stats().incremental) {
+        EXPECT_GT(table.repairs, 0u);
+        ++repaired;
+      }
+      for (std::size_t u = 0; u < impl.node_point.size(); ++u) {
+        for (std::uint32_t e = impl.offsets[u]; e < impl.offsets[u + 1]; ++e) {
+          for (unsigned k = 0; k < table.count; ++k) {
+            const double pu = table.distance[u * table.count + k];
+            const double pw = table.distance[impl.targets[e] * table.count + k];
+            if (std::isinf(pu) || std::isinf(pw)) {
+              EXPECT_EQ(std::isinf(pu), std::isinf(pw)) << "scene " << scene << " step " << step;
+              continue;
+            }
+            EXPECT_LE(std::abs(pu - pw), impl.lengths[e] * (1 + 1e-12))
+                << "scene " << scene << " step " << step;
+          }
+        }
+      }
+      for (int q = 0; q < 30; ++q) {
+        PathQuery query;
+        query.start = {0.5 + static_cast<double>(rng() % 35), 0.5 + static_cast<double>(rng() % 35)};
+        query.goal = {0.5 + static_cast<double>(rng() % 35), 0.5 + static_cast<double>(rng() % 35)};
+        const PathResult a = world.find_path(query, {});
+        const PathResult b = plain.find_path(query, {});
+        ASSERT_EQ(a.status, b.status) << "scene " << scene << " step " << step << " query " << q;
+        if (a.status == StatusCode::ok) {
+          EXPECT_NEAR(a.length, b.length, 1e-9 * (1 + b.length)) << "scene " << scene << " step " << step;
+        }
+      }
+    }
+  }
+  EXPECT_GT(repaired, 40);  // the edits went through the incremental path
+}
+
 }  // namespace
 }  // namespace navcore
