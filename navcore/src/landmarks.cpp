@@ -53,20 +53,55 @@ void roadmap_distances(const Roadmap::Impl& rm, std::uint32_t source, std::vecto
   }
 }
 
+namespace {
+constexpr std::uint32_t kNoPart = 0xffffffffu;
+}  // namespace
+
 double attach_landmarks(Roadmap::Impl& rm, unsigned count, unsigned threads) {
   rm.landmarks.reset();
   const std::size_t n = rm.node_point.size();
   count = std::min(count, kMaxLandmarks);
   if (count == 0 || n == 0 || rm.point_nodes) return 0.0;
   const auto t0 = std::chrono::steady_clock::now();
-  // The extreme node in each of `count` directions around the nodes' centre.
-  double cx = 0.0, cy = 0.0;
-  for (const Vec2& p : rm.node_world) {
-    cx += p.x;
-    cy += p.y;
+  // The roadmap's largest connected part: landmarks elsewhere (an island
+  // at the map's edge) would bound nothing for most queries.
+  std::vector<std::uint32_t> part(n, kNoPart);
+  std::uint32_t largest = 0, largest_size = 0, parts = 0;
+  {
+    std::vector<std::uint32_t> stack;
+    for (std::uint32_t root = 0; root < n; ++root) {
+      if (part[root] != kNoPart) continue;
+      std::uint32_t size = 0;
+      part[root] = parts;
+      stack.assign(1, root);
+      while (!stack.empty()) {
+        const std::uint32_t u = stack.back();
+        stack.pop_back();
+        ++size;
+        for (std::uint32_t e = rm.offsets[u]; e < rm.offsets[u + 1]; ++e) {
+          const std::uint32_t w = rm.targets[e];
+          if (part[w] == kNoPart) {
+            part[w] = parts;
+            stack.push_back(w);
+          }
+        }
+      }
+      if (size > largest_size) {
+        largest_size = size;
+        largest = parts;
+      }
+      ++parts;
+    }
   }
-  cx /= static_cast<double>(n);
-  cy /= static_cast<double>(n);
+  // The extreme node of that part in each of `count` directions around its centre.
+  double cx = 0.0, cy = 0.0;
+  for (std::uint32_t v = 0; v < n; ++v) {
+    if (part[v] != largest) continue;
+    cx += rm.node_world[v].x;
+    cy += rm.node_world[v].y;
+  }
+  cx /= static_cast<double>(largest_size);
+  cy /= static_cast<double>(largest_size);
   auto table = std::make_shared<LandmarkTable>();
   for (unsigned k = 0; k < count; ++k) {
     const double a = 2.0 * std::numbers::pi * k / count;
@@ -74,6 +109,7 @@ double attach_landmarks(Roadmap::Impl& rm, unsigned count, unsigned threads) {
     std::uint32_t best = 0;
     double best_dot = -std::numeric_limits<double>::infinity();
     for (std::uint32_t v = 0; v < n; ++v) {
+      if (part[v] != largest) continue;
       const double dot = (rm.node_world[v].x - cx) * dx + (rm.node_world[v].y - cy) * dy;
       if (dot > best_dot) {
         best_dot = dot;

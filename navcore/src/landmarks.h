@@ -50,9 +50,9 @@ struct LandmarkTable {
   std::size_t memory_bytes() const { return nodes.capacity() * 4 + distance.capacity() * 8; }
 };
 
-/// Chooses up to `count` landmarks on the roadmap's periphery (the extreme
-/// nodes in `count` evenly spread directions around the nodes' centre, a good
-/// choice for ALT on planar maps) and computes their distance tables, one
+/// Chooses up to `count` landmarks on the periphery of the roadmap's largest
+/// connected part (its extreme nodes in `count` evenly spread directions
+/// around its centre, a good choice for ALT on planar maps) and computes their distance tables, one
 /// Dijkstra each, on up to `threads` threads. Leaves rm.landmarks null for
 /// count == 0, for roadmaps without nodes, and for point-node roadmaps.
 /// Returns the time taken in milliseconds.
