@@ -175,6 +175,21 @@ std::uint32_t VisibilityMesh::hint_for(IPoint q) const {
   return 0;
 }
 
+int VisibilityMesh::blocked_at(IPoint q) const {
+  if (!usable_ || std::abs(static_cast<double>(q.x)) >= kExactDoubleLimit ||
+      std::abs(static_cast<double>(q.y)) >= kExactDoubleLimit)
+    return -1;
+  const TriangleLocation where = locate_point(tri_, to_world(q), hint_for(q));
+  if (where.kind == TriangleLocation::Kind::inside) return free_[where.triangle] ? 0 : 1;
+  if (where.kind == TriangleLocation::Kind::on_edge && !tri_.constrained[where.edge]) {
+    // Labels spread across unconstrained edges, so both sides agree; check anyway.
+    const std::uint32_t twin = tri_.twins[where.edge];
+    if (twin == kNoIndex || free_[twin / 3] != free_[where.edge / 3]) return -1;
+    return free_[where.edge / 3] ? 0 : 1;
+  }
+  return -1;
+}
+
 std::size_t VisibilityMesh::memory_bytes() const {
   return tri_.points.capacity() * sizeof(Vec2) + tri_.triangles.capacity() * 4 + tri_.twins.capacity() * 4 +
          tri_.hull.capacity() * 4 + tri_.constrained.capacity() + tri_.inside.capacity() + free_.capacity() +

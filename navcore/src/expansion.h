@@ -71,6 +71,12 @@ class VisibilityMesh {
   bool visible_nodes_best_first(const FreeSpace& fs, IPoint q, Scratch& scratch,
                                 WindowVisitor& visitor) const;
 
+  /// Whether q, a point on no location and no boundary edge, lies in the
+  /// blocked region (1) or not (0), read off the triangle containing it (exact
+  /// point location); -1 when the mesh cannot tell (outside its hull, beyond
+  /// 2^53), and the caller falls back to ray-crossing parity.
+  int blocked_at(IPoint q) const;
+
   /// An open cone of directions, counter-clockwise from `right` to `left`,
   /// spanning less than 180 degrees.
   struct Cone {

@@ -152,9 +152,13 @@ class FreeSpace {
   const VisibilityMesh* mesh() const { return mesh_.get(); }
   void set_mesh(std::shared_ptr<const VisibilityMesh> mesh) { mesh_ = std::move(mesh); }
 
+  /// Whether p (on no location or boundary edge) is blocked, by ray-crossing
+  /// parity over the edge grid: classify's answer without a mesh, and the
+  /// brute-force twin of the mesh's answer in the tests.
+  bool point_blocked_by_parity(IPoint p) const;
+
  private:
   bool edge_blocks_segment(std::uint32_t e, IPoint a, IPoint b) const;
-  bool point_blocked_by_parity(IPoint p) const;
 
   bool bounded_ = false;
   std::vector<Location> locations_;  // sorted by point
