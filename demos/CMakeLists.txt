@@ -1,5 +1,6 @@
 # The `navcore` command line (CONTRACT.md §4-6) and the demos.
 if(NAVCORE_BUILD_IO)
+  add_subdirectory(movingai_bench)
   add_subdirectory(cli)
   add_subdirectory(game_loop)
 endif()

@@ -3,7 +3,12 @@
 //   navcore path --scene FILE [--graph visibility|theta:M|yao:M|clearance|gabriel|rng] [--radius R]
 //   navcore path --map FILE.map --scen FILE.scen [--lattice] [...]
 //
-// prints one JSON object a line, one per query, in input order. Exit status:
+// prints one JSON object a line, one per query, in input order.
+//
+//   navcore bench [--movingai DIR] [--maps dao/arena2,...] [--systems navcore,theta:12]
+//                 [--max-queries N] [--csv FILE] [--threads T]
+//
+// prints the Moving AI benchmark tables (docs/benchmarks.md) in Markdown. Exit status:
 // 0 when the input was read, 2 for an input or usage error (one line on
 // stderr naming the file and the item), 1 for anything else (out of memory,
 // output failure). Each subcommand is a pair add_X_command / run_X; main only
@@ -14,6 +19,7 @@
 #include <csignal>
 #include <cstdio>
 #include <exception>
+#include <fstream>
 #include <memory>
 #include <new>
 #include <string>
@@ -22,6 +28,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "movingai_bench.h"
 #include "navcore/cone_spanner.h"
 #include "navcore/delaunay.h"
 #include "navcore/io/json_write.h"
@@ -359,6 +366,90 @@ int run_run(const RunOptions& o) {
   return kExitOk;
 }
 
+// ---- bench (issue 8: the Moving AI benchmark table) -------------------------
+
+struct BenchOptions {
+  std::string movingai = "../shared/movingai";
+  std::string maps = navcore::movingai_bench::kAllMaps;
+  std::string systems = "navcore,theta:8,theta:12,theta:16";
+  std::size_t max_queries = static_cast<std::size_t>(-1);
+  std::string csv;
+  unsigned threads = 1;
+};
+
+CLI::App* add_bench_command(CLI::App& app, BenchOptions* o) {
+  CLI::App* cmd = app.add_subcommand(
+      "bench", "Time navcore's roadmaps on Moving AI maps (lattice convention) against the optimal lengths");
+  cmd->add_option("--movingai", o->movingai,
+                  "Moving AI folder (suites, .scen files, reference/polyanya-lengths/)")
+      ->capture_default_str();
+  cmd->add_option("--maps", o->maps, "Maps, comma-separated, as suite/name (dao/arena2,sc1/Aurora)")
+      ->capture_default_str();
+  cmd->add_option("--systems", o->systems,
+                  "navcore (the visibility graph; also: visibility) and theta:M, comma-separated")
+      ->capture_default_str();
+  cmd->add_option("--max-queries", o->max_queries, "The first N scenarios of each map")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--csv", o->csv, "Write one line per query to this file");
+  cmd->add_option("--threads", o->threads, "Roadmap build threads (0: all cores)")->capture_default_str();
+  return cmd;
+}
+
+int run_bench(const BenchOptions& o) {
+  namespace mb = navcore::movingai_bench;
+  std::vector<navcore::GraphSpec> systems;
+  std::vector<std::string> others;
+  if (navcore::Status s = mb::parse_systems(o.systems, &systems, &others); !s) {
+    return input_error("--systems: " + s.message);
+  }
+  if (!others.empty()) {
+    return input_error("--systems: \"" + others.front() +
+                       "\" is not a navcore system (navcore, visibility, theta:M; the Detour rows are "
+                       "tests/bench/bench_detour_movingai's)");
+  }
+  if (systems.empty()) return input_error("--systems: no system");
+  // Every map is read before the first is timed, so that a bad name fails at once.
+  std::vector<mb::MapCase> maps;
+  for (const std::string& m : mb::split_list(o.maps)) {
+    mb::MapCase mc;
+    if (navcore::Status s = mb::load_map_case(o.movingai, m, o.max_queries, &mc); !s) {
+      return input_error(s.message);
+    }
+    maps.push_back(std::move(mc));
+  }
+  if (maps.empty()) return input_error("--maps: no map");
+  std::ofstream csv;
+  if (!o.csv.empty()) {
+    csv.open(o.csv);
+    if (!csv) return input_error(o.csv + ": cannot write");
+    mb::write_csv_header(csv);
+  }
+  mb::Report report(stdout);
+  report.print_preamble();
+  report.print_header();
+  std::vector<std::string> problems;
+  for (mb::MapCase& mc : maps) {
+    std::vector<mb::SystemRun> runs;
+    mb::run_navcore_systems(mc, systems, o.threads, nullptr, &runs);
+    for (std::string& p : mb::record_map(report, csv.is_open() ? &csv : nullptr, mc, runs)) {
+      problems.push_back(std::move(p));
+    }
+    mc = mb::MapCase{};  // done with its grid and queries
+  }
+  report.print_stretch_table();
+  report.print_targets_table();
+  if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    std::fprintf(stderr, "navcore: cannot write the output\n");
+    return kExitFailure;
+  }
+  if (csv.is_open() && !csv.flush()) {
+    std::fprintf(stderr, "navcore: %s: cannot write\n", o.csv.c_str());
+    return kExitFailure;
+  }
+  for (const std::string& p : problems) std::fprintf(stderr, "navcore: bench: %s\n", p.c_str());
+  return problems.empty() ? kExitOk : kExitFailure;
+}
+
 // ---- main ---------------------------------------------------------------
 
 int run(int argc, char** argv) {
@@ -370,6 +461,8 @@ int run(int argc, char** argv) {
   CLI::App* graph_cmd = add_graph_command(app, &graph_options);
   RunOptions run_options;
   CLI::App* run_cmd = add_run_command(app, &run_options);
+  BenchOptions bench_options;
+  CLI::App* bench_cmd = add_bench_command(app, &bench_options);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -379,6 +472,7 @@ int run(int argc, char** argv) {
   if (path_cmd->parsed()) return run_path(path_options);
   if (graph_cmd->parsed()) return run_graph(graph_options);
   if (run_cmd->parsed()) return run_run(run_options);
+  if (bench_cmd->parsed()) return run_bench(bench_options);
   return input_error("no subcommand (try --help)");
 }
 

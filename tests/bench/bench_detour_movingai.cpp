@@ -3,8 +3,10 @@
 // the Moving AI maps in ../shared/movingai/, lattice convention (CONTRACT.md
 // §2: a scenario's start and goal are the grid points (x, y)).
 //
-// Systems (--systems):
+// Systems (--systems, default all, in this order):
 //   navcore          NavWorld::set_grid + roadmap() (visibility), find_path per query.
+//   theta:M          the same with a Θ_M roadmap (RoadmapOptions::graph), each
+//                    query with PathQuery::smooth (raw and smoothed lengths).
 //   detour           a navmesh built from the same grid (below), then per query
 //                    findNearestPoly x2 + findPath + findStraightPath.
 //   detour-anyangle  the same navmesh, initSlicedFindPath(DT_FINDPATH_ANY_ANGLE)
@@ -44,16 +46,22 @@
 // Point location: findNearestPoly with half extents (0.1, 2, 0.1); a lattice
 // point is a poly corner, so a nearest point away from it counts as "snapped".
 //
+// navcore's rows, their tables (main, theta stretch, issue 8's targets), the
+// join / search split and the CSV come from demos/movingai_bench, shared with
+// `navcore bench`; this file adds the Detour rows.
+//
 // Timing: process CPU time (fair on a shared machine; every system runs on one
 // thread, navcore's build too unless --threads says otherwise) and wall time,
 // per query around the query alone, point location included. Lengths are
 // compared to reference/polyanya-lengths/MAP.csv (the exact Euclidean optimum).
 //
 //   bench_detour_movingai [--movingai DIR] [--maps dao/arena2,...] [--max-queries N]
-//                         [--systems navcore,detour,detour-anyangle] [--csv FILE] [--threads T]
+//                         [--systems navcore,theta:8,theta:12,theta:16,detour,detour-anyangle]
+//                         [--csv FILE] [--threads T]
 //                         [--tile N,M,...] [--spans-per-cell K] [--partition watershed|monotone|layers]
 //
-// --csv rows: map,system,index,status,length,reference,micros (CPU),wall_micros.
+// --csv rows: map,system,index,status,length,reference,micros (CPU),wall_micros,
+// smoothed_length,join_micros,search_micros (the last three navcore only).
 // Detour statuses other than "found": no_poly, snapped, find_failed, partial
 // (DT_PARTIAL_RESULT: goal not reached), path_buffer, straight_failed,
 // straight_partial (findStraightPath stopped early: with any-angle corridors
@@ -96,76 +104,10 @@ namespace {
 
 using namespace navcore;
 
-// ---------------------------------------------------------------- timing
-
-double cpu_micros_now() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
-}
-
-struct Stopwatch {
-  double cpu0 = cpu_micros_now();
-  std::chrono::steady_clock::time_point wall0 = std::chrono::steady_clock::now();
-  double cpu_us() const { return cpu_micros_now() - cpu0; }
-  double wall_us() const {
-    return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - wall0).count();
-  }
-};
-
-/// Median cost of one empty Stopwatch interval (both clocks read), in CPU µs:
-/// what every per-query time includes on top of the query.
-double timer_overhead_us() {
-  std::vector<double> v;
-  for (int i = 0; i < 1001; ++i) {
-    const Stopwatch w;
-    v.push_back(w.cpu_us());
-  }
-  std::nth_element(v.begin(), v.begin() + 500, v.end());
-  return v[500];
-}
-
-using navcore::bench::percentile;
-
-double mean(const std::vector<double>& v) {
-  double s = 0;
-  for (double x : v) s += x;
-  return v.empty() ? 0 : s / static_cast<double>(v.size());
-}
-
-// ---------------------------------------------------------------- results
-
-/// What one query gave. `found` means a complete path from the query's own
-/// start to its own goal; every other status is a failure.
-struct Outcome {
-  std::string status = "found";
-  double length = 0;
-  double cpu_us = 0;
-  double wall_us = 0;
-};
-
-/// One table row: one system on one map.
-struct SystemRun {
-  std::string system;
-  std::string size;  ///< "N nodes" / "N polys, T tiles"
-  std::string note;  ///< build remarks (coverage, tile size)
-  bool built = false;
-  double prep_cpu_ms = 0, prep_wall_ms = 0;
-  std::size_t memory_bytes = 0;
-  std::vector<Outcome> outcomes;
-};
-
-struct Query {
-  Vec2 start, goal;
-  double reference = 0;  ///< exact optimum (Polyanya), lattice convention
-};
-
-/// Scenario indices where navcore's verified-valid path is shorter than the
-/// published reference (the reference is not optimal there).
-bool known_reference_not_optimal(const std::string& map, std::size_t index) {
-  static const std::set<std::size_t> orz100d{373, 1996, 2211, 2216};
-  return map == "orz100d" && orz100d.count(index) != 0;
-}
+using movingai_bench::Outcome;
+using movingai_bench::Query;
+using movingai_bench::Stopwatch;
+using movingai_bench::SystemRun;
 
 // ---------------------------------------------------------------- Recast/Detour
 
@@ -625,148 +567,13 @@ void run_detour(const GridMap& grid, const RecastSettings& settings, const std::
   }
 }
 
-// ---------------------------------------------------------------- navcore
-
-void run_navcore(const GridMap& grid, const std::vector<Query>& queries, unsigned threads,
-                 std::vector<SystemRun>* runs) {
-  SystemRun r;
-  r.system = "navcore";
-  WorldDef def;
-  def.build_threads = threads;
-  NavWorld world(def);
-  std::shared_ptr<const Roadmap> rm;
-  const Stopwatch watch;
-  Status st = world.set_grid(grid);
-  if (st) st = world.roadmap({}, &rm);
-  r.prep_cpu_ms = watch.cpu_us() / 1000.0;
-  r.prep_wall_ms = watch.wall_us() / 1000.0;
-  if (!st) {
-    std::fprintf(stderr, "  navcore: %s\n", st.message.c_str());
-    runs->push_back(std::move(r));
-    return;
-  }
-  r.built = true;
-  const auto& s = rm->stats();
-  r.memory_bytes = s.memory_bytes;
-  r.size = std::to_string(s.nodes) + " nodes, " + std::to_string(s.edges) + " edges";
-  std::fprintf(stderr, "  navcore: %s, %.1f ms\n", r.size.c_str(), r.prep_wall_ms);
-  SearchWorkspace ws;
-  r.outcomes.reserve(queries.size());
-  for (const Query& q : queries) {
-    const PathQuery pq{q.start, q.goal};
-    const Stopwatch qw;
-    const PathResult res = find_path(*rm, ws, pq);
-    Outcome o;
-    o.cpu_us = qw.cpu_us();
-    o.wall_us = qw.wall_us();
-    o.status = to_string(res.status);
-    o.length = res.length;
-    r.outcomes.push_back(std::move(o));
-  }
-  runs->push_back(std::move(r));
-}
-
-// ---------------------------------------------------------------- report
-
-struct Summary {
-  double mean = 0, median = 0, p99 = 0, wall_median = 0;
-  double ratio_mean = 0, ratio_max = 0;
-  std::size_t found = 0, differ = 0, ref_not_optimal = 0;
-  std::string failures;
-};
-
-Summary summarize(const std::string& map, const SystemRun& r, const std::vector<Query>& queries) {
-  Summary s;
-  std::vector<double> cpu, wall, ratios;
-  std::vector<std::pair<std::string, std::size_t>> fails;
-  for (std::size_t i = 0; i < r.outcomes.size(); ++i) {
-    const Outcome& o = r.outcomes[i];
-    cpu.push_back(o.cpu_us);
-    wall.push_back(o.wall_us);
-    if (o.status != "found") {
-      auto it = std::find_if(fails.begin(), fails.end(), [&](const auto& f) { return f.first == o.status; });
-      if (it == fails.end())
-        fails.emplace_back(o.status, 1);
-      else
-        ++it->second;
-      continue;
-    }
-    ++s.found;
-    const double ref = queries[i].reference;
-    ratios.push_back(ref > 0 ? o.length / ref : (o.length == 0 ? 1.0 : INFINITY));
-    const double tol = 1e-6 * std::max(ref, 1.0);
-    if (o.length < ref - tol && known_reference_not_optimal(map, i))
-      ++s.ref_not_optimal;
-    else if (std::fabs(o.length - ref) > tol)
-      ++s.differ;
-  }
-  s.mean = mean(cpu);
-  s.median = percentile(cpu, 0.5);
-  s.p99 = percentile(cpu, 0.99);
-  s.wall_median = percentile(wall, 0.5);
-  s.ratio_mean = mean(ratios);
-  s.ratio_max = ratios.empty() ? 0 : *std::max_element(ratios.begin(), ratios.end());
-  for (const auto& [name, n] : fails) {
-    if (!s.failures.empty()) s.failures += ", ";
-    s.failures += name + " " + std::to_string(n);
-  }
-  if (s.failures.empty()) s.failures = "0";
-  return s;
-}
-
-void print_header() {
-  std::printf(
-      "| map | system | size | prep ms | memory KiB | queries | mean us | median us | p99 us | wall median "
-      "us | "
-      "ratio mean | ratio max | > 1e-6 | ref not optimal | failures |\n");
-  std::printf("|---|---|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|---|\n");
-}
-
-void print_row(const std::string& map, const SystemRun& r, const Summary& s) {
-  if (!r.built) {
-    std::printf("| %s | %s | build failed | | | | | | | | | | | | |\n", map.c_str(), r.system.c_str());
-    return;
-  }
-  std::printf(
-      "| %s | %s | %s | %.1f | %.0f | %zu | %.1f | %.1f | %.1f | %.1f | %.6f | %.6f | %zu | %zu | %s |\n",
-      map.c_str(), r.system.c_str(), r.size.c_str(), r.prep_cpu_ms,
-      static_cast<double>(r.memory_bytes) / 1024.0, r.outcomes.size(), s.mean, s.median, s.p99, s.wall_median,
-      s.ratio_mean, s.ratio_max, s.differ, s.ref_not_optimal, s.failures.c_str());
-  std::fflush(stdout);
-}
-
-bool load_reference(const std::string& path, std::vector<double>* out) {
-  std::ifstream in(path);
-  if (!in) return false;
-  std::string line;
-  std::getline(in, line);  // index;polyanya_length;scen_octile
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    const std::size_t a = line.find(';');
-    const std::size_t b = line.find(';', a + 1);
-    if (a == std::string::npos) return false;
-    const std::size_t index = std::stoul(line.substr(0, a));
-    if (out->size() <= index) out->resize(index + 1, -1.0);
-    (*out)[index] = std::stod(line.substr(a + 1, b == std::string::npos ? std::string::npos : b - a - 1));
-  }
-  return true;
-}
-
-std::vector<std::string> split(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ','))
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
+  namespace mb = navcore::movingai_bench;
   std::string dir = navcore::bench::movingai_dir();
-  std::string maps = navcore::bench::kAllMaps;
-  std::string systems = "navcore,detour,detour-anyangle";
+  std::string maps = mb::kAllMaps;
+  std::string systems = "navcore,theta:8,theta:12,theta:16,detour,detour-anyangle";
   std::size_t max_queries = static_cast<std::size_t>(-1);
   std::string csv_path;
   unsigned threads = 1;
@@ -788,7 +595,7 @@ int main(int argc, char** argv) {
       threads = static_cast<unsigned>(std::stoul(next()));
     } else if (a == "--tile") {
       settings.tile_sizes.clear();
-      for (const std::string& t : split(next())) settings.tile_sizes.push_back(std::stoi(t));
+      for (const std::string& t : mb::split_list(next())) settings.tile_sizes.push_back(std::stoi(t));
     } else if (a == "--spans-per-cell") {
       settings.spans_per_cell = std::max(1, std::stoi(next()));
     } else if (a == "--partition") {
@@ -808,23 +615,27 @@ int main(int argc, char** argv) {
     } else {
       std::fprintf(stderr,
                    "usage: %s [--movingai DIR] [--maps a,b] [--max-queries N] [--systems "
-                   "navcore,detour,detour-anyangle] [--csv FILE] [--threads T] [--tile N,M,...] "
+                   "navcore,theta:M,...,detour,detour-anyangle] [--csv FILE] [--threads T] [--tile N,M,...] "
                    "[--spans-per-cell K] [--partition "
                    "watershed|monotone|layers]\n",
                    argv[0]);
       return 2;
     }
   }
-  bool want_navcore = false, want_detour = false, want_any = false;
-  for (const std::string& s : split(systems)) {
-    if (s == "navcore")
-      want_navcore = true;
-    else if (s == "detour")
+  std::vector<navcore::GraphSpec> navcore_systems;  // in the order given
+  std::vector<std::string> others;
+  if (Status st = mb::parse_systems(systems, &navcore_systems, &others); !st) {
+    std::fprintf(stderr, "--systems: %s\n", st.message.c_str());
+    return 2;
+  }
+  bool want_detour = false, want_any = false;
+  for (const std::string& s : others) {
+    if (s == "detour") {
       want_detour = true;
-    else if (s == "detour-anyangle")
+    } else if (s == "detour-anyangle") {
       want_any = true;
-    else {
-      std::fprintf(stderr, "unknown system '%s' (navcore, detour, detour-anyangle)\n", s.c_str());
+    } else {
+      std::fprintf(stderr, "unknown system '%s' (navcore, theta:M, detour, detour-anyangle)\n", s.c_str());
       return 2;
     }
   }
@@ -835,63 +646,37 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "cannot write %s\n", csv_path.c_str());
       return 1;
     }
-    csv << "map,system,index,status,length,reference,micros,wall_micros\n";
-    csv.precision(17);
+    mb::write_csv_header(csv);
   }
-  std::printf(
-      "Lattice convention; times are process CPU time (wall median separate), one thread; "
-      "timer overhead %.2f us per query.\n\n",
-      timer_overhead_us());
-  print_header();
+  mb::Report report(stdout);
+  report.print_preamble();
+  report.print_header();
   int exit_code = 0;
   std::vector<std::string> notes;  // one line per map: how the navmesh came out
-  for (const std::string& m : split(maps)) {
-    const std::string name = m.substr(m.find('/') + 1);
-    const std::string path = dir + "/" + m + ".map";
-    GridMap grid;
-    std::vector<io::Scenario> scen;
-    std::vector<double> ref;
-    if (Status st = io::load_movingai_map(path, &grid); !st) {
+  for (const std::string& m : mb::split_list(maps)) {
+    mb::MapCase mc;
+    if (Status st = mb::load_map_case(dir, m, max_queries, &mc); !st) {
       std::fprintf(stderr, "%s\n", st.message.c_str());
       exit_code = 1;
       continue;
     }
-    if (Status st = io::load_movingai_scen(path + ".scen", &scen); !st) {
-      std::fprintf(stderr, "%s\n", st.message.c_str());
-      exit_code = 1;
-      continue;
-    }
-    const std::string ref_path = dir + "/reference/polyanya-lengths/" + name + ".csv";
-    if (!load_reference(ref_path, &ref) || ref.size() < scen.size()) {
-      std::fprintf(stderr, "%s: missing or short reference\n", ref_path.c_str());
-      exit_code = 1;
-      continue;
-    }
-    std::vector<Query> queries;
-    for (std::size_t i = 0; i < scen.size() && i < max_queries; ++i) {
-      queries.push_back({io::scenario_start(scen[i], true), io::scenario_goal(scen[i], true), ref[i]});
-    }
-    std::fprintf(stderr, "%s: %dx%d, %zu queries\n", name.c_str(), grid.width, grid.height, queries.size());
+    const std::string& name = mc.name;
+    std::fprintf(stderr, "%s: %dx%d, %zu queries\n", name.c_str(), mc.grid.width, mc.grid.height,
+                 mc.queries.size());
     std::vector<SystemRun> runs;
-    if (want_navcore) run_navcore(grid, queries, threads, &runs);
-    if (want_detour || want_any) run_detour(grid, settings, queries, want_detour, want_any, &runs);
-    for (const SystemRun& r : runs) {
-      const Summary s = summarize(name, r, queries);
-      print_row(name, r, s);
-      if (r.system == "navcore" && r.built && (s.differ != 0 || s.found != r.outcomes.size())) exit_code = 1;
-      if (csv.is_open()) {
-        for (std::size_t i = 0; i < r.outcomes.size(); ++i) {
-          const Outcome& o = r.outcomes[i];
-          csv << name << ',' << r.system << ',' << i << ',' << o.status << ',' << o.length << ','
-              << queries[i].reference << ',' << o.cpu_us << ',' << o.wall_us << '\n';
-        }
-      }
+    mb::run_navcore_systems(mc, navcore_systems, threads, stderr, &runs);
+    if (want_detour || want_any) run_detour(mc.grid, settings, mc.queries, want_detour, want_any, &runs);
+    for (const std::string& problem : mb::record_map(report, csv.is_open() ? &csv : nullptr, mc, runs)) {
+      std::fprintf(stderr, "%s\n", problem.c_str());
+      exit_code = 1;
     }
     for (const SystemRun& r : runs) {
       const bool first_detour_row = r.system == "detour" || (r.system == "detour-anyangle" && !want_detour);
       if (r.built && first_detour_row) notes.push_back(name + ": " + r.note);
     }
   }
+  report.print_stretch_table();
+  report.print_targets_table();
   if (!notes.empty()) {
     std::printf("\nDetour navmeshes:\n\n");
     for (const std::string& n : notes) std::printf("- %s\n", n.c_str());

@@ -12,6 +12,7 @@
 
 #include <time.h>
 
+#include "movingai_bench.h"
 #include "navcore/types.h"
 #include "navcore/world.h"
 
@@ -32,9 +33,7 @@ inline std::string movingai_dir() {
 }
 
 /// Every shared map, smallest suites first.
-inline constexpr const char* kAllMaps =
-    "dao/arena,dao/arena2,dao/den520d,dao/hrt201n,dao/lak303d,dao/brc202d,dao/orz100d,bgmaps/AR0011SR,"
-    "rooms/32room_000,sc1/Caldera,gppc-maze/maze-400-4,sc1/Aurora";
+inline constexpr const char* kAllMaps = movingai_bench::kAllMaps;
 
 /// A coordinate on navcore's fixed-point grid (2^-31), so that every system
 /// sees exactly the same points.
@@ -60,14 +59,7 @@ inline std::vector<Vec2> make_points(int distribution, std::size_t n, std::uint6
   return pts;
 }
 
-/// The q-quantile (0 <= q <= 1) by nearest rank; 0 for no values.
-inline double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const std::size_t k =
-      std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5));
-  return v[k];
-}
+using movingai_bench::percentile;
 
 // A square world of side L with k random axis-aligned rectangles and rotated
 // triangles (overlaps allowed: they are merged), queries between random free points.

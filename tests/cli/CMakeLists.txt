@@ -62,6 +62,24 @@ if(EXISTS ${NAVCORE_MOVINGAI_DIR}/dao/arena.map)
     --scen ${NAVCORE_MOVINGAI_DIR}/dao/arena.map.scen --lattice --no-path LINES 160 NO_PATH)
 endif()
 navcore_cli_test(NAME help EXIT 0 ARGS path --help STDOUT "--scene")
+# navcore bench (issue 8) on the first 20 scenarios of dao/arena: the rows of
+# every default system in order, 20 queries each, the visibility row's
+# "> 1e-6", "ref not optimal" and "failures" all 0, then the stretch and
+# target tables. CMake's regex has no {n}, hence the repeated cells.
+if(EXISTS ${NAVCORE_MOVINGAI_DIR}/dao/arena.map AND EXISTS ${NAVCORE_MOVINGAI_DIR}/reference/polyanya-lengths/arena.csv)
+  set(cell "[^|]*\\|")
+  string(REPEAT "${cell}" 10 ten_cells)
+  navcore_cli_test(NAME bench.arena EXIT 0 ARGS bench --movingai ${NAVCORE_MOVINGAI_DIR} --maps dao/arena
+    --max-queries 20 STDOUT "\\| arena \\| navcore \\| [0-9]+ nodes, [0-9]+ edges \\|${cell}${cell} 20 \\|${ten_cells} 0 \\| 0 \\| 0 \\|.*\\| arena \\| theta:8 \\|.*\\| arena \\| theta:12 \\|.*\\| arena \\| theta:16 \\|.*smoothed p99.*issue 8's targets")
+  navcore_cli_test(NAME bench.csv EXIT 0 ARGS bench --movingai ${NAVCORE_MOVINGAI_DIR} --maps dao/arena
+    --max-queries 3 --systems theta:12 --csv ${CMAKE_CURRENT_BINARY_DIR}/bench_arena.csv STDOUT "\\| arena \\| theta:12 \\|")
+  navcore_cli_test(NAME bench.missing_map EXIT 2 ARGS bench --movingai ${NAVCORE_MOVINGAI_DIR} --maps dao/none
+    STDERR "none.map: cannot open")
+  navcore_cli_test(NAME bench.detour_is_not_here EXIT 2 ARGS bench --movingai ${NAVCORE_MOVINGAI_DIR} --systems detour
+    STDERR "\"detour\" is not a navcore system")
+  navcore_cli_test(NAME bench.bad_theta EXIT 2 ARGS bench --movingai ${NAVCORE_MOVINGAI_DIR} --systems theta:1
+    STDERR "--systems: graph \"theta:1\"")
+endif()
 # Clearance and waypoint roadmaps (--graph clearance|gabriel|rng): the same
 # statuses as the visibility graph on rooms.json; the sample level's waypoints.
 navcore_cli_test(NAME rooms.clearance EXIT 0 ARGS path --scene ${rooms} --graph clearance
