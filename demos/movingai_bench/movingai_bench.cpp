@@ -197,6 +197,17 @@ Status run_navcore(const GridMap& grid, const std::vector<Query>& queries, const
     const bool same_smoothed = !smooth || sliced.smoothed_length == o.smoothed_length;
     if (sliced.status != o.status || sliced.length != o.length || !same_smoothed) ++r.split_mismatches;
   }
+
+  // Spanners: the query once more without smoothing, to show what smoothing
+  // costs. The roadmap path is the same one.
+  for (std::size_t i = 0; smooth && i < queries.size(); ++i) {
+    const PathQuery pq{queries[i].start, queries[i].goal};
+    const double t0 = cpu_micros_now();
+    const PathResult res = find_path(*rm, ws, pq);
+    Outcome& o = r.outcomes[i];
+    o.raw_us = cpu_micros_now() - t0;
+    if (to_string(res.status) != o.status || res.length != o.length) ++r.split_mismatches;
+  }
   return Status::success();
 }
 
@@ -238,7 +249,8 @@ std::vector<std::string> record_map(Report& report, std::ostream* csv, const Map
     const std::string what = map.name + " " + r.system + ": ";
     if (!r.built) problems.push_back(what + "no roadmap: " + r.note);
     if (r.split_mismatches != 0)
-      problems.push_back(what + std::to_string(r.split_mismatches) + " sliced runs differ from find_path");
+      problems.push_back(what + std::to_string(r.split_mismatches) +
+                         " sliced or unsmoothed runs differ from find_path");
     if (r.system == "navcore" && r.built && s.found != r.outcomes.size())
       problems.push_back(what + std::to_string(r.outcomes.size() - s.found) + " queries not found");
     if (r.system == "navcore" && s.differ != 0)
@@ -252,7 +264,7 @@ std::vector<std::string> record_map(Report& report, std::ostream* csv, const Map
 
 Summary summarize(const std::string& map, const SystemRun& run, const std::vector<Query>& queries) {
   Summary s;
-  std::vector<double> cpu, wall, join, search, ratios, smoothed;
+  std::vector<double> cpu, wall, join, search, raw_cpu, ratios, smoothed;
   std::vector<std::pair<std::string, std::size_t>> fails;
   for (std::size_t i = 0; i < run.outcomes.size(); ++i) {
     const Outcome& o = run.outcomes[i];
@@ -260,6 +272,7 @@ Summary summarize(const std::string& map, const SystemRun& run, const std::vecto
     wall.push_back(o.wall_us);
     if (!std::isnan(o.join_us)) join.push_back(o.join_us);
     if (!std::isnan(o.search_us)) search.push_back(o.search_us);
+    if (!std::isnan(o.raw_us)) raw_cpu.push_back(o.raw_us);
     if (o.status != "found") {
       auto it = std::find_if(fails.begin(), fails.end(), [&](const auto& f) { return f.first == o.status; });
       if (it == fails.end())
@@ -285,6 +298,7 @@ Summary summarize(const std::string& map, const SystemRun& run, const std::vecto
   s.wall_median = percentile(wall, 0.5);
   if (!join.empty()) s.join_mean = mean(join), s.join_median = percentile(join, 0.5);
   if (!search.empty()) s.search_mean = mean(search), s.search_median = percentile(search, 0.5);
+  if (!raw_cpu.empty()) s.raw_query_median = percentile(raw_cpu, 0.5);
   s.ratio_mean = mean(ratios);
   s.ratio_max = ratios.empty() ? 0 : *std::max_element(ratios.begin(), ratios.end());
   s.raw_mean = s.ratio_mean;
@@ -381,19 +395,21 @@ void Report::print_stretch_table() {
   std::fprintf(
       out_,
       "\nStretch (length / reference) of the spanner rows, raw (the roadmap path) and smoothed (what "
-      "the query returns):\n\n");
+      "the query returns), and the median query time with smoothing (as in the table above) and "
+      "without:\n\n");
   std::fprintf(
       out_,
       "| map | system | raw mean | raw p99 | raw max | smoothed mean | smoothed p99 | smoothed max | "
-      "smoothed p99 <= %.2f |\n",
+      "smoothed p99 <= %.2f | median us | median us unsmoothed |\n",
       kSmoothedP99Target);
-  std::fprintf(out_, "|---|---|--:|--:|--:|--:|--:|--:|---|\n");
+  std::fprintf(out_, "|---|---|--:|--:|--:|--:|--:|--:|---|--:|--:|\n");
   for (const Row& r : rows_) {
     const Summary& s = r.summary;
     if (!r.run.built || std::isnan(s.smoothed_mean)) continue;
-    std::fprintf(out_, "| %s | %s | %.6f | %.6f | %.6f | %.6f | %.6f | %.6f | %s |\n", r.map.c_str(),
-                 r.run.system.c_str(), s.raw_mean, s.raw_p99, s.raw_max, s.smoothed_mean, s.smoothed_p99,
-                 s.smoothed_max, s.smoothed_p99 <= kSmoothedP99Target ? "yes" : "no");
+    std::fprintf(out_, "| %s | %s | %.6f | %.6f | %.6f | %.6f | %.6f | %.6f | %s | %.1f | %s |\n",
+                 r.map.c_str(), r.run.system.c_str(), s.raw_mean, s.raw_p99, s.raw_max, s.smoothed_mean,
+                 s.smoothed_p99, s.smoothed_max, s.smoothed_p99 <= kSmoothedP99Target ? "yes" : "no",
+                 s.median, cell(s.raw_query_median, 1).c_str());
   }
   std::fflush(out_);
 }
@@ -440,7 +456,7 @@ void Report::print_targets_table() {
 
 void write_csv_header(std::ostream& csv) {
   csv << "map,system,index,status,length,reference,micros,wall_micros,smoothed_length,join_micros,"
-         "search_micros\n";
+         "search_micros,raw_micros\n";
   csv.precision(17);
 }
 
@@ -457,6 +473,7 @@ void write_csv_rows(std::ostream& csv, const std::string& map, const SystemRun& 
     optional(o.smoothed_length);
     optional(o.join_us);
     optional(o.search_us);
+    optional(o.raw_us);
     csv << '\n';
   }
 }

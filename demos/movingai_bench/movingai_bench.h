@@ -104,6 +104,7 @@ struct Outcome {
   double wall_us = 0;                     ///< the query, wall time
   double join_us = kNotMeasured;          ///< navcore: SlicedSearch::begin (point location + joins), CPU
   double search_us = kNotMeasured;        ///< navcore: SlicedSearch::step until finished (A*), CPU
+  double raw_us = kNotMeasured;           ///< theta:M: the query without smoothing, CPU
 };
 
 /// One table row: one system on one map.
@@ -133,8 +134,9 @@ bool is_navcore_system(const std::string& name);
 /// as a game would use it: `length` is the roadmap path's, `smoothed_length`
 /// the result's). A second pass drives detail::SlicedSearch by hand, timing
 /// begin() (joins) and the step() loop (search) apart, and checks that it
-/// gives the same result. A failed build gives a row with built = false and
-/// the status.
+/// gives the same result. Spanner queries run a third time without smoothing
+/// (`raw_us`; the same roadmap path). A failed build gives a row with built =
+/// false and the status.
 Status run_navcore(const GridMap& grid, const std::vector<Query>& queries, const GraphSpec& graph,
                    unsigned threads, SystemRun* out);
 
@@ -160,6 +162,7 @@ struct Summary {
   /// Stretch (length / reference) of theta rows: before and after smoothing.
   double raw_mean = 0, raw_p99 = 0, raw_max = 0;
   double smoothed_mean = kNotMeasured, smoothed_p99 = kNotMeasured, smoothed_max = kNotMeasured;
+  double raw_query_median = kNotMeasured;  ///< theta rows: median query time without smoothing
   std::size_t found = 0, differ = 0, ref_not_optimal = 0;
   std::string failures;  ///< "0" or "status count, ..."
 };
@@ -201,8 +204,8 @@ class Report {
 
 /// The per-query CSV: header, then one line per query of a run. Columns:
 /// map,system,index,status,length,reference,micros,wall_micros,
-/// smoothed_length,join_micros,search_micros (the last three empty where not
-/// measured).
+/// smoothed_length,join_micros,search_micros,raw_micros (the last four empty
+/// where not measured).
 void write_csv_header(std::ostream& csv);
 void write_csv_rows(std::ostream& csv, const std::string& map, const SystemRun& run,
                     const std::vector<Query>& queries);
