@@ -8,11 +8,13 @@
 //   navcore bench [--movingai DIR] [--maps dao/arena2,...] [--systems navcore,theta:12]
 //                 [--max-queries N] [--csv FILE] [--threads T]
 //
-// prints the Moving AI benchmark tables (docs/benchmarks.md) in Markdown. Exit status:
-// 0 when the input was read, 2 for an input or usage error (one line on
-// stderr naming the file and the item), 1 for anything else (out of memory,
-// output failure). Each subcommand is a pair add_X_command / run_X; main only
-// dispatches.
+// prints the Moving AI benchmark tables (docs/benchmarks.md) in Markdown.
+//
+// Exit status: 0 when the input was read, 2 for an input or usage error (one
+// line on stderr naming the file and the item), 1 for anything else (out of
+// memory, output failure; for bench also a navcore row that is wrong, e.g. a
+// visibility length off the reference). Each subcommand is a pair
+// add_X_command / run_X; main only dispatches.
 #include <charconv>
 #include <chrono>
 #include <cmath>
