@@ -32,8 +32,9 @@ fail() {
   exit 1
 }
 
-[ "$(grep -cF "$begin_marker" "$readme")" = 1 ] && [ "$(grep -cF "$end_marker" "$readme")" = 1 ] ||
+if [ "$(grep -cF "$begin_marker" "$readme")" != 1 ] || [ "$(grep -cF "$end_marker" "$readme")" != 1 ]; then
   fail "$readme needs exactly one '$begin_marker' and one '$end_marker' line"
+fi
 [ -f "$movingai/dao/arena.map" ] || fail "no Moving AI maps in $movingai (set NAVCORE_MOVINGAI_DIR)"
 
 if [ ! -f "$build/CMakeCache.txt" ]; then
