@@ -230,12 +230,21 @@ void SlicedSearch::begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspac
     // query's graph contains the Θ / Yao graph of nodes + start + goal on
     // every edge a path towards the goal uses, so the stretch bound holds
     // for this query's own path (by the induction of cone_roadmap.h).
-    ConeChooser chooser(fs, rm_->location_node, *rm_->cone_frame, rm_->options.graph.kind);
+    const SearchWorkspace::Impl::ChooserKey key{&fs,
+                                                rm_->location_node.data(),
+                                                rm_->location_node.size(),
+                                                rm_->cone_frame.get(),
+                                                rm_->options.graph.kind,
+                                                rm_->cone_frame->cones()};
+    if (!ws.chooser || !(ws.chooser_key == key)) {
+      ws.chooser =
+          std::make_unique<ConeChooser>(fs, rm_->location_node, *rm_->cone_frame, rm_->options.graph.kind);
+      ws.chooser_key = key;
+    }
     PointContext at = cs;
     at.p = s_;
     ws.visible.clear();
-    std::vector<std::uint32_t> swept;  // used only beyond the triangulation's range
-    query_point_cone_choices(fs, chooser, at, ws.expansion, ws.sweep, swept, ws.visible);
+    query_point_cone_choices(fs, *ws.chooser, at, ws.expansion, ws.sweep, ws.swept, ws.visible);
     for (std::uint32_t loc : ws.visible) {
       ws.start_edges.emplace_back(static_cast<std::uint32_t>(rm_->location_node[loc]),
                                   world_distance(s_, locs[loc].p));

@@ -3,7 +3,7 @@
 // request, then asks for the same work again and asserts that no tick in
 // which nothing finishes allocates at all (a finishing tick allocates the
 // result's path). Covers the sliced A* and Dijkstra searches, with off-mesh
-// links, and the shared-goal tree.
+// links, spanner (theta, yao) searches, and the shared-goal tree.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -116,6 +116,29 @@ TEST(NoAllocation, SlicedSearchesOnceWarm) {
     EXPECT_GT(c.quiet_ticks, 40u);
     EXPECT_GT(c.expansions, 100u);
     EXPECT_EQ(c.quiet_allocations, 0u) << "over " << c.quiet_ticks << " ticks";
+  }
+}
+
+// Spanner roadmaps: the start join's cone chooser is kept in the workspace.
+TEST(NoAllocation, SpannerSearchesOnceWarm) {
+  NavWorld world;
+  ASSERT_TRUE(world.set_grid(open_corner_grid(404u)).is_ok());
+  const Vec2 start{0.5, 0.5}, goal{63.5, 63.5};
+  for (const char* spec : {"theta:12", "yao:8"}) {
+    RequestOptions o;
+    ASSERT_TRUE(parse_graph_spec(spec, &o.roadmap.graph).is_ok());
+    ASSERT_EQ(world.find_path({start, goal}, o.roadmap).status, StatusCode::ok);
+    QueryServiceDef def;
+    def.max_active = 1;
+    QueryService service(world, def);
+    const RequestId warm = service.request(start, goal, o);
+    drain(service, 3);
+    ASSERT_TRUE(service.release(warm).is_ok());
+    const RequestId id = service.request(start, goal, o);
+    const Counted c = run_counted(service, 3);
+    EXPECT_EQ(service.status(id), StatusCode::ok) << spec;
+    EXPECT_GT(c.quiet_ticks, 10u) << spec;
+    EXPECT_EQ(c.quiet_allocations, 0u) << spec << " over " << c.quiet_ticks << " ticks";
   }
 }
 
