@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "free_space.h"
@@ -76,6 +77,22 @@ class VisibilityMesh {
   /// point location); -1 when the mesh cannot tell (outside its hull, beyond
   /// 2^53), and the caller falls back to ray-crossing parity.
   int blocked_at(IPoint q) const;
+
+  /// Scratch of taut_path.
+  struct FunnelScratch {
+    struct Portal {
+      IPoint left, right;
+    };
+    std::vector<Portal> portals;
+    std::vector<std::uint32_t> around;
+  };
+  /// The shortest path homotopic to `path` (a valid path whose interior
+  /// points are corners) through the triangles it runs in: funnel.cpp. False
+  /// when the corridor has a case it does not handle (the ends on a boundary
+  /// edge, a U-turn, a point beyond 2^53); the caller checks a result's
+  /// validity before using it.
+  bool taut_path(const FreeSpace& fs, std::span<const IPoint> path, FunnelScratch& scratch,
+                 std::vector<IPoint>& out) const;
 
   /// An open cone of directions, counter-clockwise from `right` to `left`,
   /// spanning less than 180 degrees.

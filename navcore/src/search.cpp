@@ -438,34 +438,65 @@ void SlicedSearch::finish_found() {
 void SlicedSearch::smooth_path() {
   const FreeSpace& fs = *fs_;
   const auto& path = result_.path;
-  const std::size_t last = path.size() - 1;
+  const std::size_t raw_last = path.size() - 1;
   std::vector<IPoint> pts(path.size());
   pts[0] = s_;
-  pts[last] = t_;
-  for (std::size_t k = 1; k < last; ++k) pts[k] = to_fixed(path[k]);
-  std::vector<std::size_t> kept{0};
-  std::size_t i = 0;
-  while (i < last) {
-    std::size_t next = i + 1;
-    for (std::size_t j = last; j > i + 1; --j) {
-      if (kept.size() >= 2 && !bend_valid(fs, pts[kept[kept.size() - 2]], pts[i], pts[j])) continue;
-      if (j < last && !bend_valid(fs, pts[i], pts[j], pts[j + 1])) continue;
-      if (!fs.segment_valid(pts[i], pts[j])) continue;
-      next = j;
-      break;
+  pts[raw_last] = t_;
+  for (std::size_t k = 1; k < raw_last; ++k) pts[k] = to_fixed(path[k]);
+  auto length_of = [](const std::vector<IPoint>& p) {
+    double length = 0.0;
+    for (std::size_t k = 1; k < p.size(); ++k) length += world_distance(p[k - 1], p[k]);
+    return length;
+  };
+  // Pulls pts taut through its corridor of triangles (funnel.cpp), kept only
+  // when every piece and bend is valid and it is no longer.
+  const VisibilityMesh* mesh = fs.mesh();
+  std::vector<IPoint> taut;
+  auto pull = [&]() {
+    if (!mesh || pts.size() < 3 || !mesh->taut_path(fs, pts, ws_->funnel, taut)) return;
+    if (!(taut.front() == s_) || !(taut.back() == t_)) return;
+    for (std::size_t k = 0; k + 1 < taut.size(); ++k) {
+      if (!fs.segment_valid(taut[k], taut[k + 1])) return;
+      if (k > 0 && !bend_valid(fs, taut[k - 1], taut[k], taut[k + 1])) return;
     }
-    kept.push_back(next);
-    i = next;
-  }
+    if (length_of(taut) <= length_of(pts)) pts.swap(taut);
+  };
+  // Greedy farthest-first shortcuts, keeping both bends of each valid. After
+  // the funnel they can still help: a shortcut may pass an obstacle on its
+  // other side, which no path in the corridor does. True when one was taken.
+  auto shortcut = [&]() {
+    const std::size_t last = pts.size() - 1;
+    std::vector<std::size_t> kept{0};
+    std::size_t i = 0;
+    while (i < last) {
+      std::size_t next = i + 1;
+      for (std::size_t j = last; j > i + 1; --j) {
+        if (kept.size() >= 2 && !bend_valid(fs, pts[kept[kept.size() - 2]], pts[i], pts[j])) continue;
+        if (j < last && !bend_valid(fs, pts[i], pts[j], pts[j + 1])) continue;
+        if (!fs.segment_valid(pts[i], pts[j])) continue;
+        next = j;
+        break;
+      }
+      kept.push_back(next);
+      i = next;
+    }
+    if (kept.size() == pts.size()) return false;
+    std::vector<IPoint> cut;
+    cut.reserve(kept.size());
+    for (std::size_t k : kept) cut.push_back(pts[k]);
+    pts.swap(cut);
+    return true;
+  };
+  pull();
+  if (shortcut()) pull();  // taut again in the shortcut's corridor
   std::vector<Vec2> smoothed;
-  smoothed.reserve(kept.size());
-  double length = 0.0;
-  for (std::size_t k = 0; k < kept.size(); ++k) {
-    smoothed.push_back(path[kept[k]]);
-    if (k > 0) length += world_distance(pts[kept[k - 1]], pts[kept[k]]);
-  }
+  smoothed.reserve(pts.size());
+  for (std::size_t k = 0; k < pts.size(); ++k)
+    smoothed.push_back(k == 0                ? result_.start_used
+                       : k + 1 == pts.size() ? result_.goal_used
+                                             : to_world(pts[k]));
   result_.path = std::move(smoothed);
-  result_.length = length;
+  result_.length = length_of(pts);
 }
 
 }  // namespace detail

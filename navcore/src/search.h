@@ -60,7 +60,8 @@ struct SearchWorkspace::Impl {
   };
   std::unique_ptr<detail::ConeChooser> chooser;
   ChooserKey chooser_key;
-  std::vector<std::uint32_t> swept;  // beyond the triangulation's range
+  std::vector<std::uint32_t> swept;              // beyond the triangulation's range
+  detail::VisibilityMesh::FunnelScratch funnel;  // smoothing
   std::vector<HeapItem> heap;
   std::uint32_t stamp = 0;
   // Off-mesh links, per query: the ends the start sees directly, and the
