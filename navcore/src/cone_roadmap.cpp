@@ -66,6 +66,26 @@ void query_point_cone_choices(const FreeSpace& fs, ConeChooser& chooser, const P
   }
 }
 
+void offer_node_competitors(const FreeSpace& fs, std::span<const std::uint32_t> node_location,
+                            BuildMethod method, std::uint32_t apex, ConeChooser& chooser,
+                            VisibilityMesh::Scratch& mesh_scratch, SweepScratch& sweep_scratch,
+                            std::vector<std::uint32_t>& seen) {
+  if (method == BuildMethod::naive) {
+    for (std::uint32_t v : node_location) {
+      if (cone_visible_naive(fs, apex, v)) chooser.offer(v);
+    }
+    return;
+  }
+  const VisibilityMesh* mesh = method == BuildMethod::expansion ? fs.mesh() : nullptr;
+  ExpansionVisitor visitor(chooser);
+  if (mesh == nullptr || !mesh->visible_nodes_best_first(fs, fs.locations()[apex].p, mesh_scratch, visitor)) {
+    // The sweep reports every node with a clear open segment; offer()
+    // applies the hull conditions.
+    sweep_visible_nodes(fs, fs.locations()[apex].p, sweep_scratch, seen);
+    for (std::uint32_t v : seen) chooser.offer(v);
+  }
+}
+
 void build_cone_choices(const FreeSpace& fs, std::span<const std::uint32_t> node_location,
                         std::span<const std::int32_t> location_node, int cones, GraphKind kind,
                         BuildMethod method, unsigned threads, std::vector<std::uint32_t>* out) {
@@ -73,29 +93,16 @@ void build_cone_choices(const FreeSpace& fs, std::span<const std::uint32_t> node
   out->assign(n * m, kNoConeNeighbor);
   if (n < 2) return;
   const ConeFrame frame(cones);
-  const VisibilityMesh* mesh = method == BuildMethod::expansion ? fs.mesh() : nullptr;
   threads = worker_count(threads, n);
   auto work = [&](unsigned t) {
     ConeChooser choices(fs, location_node, frame, kind);
     VisibilityMesh::Scratch mesh_scratch;
     SweepScratch sweep_scratch;
     std::vector<std::uint32_t> seen;
-    const auto locs = fs.locations();
     for (std::size_t u = t; u < n; u += threads) {
-      const std::uint32_t apex = node_location[u];
-      choices.reset(apex);
-      ExpansionVisitor visitor(choices);
-      if (method == BuildMethod::naive) {
-        for (std::uint32_t v : node_location) {
-          if (cone_visible_naive(fs, apex, v)) choices.offer(v);
-        }
-      } else if (mesh == nullptr ||
-                 !mesh->visible_nodes_best_first(fs, locs[apex].p, mesh_scratch, visitor)) {
-        // The sweep reports every node with a clear open segment; offer()
-        // applies the hull conditions.
-        sweep_visible_nodes(fs, locs[apex].p, sweep_scratch, seen);
-        for (std::uint32_t v : seen) choices.offer(v);
-      }
+      choices.reset(node_location[u]);
+      offer_node_competitors(fs, node_location, method, node_location[u], choices, mesh_scratch,
+                             sweep_scratch, seen);
       choices.store(out->data() + u * m);
     }
   };

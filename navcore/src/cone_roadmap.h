@@ -67,6 +67,7 @@ class ConeChooser {
     const int m = frame.cones();
     best_.assign(static_cast<std::size_t>(m), kNoConeNeighbor);
     key_.assign(static_cast<std::size_t>(m), 0.0);
+    mode_.assign(static_cast<std::size_t>(m), kSearched);
     const double half_cone = std::numbers::pi / m;
     // Θ keys are projections onto the bisector, at least |d|·cos(π/M) in the cone.
     key_per_distance_ = kind == GraphKind::theta ? std::cos(half_cone) : 1.0;
@@ -81,6 +82,8 @@ class ConeChooser {
     apex_ = apex_location;
     q_ = fs_.locations()[apex_location].p;
     std::fill(best_.begin(), best_.end(), kNoConeNeighbor);
+    std::fill(mode_.begin(), mode_.end(), kSearched);
+    arcs_.clear();
   }
   /// Starts over for a query point (not blocked); competitors must be
   /// reached from it in a free direction.
@@ -89,7 +92,25 @@ class ConeChooser {
     at_ = at;
     q_ = at.p;
     std::fill(best_.begin(), best_.end(), kNoConeNeighbor);
+    std::fill(mode_.begin(), mode_.end(), kSearched);
+    arcs_.clear();
   }
+
+  /// Fixes cone i's outcome to location v (kNoConeNeighbor: the cone is
+  /// empty), as the incremental update carries it over: known to stand
+  /// against every competitor, or with `open_to_arcs` against every one
+  /// outside the arcs of directions given by add_arc. The expansion then
+  /// skips the windows that only this cone would want, or that only it
+  /// would want and that miss every arc.
+  void keep(int i, std::uint32_t v, bool open_to_arcs) {
+    const auto s = static_cast<std::size_t>(i);
+    mode_[s] = open_to_arcs ? kKeptOpenToArcs : kKept;
+    best_[s] = v;
+    if (v != kNoConeNeighbor) key_[s] = key_of(i, sub(fs_.locations()[v].p, q_));
+  }
+  /// Adds the closed arc of directions from `right` counter-clockwise to
+  /// `left` (under 180 degrees) through which kept cones may still change.
+  void add_arc(IPoint right, IPoint left) { arcs_.push_back({right, left}); }
 
   /// Offers location v as a competitor (ignored unless it is a node that is
   /// cone-visible by the hull conditions; the caller guarantees the segment).
@@ -122,9 +143,15 @@ class ConeChooser {
     // competitor, and with them every window grazing the apex's walls.
     const int first = exact_cone(right), last = exact_cone(left);
     const int span = ((last - first) % m + m) % m + 1;
+    int meets_arc = -1;  // the window's closed range meets an arc: unknown yet
     for (int k = 0; k < span; ++k) {
       const int i = (first + k) % m;
       const std::size_t s = static_cast<std::size_t>(i);
+      if (mode_[s] == kKept) continue;
+      if (mode_[s] == kKeptOpenToArcs) {
+        if (meets_arc < 0) meets_arc = window_meets_arcs(right, left) ? 1 : 0;
+        if (meets_arc == 0) continue;
+      }
       if (best_[s] == kNoConeNeighbor || !(key_[s] < threshold)) return true;
     }
     return false;
@@ -148,6 +175,19 @@ class ConeChooser {
       return dx * b.c + dy * b.s;
     }
     return std::sqrt(dx * dx + dy * dy);
+  }
+  // d in the closed arc from a counter-clockwise to b (under 180 degrees).
+  static bool in_closed_arc(IPoint d, IPoint a, IPoint b) {
+    const int sa = cross_sign(a, d), sb = cross_sign(d, b);
+    return (sa > 0 || (sa == 0 && dot(a.x, a.y, d.x, d.y) > 0)) &&
+           (sb > 0 || (sb == 0 && dot(d.x, d.y, b.x, b.y) > 0));
+  }
+  // Closed arcs meet iff one starts inside the other.
+  bool window_meets_arcs(IPoint right, IPoint left) const {
+    for (const Arc& a : arcs_) {
+      if (in_closed_arc(right, a.right, a.left) || in_closed_arc(a.right, right, left)) return true;
+    }
+    return false;
   }
   // The cone of the non-zero direction d: a guess by a monotone
   // pseudo-angle (off by at most one cone), confirmed exactly.
@@ -174,6 +214,12 @@ class ConeChooser {
   std::vector<double> boundary_angle_;  // pseudo-angle of each cone's clockwise boundary, increasing
   std::vector<std::uint32_t> best_;     // location index per cone
   std::vector<double> key_;             // the choice's projection (Θ) or distance (Yao), fixed-point units
+  enum : std::uint8_t { kSearched, kKept, kKeptOpenToArcs };
+  struct Arc {
+    IPoint right, left;
+  };
+  std::vector<std::uint8_t> mode_;  // per cone: searched, or kept (keep)
+  std::vector<Arc> arcs_;           // where kKeptOpenToArcs cones still look
 };
 
 /// The cone choices of a query point q (not blocked; `at` = fs.classify(q)):
@@ -182,6 +228,13 @@ class ConeChooser {
 void query_point_cone_choices(const FreeSpace& fs, ConeChooser& chooser, const PointContext& at,
                               VisibilityMesh::Scratch& mesh_scratch, SweepScratch& sweep_scratch,
                               std::vector<std::uint32_t>& seen, std::vector<std::uint32_t>& out);
+
+/// Offers every competitor of the node at location `apex` to `chooser`
+/// (reset to it), searched as `method` says (see build_cone_choices).
+void offer_node_competitors(const FreeSpace& fs, std::span<const std::uint32_t> node_location,
+                            BuildMethod method, std::uint32_t apex, ConeChooser& chooser,
+                            VisibilityMesh::Scratch& mesh_scratch, SweepScratch& sweep_scratch,
+                            std::vector<std::uint32_t>& seen);
 
 /// Per node u (index into `node_location`) and cone i, the chosen node index
 /// at out[u * cones + i], or kNoConeNeighbor for an empty cone.

@@ -333,8 +333,11 @@ void VisibilityMesh::expand(const FreeSpace& fs, IPoint q, Scratch& scratch, Vis
     if (!fs.passes_through(v, sub(locs[v].p, q))) return;
     if constexpr (kBestFirst) {
       // Along the ray, each vertex is farther than the last: stop where the
-      // visitor no longer wants anything in that direction.
+      // visitor no longer wants anything in that direction (asked at v
+      // first: everything beyond v is at least as far, so a ray it does not
+      // want is not walked at all).
       const IPoint d = sub(locs[v].p, q);
+      if (!visitor.wanted(d, d, segment_distance_lower_bound(q, locs[v].p, locs[v].p))) return;
       walk_ray(fs, q, v, [&](std::uint32_t w) {
         return visitor.wanted(d, d, segment_distance_lower_bound(q, locs[w].p, locs[w].p)) && mark(w);
       });

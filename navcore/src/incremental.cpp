@@ -13,41 +13,11 @@ namespace navcore::detail {
 
 namespace {
 
-/// A closed axis-aligned box of the fixed-point plane.
-struct Box {
-  i64 x0, y0, x1, y1;
-  void add(IPoint p) {
-    x0 = std::min(x0, p.x);
-    y0 = std::min(y0, p.y);
-    x1 = std::max(x1, p.x);
-    y1 = std::max(y1, p.y);
-  }
-  void add(const Box& b) {
-    add(IPoint{b.x0, b.y0});
-    add(IPoint{b.x1, b.y1});
-  }
-  bool overlaps(const Box& b) const { return x0 <= b.x1 && b.x0 <= x1 && y0 <= b.y1 && b.y0 <= y1; }
-  bool contains(IPoint p) const { return x0 <= p.x && p.x <= x1 && y0 <= p.y && p.y <= y1; }
-  Box padded(i64 d) const { return {x0 - d, y0 - d, x1 + d, y1 + d}; }
-};
-
-Box box_of(IPoint p) { return {p.x, p.y, p.x, p.y}; }
-
-/// Exact: the closed segment ab meets the closed box.
-bool segment_touches_box(IPoint a, IPoint b, const Box& box) {
-  if (std::max(a.x, b.x) < box.x0 || std::min(a.x, b.x) > box.x1 || std::max(a.y, b.y) < box.y0 ||
-      std::min(a.y, b.y) > box.y1)
-    return false;
-  // The bounding boxes overlap: the segment meets the box unless all four
-  // corners lie strictly on one side of its line.
-  const int s1 = orient(a, b, {box.x0, box.y0}), s2 = orient(a, b, {box.x1, box.y0});
-  const int s3 = orient(a, b, {box.x1, box.y1}), s4 = orient(a, b, {box.x0, box.y1});
-  return !((s1 > 0 && s2 > 0 && s3 > 0 && s4 > 0) || (s1 < 0 && s2 < 0 && s3 < 0 && s4 < 0));
-}
+ChangeBox box_of(IPoint p) { return {p.x, p.y, p.x, p.y}; }
 
 /// The open cone of directions from q (outside the box) towards the box:
 /// bounded by the two corner directions every other corner lies between.
-VisibilityMesh::Cone cone_towards(IPoint q, const Box& box) {
+VisibilityMesh::Cone cone_towards(IPoint q, const ChangeBox& box) {
   const IPoint corners[4] = {sub({box.x0, box.y0}, q), sub({box.x1, box.y0}, q), sub({box.x1, box.y1}, q),
                              sub({box.x0, box.y1}, q)};
   VisibilityMesh::Cone cone{corners[0], corners[0]};
@@ -92,8 +62,8 @@ bool same_location(const FreeSpace& a, std::uint32_t i, const FreeSpace& b, std:
 /// A boundary edge is stored as its two end locations' wedges, so an edge
 /// with an unchanged end exists in both spaces; every edge that differs
 /// therefore has both ends among the changed locations and lies in their boxes.
-Box location_box(const FreeSpace& fs, std::uint32_t loc) {
-  Box b = box_of(fs.locations()[loc].p);
+ChangeBox location_box(const FreeSpace& fs, std::uint32_t loc) {
+  ChangeBox b = box_of(fs.locations()[loc].p);
   for (std::uint32_t e : fs.incident_edges(loc)) {
     b.add(fs.edge_from(e));
     b.add(fs.edge_to(e));
@@ -102,13 +72,13 @@ Box location_box(const FreeSpace& fs, std::uint32_t loc) {
 }
 
 /// Groups item boxes into disjoint clusters (boxes that overlap are merged).
-std::vector<Box> merge_boxes(std::vector<Box> boxes) {
+std::vector<ChangeBox> merge_boxes(std::vector<ChangeBox> boxes) {
   bool merged = true;
   while (merged) {
     merged = false;
-    std::sort(boxes.begin(), boxes.end(), [](const Box& a, const Box& b) { return a.x0 < b.x0; });
-    std::vector<Box> out;
-    for (const Box& b : boxes) {
+    std::sort(boxes.begin(), boxes.end(), [](const ChangeBox& a, const ChangeBox& b) { return a.x0 < b.x0; });
+    std::vector<ChangeBox> out;
+    for (const ChangeBox& b : boxes) {
       bool joined = false;
       for (auto it = out.rbegin(); it != out.rend(); ++it) {
         if (it->overlaps(b)) {
@@ -123,72 +93,69 @@ std::vector<Box> merge_boxes(std::vector<Box> boxes) {
   }
   // Many far-apart clusters: one box is cheaper than many cones.
   if (boxes.size() > 16) {
-    Box all = boxes[0];
-    for (const Box& b : boxes) all.add(b);
+    ChangeBox all = boxes[0];
+    for (const ChangeBox& b : boxes) all.add(b);
     boxes.assign(1, all);
   }
   return boxes;
 }
 
-std::size_t memory_of(const Roadmap::Impl& impl) {
+}  // namespace
+
+bool segment_touches_box(IPoint a, IPoint b, const ChangeBox& box) {
+  if (std::max(a.x, b.x) < box.x0 || std::min(a.x, b.x) > box.x1 || std::max(a.y, b.y) < box.y0 ||
+      std::min(a.y, b.y) > box.y1)
+    return false;
+  // The bounding boxes overlap: the segment meets the box unless all four
+  // corners lie strictly on one side of its line.
+  const int s1 = orient(a, b, {box.x0, box.y0}), s2 = orient(a, b, {box.x1, box.y0});
+  const int s3 = orient(a, b, {box.x1, box.y1}), s4 = orient(a, b, {box.x0, box.y1});
+  return !((s1 > 0 && s2 > 0 && s3 > 0 && s4 > 0) || (s1 < 0 && s2 < 0 && s3 < 0 && s4 < 0));
+}
+
+std::size_t roadmap_memory_bytes(const Roadmap::Impl& impl) {
   return impl.space->memory_bytes() + impl.offsets.capacity() * 4 + impl.targets.capacity() * 4 +
          impl.lengths.capacity() * 8 + impl.node_location.capacity() * 4 + impl.location_node.capacity() * 4 +
          impl.node_point.capacity() * sizeof(IPoint) + impl.node_world.capacity() * sizeof(Vec2) +
-         impl.depart_side.capacity() + impl.arrive_side.capacity();
+         impl.depart_side.capacity() + impl.arrive_side.capacity() + impl.cone_choice.capacity() * 4;
 }
 
-}  // namespace
-
-bool can_update_incrementally(const Roadmap::Impl& old, const FreeSpace& space) {
-  return old.options.graph.kind == GraphKind::visibility && old.space && old.space->mesh() != nullptr &&
-         space.mesh() != nullptr;
-}
-
-Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeSpace> space,
-                                 std::uint64_t world_version, unsigned threads,
-                                 std::unique_ptr<Roadmap::Impl>* out, IncrementalReport* report) {
-  if (!can_update_incrementally(old, *space))
-    return Status::invalid("incremental update: needs a visibility roadmap over triangulated free spaces");
-  const auto t0 = std::chrono::steady_clock::now();
-  const FreeSpace& fs0 = *old.space;
-  const FreeSpace& fs1 = *space;
+FreeSpaceDiff diff_free_spaces(const FreeSpace& fs0, const FreeSpace& fs1) {
   const auto locs0 = fs0.locations();
   const auto locs1 = fs1.locations();
-
-  // 1. Match locations (both sorted by point); unmatched or different ones
-  // are the changed items.
-  std::vector<std::int32_t> loc_new_of_old(locs0.size(), -1);
-  std::vector<std::uint8_t> loc1_unchanged(locs1.size(), 0);
-  std::vector<Box> item_boxes;
-  {
-    std::size_t i = 0, j = 0;
-    while (i < locs0.size() || j < locs1.size()) {
-      if (j == locs1.size() || (i < locs0.size() && locs0[i].p < locs1[j].p)) {
-        item_boxes.push_back(location_box(fs0, static_cast<std::uint32_t>(i++)));
-      } else if (i == locs0.size() || locs1[j].p < locs0[i].p) {
-        item_boxes.push_back(location_box(fs1, static_cast<std::uint32_t>(j++)));
+  // Match locations (both sorted by point); unmatched or different ones are
+  // the changed items.
+  FreeSpaceDiff diff;
+  diff.loc_new_of_old.assign(locs0.size(), -1);
+  diff.loc1_unchanged.assign(locs1.size(), 0);
+  std::vector<ChangeBox> item_boxes;
+  std::size_t i = 0, j = 0;
+  while (i < locs0.size() || j < locs1.size()) {
+    if (j == locs1.size() || (i < locs0.size() && locs0[i].p < locs1[j].p)) {
+      item_boxes.push_back(location_box(fs0, static_cast<std::uint32_t>(i++)));
+    } else if (i == locs0.size() || locs1[j].p < locs0[i].p) {
+      item_boxes.push_back(location_box(fs1, static_cast<std::uint32_t>(j++)));
+    } else {
+      if (same_location(fs0, static_cast<std::uint32_t>(i), fs1, static_cast<std::uint32_t>(j))) {
+        diff.loc_new_of_old[i] = static_cast<std::int32_t>(j);
+        diff.loc1_unchanged[j] = 1;
       } else {
-        if (same_location(fs0, static_cast<std::uint32_t>(i), fs1, static_cast<std::uint32_t>(j))) {
-          loc_new_of_old[i] = static_cast<std::int32_t>(j);
-          loc1_unchanged[j] = 1;
-        } else {
-          item_boxes.push_back(location_box(fs0, static_cast<std::uint32_t>(i)));
-          item_boxes.push_back(location_box(fs1, static_cast<std::uint32_t>(j)));
-        }
-        ++i;
-        ++j;
+        item_boxes.push_back(location_box(fs0, static_cast<std::uint32_t>(i)));
+        item_boxes.push_back(location_box(fs1, static_cast<std::uint32_t>(j)));
       }
+      ++i;
+      ++j;
     }
   }
-  IncrementalReport rep;
-  rep.changed_items = item_boxes.size();
-  const std::vector<Box> boxes = merge_boxes(std::move(item_boxes));
-  rep.boxes = boxes.size();
+  diff.changed_items = item_boxes.size();
+  diff.boxes = merge_boxes(std::move(item_boxes));
+  return diff;
+}
 
-  const auto t_matched = std::chrono::steady_clock::now();
-  rep.match_ms = std::chrono::duration<double, std::milli>(t_matched - t0).count();
-  // 2. The new nodes, and which old node each unchanged one was.
-  auto impl = std::make_unique<Roadmap::Impl>();
+void carry_nodes(const Roadmap::Impl& old, const FreeSpace& fs1, const FreeSpaceDiff& diff,
+                 std::uint64_t world_version, Roadmap::Impl* impl, std::vector<std::int32_t>* new_node_of_old,
+                 std::vector<std::int32_t>* old_node_of_new) {
+  const auto locs1 = fs1.locations();
   impl->options = old.options;
   impl->world_version = world_version;
   impl->location_node.assign(locs1.size(), -1);
@@ -199,16 +166,73 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
     impl->node_point.push_back(locs1[j].p);
     impl->node_world.push_back(to_world(locs1[j].p));
   }
-  const std::size_t n = impl->node_location.size();
-  std::vector<std::int32_t> new_node_of_old(old.node_location.size(), -1);
-  std::vector<std::int32_t> old_node_of_new(n, -1);
+  new_node_of_old->assign(old.node_location.size(), -1);
+  old_node_of_new->assign(impl->node_location.size(), -1);
   for (std::uint32_t u0 = 0; u0 < old.node_location.size(); ++u0) {
-    const std::int32_t j = loc_new_of_old[old.node_location[u0]];
+    const std::int32_t j = diff.loc_new_of_old[old.node_location[u0]];
     if (j < 0) continue;
     const std::int32_t u1 = impl->location_node[static_cast<std::size_t>(j)];
-    new_node_of_old[u0] = u1;  // unchanged wedges: still convex, still a node
-    old_node_of_new[static_cast<std::size_t>(u1)] = static_cast<std::int32_t>(u0);
+    (*new_node_of_old)[u0] = u1;  // unchanged wedges: still convex, still a node
+    (*old_node_of_new)[static_cast<std::size_t>(u1)] = static_cast<std::int32_t>(u0);
   }
+}
+
+void finish_carried_roadmap(std::unique_ptr<Roadmap::Impl> impl, std::shared_ptr<const FreeSpace> space,
+                            std::chrono::steady_clock::time_point t0,
+                            std::chrono::steady_clock::time_point t_rows, IncrementalReport rep,
+                            IncrementalReport* report, std::unique_ptr<Roadmap::Impl>* out) {
+  impl->stats.ring_vertices = space->locations().size();
+  impl->stats.ring_edges = space->edges().size();
+  impl->stats.nodes = impl->node_location.size();
+  impl->stats.edges = impl->targets.size() / 2;
+  const auto t_end = std::chrono::steady_clock::now();
+  rep.assemble_ms = std::chrono::duration<double, std::milli>(t_end - t_rows).count();
+  impl->stats.graph_ms = std::chrono::duration<double, std::milli>(t_end - t0).count();
+  impl->space = std::move(space);
+  impl->stats.memory_bytes = roadmap_memory_bytes(*impl);
+  impl->stats.incremental = true;
+  if (report) *report = rep;
+  *out = std::move(impl);
+}
+
+bool can_update_incrementally(const Roadmap::Impl& old, const FreeSpace& space) {
+  const GraphKind kind = old.options.graph.kind;
+  const bool supported = kind == GraphKind::visibility || kind == GraphKind::theta || kind == GraphKind::yao;
+  return supported && old.space && old.space->mesh() != nullptr && space.mesh() != nullptr;
+}
+
+Status update_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeSpace> space,
+                      std::uint64_t world_version, unsigned threads, std::unique_ptr<Roadmap::Impl>* out) {
+  if (old.options.graph.kind == GraphKind::visibility)
+    return update_visibility_roadmap(old, std::move(space), world_version, threads, out);
+  return update_cone_roadmap(old, std::move(space), world_version, threads, out);
+}
+
+Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeSpace> space,
+                                 std::uint64_t world_version, unsigned threads,
+                                 std::unique_ptr<Roadmap::Impl>* out, IncrementalReport* report) {
+  if (old.options.graph.kind != GraphKind::visibility || !can_update_incrementally(old, *space))
+    return Status::invalid("incremental update: needs a visibility roadmap over triangulated free spaces");
+  const auto t0 = std::chrono::steady_clock::now();
+  const FreeSpace& fs0 = *old.space;
+  const FreeSpace& fs1 = *space;
+  const auto locs1 = fs1.locations();
+
+  // 1. The changed items, boxed.
+  const FreeSpaceDiff diff = diff_free_spaces(fs0, fs1);
+  const std::vector<ChangeBox>& boxes = diff.boxes;
+  const std::vector<std::uint8_t>& loc1_unchanged = diff.loc1_unchanged;
+  IncrementalReport rep;
+  rep.changed_items = diff.changed_items;
+  rep.boxes = boxes.size();
+
+  const auto t_matched = std::chrono::steady_clock::now();
+  rep.match_ms = std::chrono::duration<double, std::milli>(t_matched - t0).count();
+  // 2. The new nodes, and which old node each unchanged one was.
+  auto impl = std::make_unique<Roadmap::Impl>();
+  std::vector<std::int32_t> new_node_of_old, old_node_of_new;
+  carry_nodes(old, fs1, diff, world_version, impl.get(), &new_node_of_old, &old_node_of_new);
+  const std::size_t n = impl->node_location.size();
 
   // 3. Per node, in parallel: a changed node's whole row by a full expansion;
   // an unchanged node's old edges that miss every box, plus what it sees
@@ -221,7 +245,7 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
     return fs1.passes_through(a, d) && fs1.passes_through(b, d);
   };
   auto touches_a_box = [&](IPoint a, IPoint b) {
-    for (const Box& box : boxes) {
+    for (const ChangeBox& box : boxes) {
       if (segment_touches_box(a, b, box)) return true;
     }
     return false;
@@ -259,8 +283,8 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
         row.push_back(static_cast<std::uint32_t>(v1));
         in_row[impl->node_location[static_cast<std::size_t>(v1)]] = stamp;
       }
-      for (const Box& box : boxes) {
-        const Box around = box.padded(1);
+      for (const ChangeBox& box : boxes) {
+        const ChangeBox around = box.padded(1);
         const bool inside = around.contains(p);
         const VisibilityMesh::Cone cone = inside ? VisibilityMesh::Cone{} : cone_towards(p, around);
         if (!inside && !cone_meets_tangent_ranges(fs1, loc, cone)) continue;
@@ -349,18 +373,7 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
       impl->arrive_side[b + k] = static_cast<std::int8_t>(hull_side(locs1[impl->node_location[w]], d));
     }
   }
-  impl->stats.ring_vertices = locs1.size();
-  impl->stats.ring_edges = fs1.edges().size();
-  impl->stats.nodes = n;
-  impl->stats.edges = entries / 2;
-  const auto t_end = std::chrono::steady_clock::now();
-  rep.assemble_ms = std::chrono::duration<double, std::milli>(t_end - t_rows).count();
-  impl->stats.graph_ms = std::chrono::duration<double, std::milli>(t_end - t0).count();
-  impl->space = std::move(space);
-  impl->stats.memory_bytes = memory_of(*impl);
-  impl->stats.incremental = true;
-  if (report) *report = rep;
-  *out = std::move(impl);
+  finish_carried_roadmap(std::move(impl), std::move(space), t0, t_rows, rep, report, out);
   return Status::success();
 }
 

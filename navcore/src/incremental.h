@@ -17,12 +17,57 @@
 // (tests/unit/test_incremental.cpp holds them equal over random edit runs).
 #pragma once
 
+#include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "roadmap_impl.h"
 
 namespace navcore::detail {
+
+/// A closed axis-aligned box of the fixed-point plane.
+struct ChangeBox {
+  i64 x0, y0, x1, y1;
+  void add(IPoint p) {
+    x0 = std::min(x0, p.x);
+    y0 = std::min(y0, p.y);
+    x1 = std::max(x1, p.x);
+    y1 = std::max(y1, p.y);
+  }
+  void add(const ChangeBox& b) {
+    add(IPoint{b.x0, b.y0});
+    add(IPoint{b.x1, b.y1});
+  }
+  bool overlaps(const ChangeBox& b) const { return x0 <= b.x1 && b.x0 <= x1 && y0 <= b.y1 && b.y0 <= y1; }
+  bool contains(IPoint p) const { return x0 <= p.x && p.x <= x1 && y0 <= p.y && p.y <= y1; }
+  ChangeBox padded(i64 d) const { return {x0 - d, y0 - d, x1 + d, y1 + d}; }
+};
+
+/// Exact: the closed segment ab meets the closed box.
+bool segment_touches_box(IPoint a, IPoint b, const ChangeBox& box);
+
+/// What differs between an old and a new free space: the locations matched
+/// (same point, same wedges), and the changed items (the other locations,
+/// with their incident boundary edges) grouped into disjoint closed boxes.
+struct FreeSpaceDiff {
+  std::vector<std::int32_t> loc_new_of_old;  ///< per old location: the same location in the new space, or -1
+  std::vector<std::uint8_t> loc1_unchanged;  ///< per new location: 1 when matched
+  std::vector<ChangeBox> boxes;
+  std::size_t changed_items = 0;
+};
+FreeSpaceDiff diff_free_spaces(const FreeSpace& fs0, const FreeSpace& fs1);
+
+/// Starts the carried-over roadmap `impl` over fs1: options and version,
+/// the nodes (the convex locations, in location order) and, both ways, which
+/// old node each unchanged one was (-1 for new or removed nodes).
+void carry_nodes(const Roadmap::Impl& old, const FreeSpace& fs1, const FreeSpaceDiff& diff,
+                 std::uint64_t world_version, Roadmap::Impl* impl, std::vector<std::int32_t>* new_node_of_old,
+                 std::vector<std::int32_t>* old_node_of_new);
+
+/// The bytes a roadmap holds (as build_roadmap counts them).
+std::size_t roadmap_memory_bytes(const Roadmap::Impl& impl);
 
 struct IncrementalReport {
   std::size_t changed_items = 0;  ///< boundary edges and locations that differ
@@ -35,15 +80,35 @@ struct IncrementalReport {
   double assemble_ms = 0.0;       ///< compressed rows, copied or rebuilt
 };
 
-/// True when `update_visibility_roadmap` can carry `old` over to `space`:
-/// a visibility roadmap, and both spaces have a triangulation.
+/// Completes a carried-over roadmap whose nodes and rows are filled: its
+/// statistics (timed from t0, the assembly from t_rows), its space, marked
+/// incremental, handed out with the report.
+void finish_carried_roadmap(std::unique_ptr<Roadmap::Impl> impl, std::shared_ptr<const FreeSpace> space,
+                            std::chrono::steady_clock::time_point t0,
+                            std::chrono::steady_clock::time_point t_rows, IncrementalReport rep,
+                            IncrementalReport* report, std::unique_ptr<Roadmap::Impl>* out);
+
+/// True when `update_roadmap` can carry `old` over to `space`: a visibility,
+/// Θ or Yao roadmap, and both spaces have a triangulation.
 bool can_update_incrementally(const Roadmap::Impl& old, const FreeSpace& space);
+
+/// update_visibility_roadmap or update_cone_roadmap, by old.options.graph.kind.
+Status update_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeSpace> space,
+                      std::uint64_t world_version, unsigned threads, std::unique_ptr<Roadmap::Impl>* out);
 
 /// The roadmap of `old.options` over `space`, equal to build_roadmap(space, ...),
 /// made by changing only what the difference between old.space and `space` touches.
-/// Requires can_update_incrementally(old, *space).
+/// Requires can_update_incrementally(old, *space) and a visibility roadmap.
 Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeSpace> space,
                                  std::uint64_t world_version, unsigned threads,
                                  std::unique_ptr<Roadmap::Impl>* out, IncrementalReport* report = nullptr);
+
+/// The same for a Θ / Yao roadmap (incremental_cone.cpp): only the nodes
+/// whose cone choices a change can reach look again, and only the rows those
+/// choices enter or leave are rebuilt. Requires can_update_incrementally(old,
+/// *space) and a theta or yao roadmap.
+Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeSpace> space,
+                           std::uint64_t world_version, unsigned threads, std::unique_ptr<Roadmap::Impl>* out,
+                           IncrementalReport* report = nullptr);
 
 }  // namespace navcore::detail

@@ -531,8 +531,8 @@ Status NavWorld::roadmap(const RoadmapOptions& options, std::shared_ptr<const Ro
       detail::can_update_incrementally(previous->roadmap->impl(), *space)) {
     // Only obstacles changed since the previous roadmap: carry it over. The
     // previous Roadmap is left as it was (queries holding it stay consistent).
-    if (Status st = detail::update_visibility_roadmap(previous->roadmap->impl(), space, impl_->version,
-                                                      impl_->def.build_threads, &rm);
+    if (Status st = detail::update_roadmap(previous->roadmap->impl(), space, impl_->version,
+                                           impl_->def.build_threads, &rm);
         !st)
       return st;
   } else {

@@ -9,10 +9,11 @@
 // each followed by the roadmap update; per edit kind the median wall time is
 // printed, split into the free space (union, inflation, triangulation) and the
 // graph update, and as a ratio to the full build. Every update is checked to
-// have been incremental. Prints a Markdown table.
+// have been incremental. Prints a Markdown table. --graph takes a list of
+// roadmap kinds (visibility, theta:12, yao:8, ...), one block of rows each.
 //
 //   bench_incremental [--movingai DIR] [--maps a,b] [--generated 200,800,3200] [--trials N]
-//                     [--threads T] [--radius R] [--repeat N]
+//                     [--threads T] [--radius R] [--repeat N] [--graph visibility,theta:12]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -87,9 +88,8 @@ BenchScene generated(int k, std::uint32_t seed) {
   return s;
 }
 
-void run(const BenchScene& scene, const WorldDef& def, double radius, int trials, int repeat) {
-  RoadmapOptions options;
-  options.radius = radius;
+void run(const BenchScene& scene, const WorldDef& def, const RoadmapOptions& options, int trials,
+         int repeat) {
   // Full build: a fresh world each time, best of `repeat`.
   double full = 1e300, full_space = 0, full_graph = 0;
   std::size_t corners = 0, nodes = 0, edges = 0;
@@ -143,9 +143,10 @@ void run(const BenchScene& scene, const WorldDef& def, double radius, int trials
   }
   auto cell = [&](const char* kind, const Timing& tm) {
     const double med = percentile(tm.total, 0.5);
-    std::printf("| %s | %zu | %zu | %zu | %.1f (%.1f + %.1f) | %s | %.2f (%.2f + %.2f) | %.2f %% |\n",
-                scene.name.c_str(), corners, nodes, edges, full, full_space, full_graph, kind, med,
-                percentile(tm.space, 0.5), percentile(tm.graph, 0.5), 100.0 * med / full);
+    std::printf("| %s | %s | %zu | %zu | %zu | %.1f (%.1f + %.1f) | %s | %.2f (%.2f + %.2f) | %.2f %% |\n",
+                scene.name.c_str(), to_string(options.graph).c_str(), corners, nodes, edges, full, full_space,
+                full_graph, kind, med, percentile(tm.space, 0.5), percentile(tm.graph, 0.5),
+                100.0 * med / full);
   };
   cell("add", add);
   cell("move", move);
@@ -161,6 +162,7 @@ int main(int argc, char** argv) {
   std::string dir = navcore::bench::movingai_dir();
   std::string maps = "dao/orz100d,sc1/Aurora";
   std::string gen = "200,800,3200";
+  std::string graphs = "visibility";
   int trials = 9, repeat = 2;
   double radius = 0.0;
   WorldDef def;
@@ -182,18 +184,31 @@ int main(int argc, char** argv) {
       def.build_threads = static_cast<unsigned>(std::stoi(next()));
     else if (a == "--radius")
       radius = std::stod(next());
+    else if (a == "--graph")
+      graphs = next();
     else {
       std::fprintf(stderr,
                    "usage: %s [--movingai DIR] [--maps a,b] [--generated 200,800] [--trials N] [--repeat N] "
-                   "[--threads T] [--radius R]\n",
+                   "[--threads T] [--radius R] [--graph visibility,theta:12]\n",
                    argv[0]);
       return 2;
     }
   }
   std::printf("radius %.2f, %u build thread(s), median of %d trials; times in ms (free space + graph)\n\n",
               radius, def.build_threads, trials);
-  std::printf("| scene | corners | nodes | edges | full build | edit | update | share of full |\n");
-  std::printf("|---|---|---|---|---|---|---|---|\n");
+  std::vector<RoadmapOptions> kinds;
+  std::stringstream ks(graphs);
+  for (std::string k; std::getline(ks, k, ',');) {
+    RoadmapOptions o;
+    o.radius = radius;
+    if (Status st = parse_graph_spec(k, &o.graph); !st) {
+      std::fprintf(stderr, "--graph: %s\n", st.message.c_str());
+      return 2;
+    }
+    kinds.push_back(o);
+  }
+  std::printf("| scene | graph | corners | nodes | edges | full build | edit | update | share of full |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
   std::stringstream ms(maps);
   for (std::string m; std::getline(ms, m, ',');) {
     if (m.empty()) continue;
@@ -225,13 +240,13 @@ int main(int argc, char** argv) {
               square({g.origin.x + (x + 0.5) * g.cell_size, g.origin.y + (y + 0.5) * g.cell_size}, 0.25));
       }
     }
-    run(s, def, radius, trials, repeat);
+    for (const RoadmapOptions& o : kinds) run(s, def, o, trials, repeat);
   }
   std::stringstream gs(gen);
   for (std::string k; std::getline(gs, k, ',');) {
-    if (!k.empty())
-      run(generated(std::stoi(k), 1234u + static_cast<std::uint32_t>(std::stoi(k))), def, radius, trials,
-          repeat);
+    if (k.empty()) continue;
+    const BenchScene s = generated(std::stoi(k), 1234u + static_cast<std::uint32_t>(std::stoi(k)));
+    for (const RoadmapOptions& o : kinds) run(s, def, o, trials, repeat);
   }
   return 0;
 }

@@ -28,7 +28,15 @@ struct Setup {
   bool boundary = false;
   bool grid = false;
   unsigned grid_density = 12;  // percent of blocked cells
+  const char* graph = "visibility";
 };
+
+RoadmapOptions options_of(const Setup& setup) {
+  RoadmapOptions options;
+  options.radius = setup.radius;
+  EXPECT_TRUE(parse_graph_spec(setup.graph, &options.graph).is_ok()) << setup.graph;
+  return options;
+}
 
 GridMap random_grid(std::mt19937& rng, unsigned density = 12) {
   GridMap g;
@@ -96,6 +104,9 @@ void expect_equal_arrays(const Roadmap::Impl& got, const Roadmap::Impl& want, co
   ASSERT_EQ(got.depart_side, want.depart_side) << what;
   ASSERT_EQ(got.arrive_side, want.arrive_side) << what;
   ASSERT_EQ(got.location_node, want.location_node) << what;
+  ASSERT_EQ(got.cone_choice, want.cone_choice) << what;
+  ASSERT_EQ(got.taut_pruning, want.taut_pruning) << what;
+  ASSERT_EQ(got.stats.edges, want.stats.edges) << what;
 }
 
 // Checks the world's current roadmap against both references.
@@ -103,8 +114,7 @@ void expect_equal_arrays(const Roadmap::Impl& got, const Roadmap::Impl& want, co
 // must have been carried over from it if it has one too.
 void check_step(NavWorld& world, const Setup& setup, const std::optional<GridMap>& grid,
                 bool expect_incremental, const std::string& what) {
-  RoadmapOptions options;
-  options.radius = setup.radius;
+  const RoadmapOptions options = options_of(setup);
   std::shared_ptr<const Roadmap> rm;
   ASSERT_TRUE(world.roadmap(options, &rm).is_ok()) << what;
   if (expect_incremental && rm->impl().space->mesh() != nullptr) {
@@ -143,18 +153,16 @@ void run_sequences(std::uint32_t seed, int sequences, int steps, const Setup& ba
       ASSERT_TRUE(world.add_obstacle(random_obstacle(rng), &id).is_ok());
       live.push_back(id);
     }
-    check_step(world, setup, grid, false, "seed " + std::to_string(seed) + " sequence " + std::to_string(s));
+    const std::string name = std::string(setup.graph) + " seed " + std::to_string(seed);
+    check_step(world, setup, grid, false, name + " sequence " + std::to_string(s));
     if (::testing::Test::HasFatalFailure()) return;
     auto has_mesh = [&]() {
       std::shared_ptr<const Roadmap> rm;
-      RoadmapOptions options;
-      options.radius = setup.radius;
-      return world.roadmap(options, &rm).is_ok() && rm->impl().space->mesh() != nullptr;
+      return world.roadmap(options_of(setup), &rm).is_ok() && rm->impl().space->mesh() != nullptr;
     };
     for (int step = 0; step < steps; ++step) {
       const bool had_mesh = has_mesh();
-      const std::string what =
-          "seed " + std::to_string(seed) + " sequence " + std::to_string(s) + " step " + std::to_string(step);
+      const std::string what = name + " sequence " + std::to_string(s) + " step " + std::to_string(step);
       const auto roll = rng() % 10;
       if (roll < 3 || live.empty()) {
         ObstacleId id;
@@ -211,6 +219,24 @@ TEST(Incremental, InflatedEditsEqualRebuilds) { run_sequences(13, 80, 10, {0.4, 
 TEST(Incremental, GridLayerEditsEqualRebuilds) { run_sequences(14, 80, 10, {0.0, false, true}); }
 TEST(Incremental, DenseGridLayerEditsEqualRebuilds) { run_sequences(16, 40, 10, {0.0, false, true, 45}); }
 TEST(Incremental, InflatedGridLayerEditsEqualRebuilds) { run_sequences(15, 60, 10, {0.3, false, true}); }
+
+// Θ / Yao roadmaps carried over (incremental_cone.cpp): the cone choices,
+// node for node and cone for cone, and the rows equal a rebuild's after
+// every edit, for few cones (wide, up to 72 degrees: regions reach far
+// sideways) and many, Θ and Yao.
+void run_cone_sequences(std::uint32_t seed, int sequences, const Setup& base) {
+  for (const char* graph : {"theta:5", "theta:8", "theta:12", "yao:5", "yao:8", "yao:12"}) {
+    Setup setup = base;
+    setup.graph = graph;
+    run_sequences(seed++, sequences, 10, setup);
+    if (::testing::Test::HasFatalFailure()) return;
+  }
+}
+TEST(Incremental, ConePolygonEditsEqualRebuilds) { run_cone_sequences(21, 20, {}); }
+TEST(Incremental, ConeBoundedEditsEqualRebuilds) { run_cone_sequences(31, 12, {0.0, true, false}); }
+TEST(Incremental, ConeInflatedEditsEqualRebuilds) { run_cone_sequences(41, 12, {0.4, false, false}); }
+TEST(Incremental, ConeGridLayerEditsEqualRebuilds) { run_cone_sequences(51, 12, {0.0, false, true}); }
+TEST(Incremental, ConeDenseGridLayerEditsEqualRebuilds) { run_cone_sequences(61, 8, {0.0, false, true, 45}); }
 
 // The local union of a grid and obstacles (grid_union.h) against the global
 // one: the same world with the grid's rectangle given as an explicit

@@ -1,0 +1,393 @@
+// incremental_cone.cpp: carrying a Θ / Yao roadmap over to a changed free
+// space without rebuilding it (incremental.h).
+//
+// Why a cone choice can be kept. Node u's choice in cone c is, among the
+// candidates (the nodes w with w - u in cone c that are cone-visible from u:
+// the open segment uw clear, leaving u and arriving at w outside the
+// hulls), the one with the smallest key (Θ: the projection of w - u onto
+// the cone's bisector; Yao: |w - u|), ties by the builders' exact secondary
+// order (cone_prefers). Whether w is a candidate depends only on the hulls
+// of u and w and on the boundary items that touch the closed segment uw
+// (FreeSpace::segment_interior_clear, fact 1 of free_space.h), so, as for
+// the visibility roadmap (incremental.h), a pair of unchanged nodes whose
+// segment misses every change box is a candidate in both spaces or in
+// neither.
+//
+// Let w be u's old choice in c, and R(u, c) the closed region of the points
+// x with x - u in the closed cone, not strictly inside u's hull (no
+// candidate leaves u that way), and not strictly beaten by w: Θ
+// bisector·(x - w) <= 0, Yao |x - u| <= |w - u|. For an empty cone R is
+// the whole closed cone minus u's open hull. R is star-shaped from u (a
+// cone, cut by a half-plane or a disc about u), so the segment from u to a
+// point of R lies in R. If u is unchanged and no change box meets R:
+//  * every location in R is unchanged (a changed location lies in its own
+//    box), so R holds the same nodes in both spaces;
+//  * for each of them, x, the segment ux lies in R and misses every box:
+//    x is a candidate in both spaces or in neither;
+//  * every candidate outside R, old or new, is strictly beaten by w, which
+//    is still a candidate (it is in R).
+// So w is still u's choice in c, and an empty cone stays empty. Ties at an
+// equal key are inside R (it is closed and holds every point w does not
+// strictly beat), and the tie-break compares the same points as before.
+//
+// The test "a box meets R" is conservative, by three necessary conditions,
+// each decided exactly (integers, or the certified signs of cone_exact.h):
+//  (a) the box meets the closed cone minus u's open hull (angular arcs);
+//  (b) dist(u, box)² · p <= |w - u|² · q, with p / q <= cos²(π/M) for Θ (a
+//      point x of R has |x - u| cos(π/M) <= bisector·(x - u) <=
+//      bisector·(w - u) <= |w - u|) and p = q = 1 for Yao;
+//  (c) Θ only: a box corner b with bisector·(b - w) <= 0 (a linear
+//      function is least over a box at a corner).
+// A node with a cone whose region a box meets expands again, keeping its
+// other cones' choices (ConeChooser::keep), so the best-first expansion
+// looks only through the windows those cones still want.
+//
+// The roadmap is the undirected union of the choices (build_roadmap). A row
+// changes only where a choice enters or leaves it: rows of new nodes, and
+// both ends of every choice that differs or belonged to a removed node. The
+// other rows are copied (renumbered; their order depends only on points and
+// hulls, which are the same).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "cone_roadmap.h"
+#include "incremental.h"
+#include "parallel.h"
+
+namespace navcore::detail {
+
+namespace {
+
+/// One change box as seen from an apex.
+struct ApexView {
+  bool holds_apex = false;  // the closed box contains the apex: it meets every region
+  IPoint right, left;       // otherwise: the extreme directions from the apex to the box
+  u128 dist2 = 0;           // squared distance from the apex to the box
+};
+
+ApexView view_from(IPoint q, const ChangeBox& box) {
+  ApexView v;
+  const i64 dx = std::max({box.x0 - q.x, i64{0}, q.x - box.x1});
+  const i64 dy = std::max({box.y0 - q.y, i64{0}, q.y - box.y1});
+  v.dist2 = static_cast<u128>(static_cast<i128>(dx) * dx) + static_cast<u128>(static_cast<i128>(dy) * dy);
+  v.holds_apex = box.contains(q);
+  if (v.holds_apex) return v;
+  // From outside the box its directions span less than 180 degrees, from
+  // the corner every other corner lies counter-clockwise of to the one
+  // every other lies clockwise of.
+  const IPoint corners[4] = {sub({box.x0, box.y0}, q), sub({box.x1, box.y0}, q), sub({box.x1, box.y1}, q),
+                             sub({box.x0, box.y1}, q)};
+  v.right = v.left = corners[0];
+  for (const IPoint& c : corners) {
+    if (cross_sign(v.right, c) < 0) v.right = c;
+    if (cross_sign(c, v.left) < 0) v.left = c;
+  }
+  return v;
+}
+
+/// The region tests of one cone roadmap (see the file comment).
+class RegionTest {
+ public:
+  RegionTest(const ConeFrame& frame, GraphKind kind) : frame_(frame), theta_(kind == GraphKind::theta) {
+    if (theta_) {
+      // p / q below cos²(π/M): the rounding of c·c is far under one unit of 2^-16.
+      const double c = std::cos(std::numbers::pi / frame.cones());
+      const double scaled = std::floor(c * c * 65536.0) - 1.0;
+      disc_p_ = scaled > 0 ? static_cast<u128>(scaled) : 0;
+      disc_q_ = 65536;
+    }
+  }
+
+  /// (a): does the box meet the closed cone c of the node L, minus L's open hull?
+  bool meets_cone(const Location& L, int c, const ApexView& v) const {
+    if (v.holds_apex) return true;
+    const int m = frame_.cones();
+    const ConeDirection& n0 = frame_.boundary_normal(c);
+    const ConeDirection& n1 = frame_.boundary_normal((c + 1) % m);
+    const ConeDirection& b0 = frame_.boundary(c);
+    const ConeDirection& b1 = frame_.boundary((c + 1) % m);
+    // d in the closed cone: not clockwise of its clockwise boundary, not
+    // counter-clockwise of the other (for M = 2 both say the same).
+    auto in_closed_cone = [&](IPoint d) {
+      return sign_dot(n0, d.x, d.y) >= 0 && sign_dot(n1, d.x, d.y) <= 0;
+    };
+    // Two closed arcs meet iff one starts inside the other.
+    const bool right_in = in_closed_cone(v.right);
+    const bool b0_in = sign_dot(b0, -v.right.y, v.right.x) >= 0 &&  // cross(right, b0) >= 0
+                       sign_dot(b0, v.left.y, -v.left.x) >= 0;      // cross(b0, left) >= 0
+    if (!right_in && !b0_in) return false;
+    // Their common arc (one piece: both arcs span at most 180 degrees, the
+    // box's less) runs from the later start to the earlier end. It holds a
+    // direction outside L's open hull unless both its ends lie strictly
+    // inside the hull: an arc under 180 degrees whose ends are in a sector
+    // under 180 degrees lies in that sector.
+    const IPoint hs = L.hull_start, he = L.hull_end;
+    auto int_in_hull = [&](IPoint d) { return cross_sign(hs, d) > 0 && cross_sign(d, he) > 0; };
+    auto ray_in_hull = [&](const ConeDirection& b) {
+      return sign_dot(b, -hs.y, hs.x) > 0 && sign_dot(b, he.y, -he.x) > 0;
+    };
+    const bool start_in_hull = right_in ? int_in_hull(v.right) : ray_in_hull(b0);
+    const bool end_in_hull = in_closed_cone(v.left) ? int_in_hull(v.left) : ray_in_hull(b1);
+    return !(start_in_hull && end_in_hull);
+  }
+
+  /// (b) and (c) for the choice at offset dw = w - u in cone c (q = u's point).
+  bool may_beat(int c, IPoint q, IPoint w, const ChangeBox& box, const ApexView& v) const {
+    const IPoint dw = sub(w, q);
+    const u128 d2w =
+        static_cast<u128>(static_cast<i128>(dw.x) * dw.x) + static_cast<u128>(static_cast<i128>(dw.y) * dw.y);
+    // Coordinates are below 2^53 (the triangulation exists): the squares are
+    // below 2^109 and the products below 2^125.
+    if (v.dist2 * disc_p_ > d2w * disc_q_) return false;
+    if (!theta_) return true;
+    const ConeDirection& bis = frame_.bisector(c);
+    const IPoint corners[4] = {{box.x0, box.y0}, {box.x1, box.y0}, {box.x1, box.y1}, {box.x0, box.y1}};
+    for (const IPoint& b : corners) {
+      if (sign_dot(bis, b.x - w.x, b.y - w.y) <= 0) return true;
+    }
+    return false;
+  }
+
+ private:
+  const ConeFrame& frame_;
+  bool theta_;
+  u128 disc_p_ = 1, disc_q_ = 1;
+};
+
+}  // namespace
+
+Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeSpace> space,
+                           std::uint64_t world_version, unsigned threads, std::unique_ptr<Roadmap::Impl>* out,
+                           IncrementalReport* report) {
+  const GraphKind kind = old.options.graph.kind;
+  if ((kind != GraphKind::theta && kind != GraphKind::yao) || !old.cone_frame ||
+      !can_update_incrementally(old, *space))
+    return Status::invalid("incremental update: needs a theta or yao roadmap over triangulated free spaces");
+  const auto t0 = std::chrono::steady_clock::now();
+  const FreeSpace& fs1 = *space;
+  const auto locs1 = fs1.locations();
+
+  // 1. The changed items, boxed; the new nodes and the old ones they were.
+  const FreeSpaceDiff diff = diff_free_spaces(*old.space, fs1);
+  const std::vector<ChangeBox>& boxes = diff.boxes;
+  IncrementalReport rep;
+  rep.changed_items = diff.changed_items;
+  rep.boxes = boxes.size();
+  auto impl = std::make_unique<Roadmap::Impl>();
+  std::vector<std::int32_t> new_node_of_old, old_node_of_new;
+  carry_nodes(old, fs1, diff, world_version, impl.get(), &new_node_of_old, &old_node_of_new);
+  impl->taut_pruning = false;
+  impl->cones = old.cones;
+  impl->cone_frame = old.cone_frame;
+  const ConeFrame& frame = *old.cone_frame;
+  const std::size_t n = impl->node_location.size(), m = static_cast<std::size_t>(old.cones);
+  const auto t_matched = std::chrono::steady_clock::now();
+  rep.match_ms = std::chrono::duration<double, std::milli>(t_matched - t0).count();
+
+  // 2. Per node, in parallel: its choices carried over, or expanded again
+  // (a new node: every cone; an unchanged one: the cones a box may reach).
+  enum : std::uint8_t { kCarried = 0, kExpanded = 1, kNew = 2 };
+  // Per cone of an unchanged node: no box meets its region; a box does,
+  // but the old choice (or emptiness) can only lose to what is seen
+  // towards the boxes; or the cone is searched whole.
+  enum : std::uint8_t { kUntouched = 0, kTowardsBoxes = 1, kSearch = 2 };
+  std::vector<std::uint32_t>& choice = impl->cone_choice;
+  choice.assign(n * m, kNoConeNeighbor);
+  std::vector<std::uint8_t> how(n, kCarried);
+  const RegionTest region(frame, kind);
+  auto work = [&](unsigned t, unsigned stride) {
+    ConeChooser chooser(fs1, impl->location_node, frame, kind);
+    VisibilityMesh::Scratch mesh_scratch;
+    SweepScratch sweep_scratch;
+    std::vector<std::uint32_t> seen;
+    std::vector<std::uint8_t> mode(m);
+    std::vector<ApexView> arcs;
+    for (std::size_t u = t; u < n; u += stride) {
+      const std::uint32_t loc = impl->node_location[u];
+      const std::int32_t u0 = old_node_of_new[u];
+      std::uint32_t* row = choice.data() + u * m;
+      if (u0 < 0) {
+        how[u] = kNew;
+        chooser.reset(loc);
+        offer_node_competitors(fs1, impl->node_location, old.options.method, loc, chooser, mesh_scratch,
+                               sweep_scratch, seen);
+        chooser.store(row);
+        continue;
+      }
+      const Location& L = locs1[loc];
+      const std::uint32_t* old_row = old.cone_choice.data() + static_cast<std::size_t>(u0) * m;
+      arcs.clear();
+      bool any = false;
+      for (std::size_t c = 0; c < m; ++c) {
+        // A chosen node that is gone was in a box that meets R: searched.
+        // (The loop below finds that box too; this keeps the carry-over safe.)
+        const bool gone = old_row[c] != kNoConeNeighbor && new_node_of_old[old_row[c]] < 0;
+        mode[c] = gone ? kSearch : kUntouched;
+        any = any || gone;
+      }
+      for (const ChangeBox& box : boxes) {
+        const ApexView view = view_from(L.p, box);
+        if (view.holds_apex) {
+          std::fill(mode.begin(), mode.end(), kSearch);
+          any = true;
+          break;
+        }
+        // The cones the box's closed arc of directions may meet: from the
+        // one before its right ray's (which it may touch on the boundary) to
+        // its left ray's.
+        const int first =
+            (frame.cone_of(view.right.x, view.right.y) + static_cast<int>(m) - 1) % static_cast<int>(m);
+        const int last = frame.cone_of(view.left.x, view.left.y);
+        const int span =
+            ((last - first) % static_cast<int>(m) + static_cast<int>(m)) % static_cast<int>(m) + 1;
+        bool arc_added = false;
+        for (int k = 0; k < span; ++k) {
+          const int cone = (first + k) % static_cast<int>(m);
+          const auto c = static_cast<std::size_t>(cone);
+          if (mode[c] == kSearch || !region.meets_cone(L, cone, view)) continue;
+          const std::uint32_t w0 = old_row[c];
+          if (w0 != kNoConeNeighbor) {
+            const IPoint w = old.node_point[w0];
+            if (!region.may_beat(cone, L.p, w, box, view)) continue;
+            // The box meets R: if it touches the segment to w too (or w is
+            // gone), w may have stopped being a candidate, and anything in
+            // the cone may take over; otherwise only what is seen through it.
+            if (segment_touches_box(L.p, w, box)) {
+              mode[c] = kSearch;
+              any = true;
+              continue;
+            }
+          }
+          mode[c] = kTowardsBoxes;
+          any = true;
+          if (!arc_added) arcs.push_back(view);
+          arc_added = true;
+        }
+      }
+      if (!any) {
+        for (std::size_t c = 0; c < m; ++c)
+          row[c] = old_row[c] == kNoConeNeighbor ? kNoConeNeighbor
+                                                 : static_cast<std::uint32_t>(new_node_of_old[old_row[c]]);
+        continue;
+      }
+      how[u] = kExpanded;
+      chooser.reset(loc);
+      for (std::size_t c = 0; c < m; ++c) {
+        if (mode[c] == kSearch) continue;
+        const std::uint32_t w0 = old_row[c];
+        chooser.keep(static_cast<int>(c),
+                     w0 == kNoConeNeighbor
+                         ? kNoConeNeighbor
+                         : impl->node_location[static_cast<std::size_t>(new_node_of_old[w0])],
+                     mode[c] == kTowardsBoxes);
+      }
+      for (const ApexView& v : arcs) chooser.add_arc(v.right, v.left);
+      offer_node_competitors(fs1, impl->node_location, old.options.method, loc, chooser, mesh_scratch,
+                             sweep_scratch, seen);
+      chooser.store(row);
+    }
+  };
+  const unsigned workers = worker_count(threads, n / 4);
+  run_on_threads(workers, [&](unsigned t) { work(t, workers); });
+  const auto t_rows = std::chrono::steady_clock::now();
+  rep.rows_ms = std::chrono::duration<double, std::milli>(t_rows - t_matched).count();
+
+  // 3. The rows a choice enters or leaves.
+  std::vector<std::uint8_t> dirty(n, 0);
+  auto mark = [&](std::uint32_t v) {
+    if (v != kNoConeNeighbor) dirty[v] = 1;
+  };
+  constexpr std::uint32_t kGone = kNoConeNeighbor - 1;  // an old choice that is no node any more
+  for (std::size_t u = 0; u < n; ++u) {
+    const std::uint32_t* row = choice.data() + u * m;
+    if (how[u] == kNew) {
+      ++rep.changed_nodes;
+      dirty[u] = 1;
+      for (std::size_t c = 0; c < m; ++c) mark(row[c]);
+    } else if (how[u] == kExpanded) {
+      ++rep.looked_nodes;
+      const std::uint32_t* old_row =
+          old.cone_choice.data() + static_cast<std::size_t>(old_node_of_new[u]) * m;
+      for (std::size_t c = 0; c < m; ++c) {
+        const std::uint32_t w0 = old_row[c];
+        const std::uint32_t was = w0 == kNoConeNeighbor     ? kNoConeNeighbor
+                                  : new_node_of_old[w0] < 0 ? kGone
+                                                            : static_cast<std::uint32_t>(new_node_of_old[w0]);
+        if (was == row[c]) continue;
+        dirty[u] = 1;
+        if (was != kGone) mark(was);
+        mark(row[c]);
+      }
+    }
+  }
+  for (std::size_t v0 = 0; v0 < new_node_of_old.size(); ++v0) {
+    if (new_node_of_old[v0] >= 0) continue;  // a removed node: the rows of its choices lose it
+    for (std::size_t c = 0; c < m; ++c) {
+      const std::uint32_t w0 = old.cone_choice[v0 * m + c];
+      if (w0 != kNoConeNeighbor && new_node_of_old[w0] >= 0)
+        dirty[static_cast<std::size_t>(new_node_of_old[w0])] = 1;
+    }
+  }
+
+  // 4. Compressed rows: a dirty row is its node's choices and the nodes that
+  // chose it, ordered as build_roadmap orders rows; the others are copied.
+  std::vector<std::uint32_t> in_offsets(n + 1, 0), in_nodes;
+  for (std::size_t k = 0; k < n * m; ++k) {
+    if (choice[k] != kNoConeNeighbor && dirty[choice[k]]) ++in_offsets[choice[k] + 1];
+  }
+  for (std::size_t u = 0; u < n; ++u) in_offsets[u + 1] += in_offsets[u];
+  in_nodes.resize(in_offsets[n]);
+  {
+    std::vector<std::uint32_t> fill(in_offsets.begin(), in_offsets.end() - 1);
+    for (std::size_t k = 0; k < n * m; ++k) {
+      if (choice[k] != kNoConeNeighbor && dirty[choice[k]])
+        in_nodes[fill[choice[k]]++] = static_cast<std::uint32_t>(k / m);
+    }
+  }
+  std::vector<std::vector<std::uint32_t>> rows(n);
+  impl->offsets.assign(n + 1, 0);
+  for (std::size_t u = 0; u < n; ++u) {
+    std::size_t len;
+    if (dirty[u]) {
+      ++rep.rebuilt_rows;
+      auto& row = rows[u];
+      for (std::size_t c = 0; c < m; ++c) {
+        if (choice[u * m + c] != kNoConeNeighbor) row.push_back(choice[u * m + c]);
+      }
+      row.insert(row.end(), in_nodes.begin() + in_offsets[u], in_nodes.begin() + in_offsets[u + 1]);
+      std::sort(row.begin(), row.end());
+      row.erase(std::unique(row.begin(), row.end()), row.end());
+      order_adjacency_row(locs1[impl->node_location[u]], impl->node_point, row);
+      len = row.size();
+    } else {
+      const auto u0 = static_cast<std::size_t>(old_node_of_new[u]);
+      len = old.offsets[u0 + 1] - old.offsets[u0];
+    }
+    impl->offsets[u + 1] = impl->offsets[u] + static_cast<std::uint32_t>(len);
+  }
+  const std::size_t entries = impl->offsets[n];
+  impl->targets.resize(entries);
+  impl->lengths.resize(entries);
+  for (std::size_t u = 0; u < n; ++u) {
+    const std::uint32_t b = impl->offsets[u];
+    if (dirty[u]) {
+      const auto& row = rows[u];
+      for (std::size_t k = 0; k < row.size(); ++k) {
+        impl->targets[b + k] = row[k];
+        impl->lengths[b + k] = world_distance(impl->node_point[u], impl->node_point[row[k]]);
+      }
+      continue;
+    }
+    const std::uint32_t ob = old.offsets[static_cast<std::size_t>(old_node_of_new[u])];
+    for (std::uint32_t k = 0; k < impl->offsets[u + 1] - b; ++k) {
+      impl->targets[b + k] = static_cast<std::uint32_t>(new_node_of_old[old.targets[ob + k]]);
+      impl->lengths[b + k] = old.lengths[ob + k];
+    }
+  }
+  finish_carried_roadmap(std::move(impl), std::move(space), t0, t_rows, rep, report, out);
+  return Status::success();
+}
+
+}  // namespace navcore::detail
