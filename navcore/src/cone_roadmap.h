@@ -157,6 +157,9 @@ class ConeChooser {
     return false;
   }
 
+  /// The cone of the non-zero direction d (exact).
+  int cone_index(IPoint d) const { return exact_cone(d); }
+
   /// The chosen location per cone (kNoConeNeighbor for an empty cone).
   std::span<const std::uint32_t> chosen_locations() const { return best_; }
 

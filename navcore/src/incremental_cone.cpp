@@ -133,6 +133,14 @@ class RegionTest {
     return !(start_in_hull && end_in_hull);
   }
 
+  /// Does the box lie behind L's hull (every direction to it strictly
+  /// inside the hull), where no cone has a candidate? The same argument as
+  /// in meets_cone, for the box's own arc.
+  static bool behind_hull(const Location& L, const ApexView& v) {
+    auto in_hull = [&](IPoint d) { return cross_sign(L.hull_start, d) > 0 && cross_sign(d, L.hull_end) > 0; };
+    return !v.holds_apex && in_hull(v.right) && in_hull(v.left);
+  }
+
   /// (b) and (c) for the choice at offset dw = w - u in cone c (q = u's point).
   bool may_beat(int c, IPoint q, IPoint w, const ChangeBox& box, const ApexView& v) const {
     const IPoint dw = sub(w, q);
@@ -234,12 +242,12 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
           any = true;
           break;
         }
+        if (RegionTest::behind_hull(L, view)) continue;
         // The cones the box's closed arc of directions may meet: from the
         // one before its right ray's (which it may touch on the boundary) to
         // its left ray's.
-        const int first =
-            (frame.cone_of(view.right.x, view.right.y) + static_cast<int>(m) - 1) % static_cast<int>(m);
-        const int last = frame.cone_of(view.left.x, view.left.y);
+        const int first = (chooser.cone_index(view.right) + static_cast<int>(m) - 1) % static_cast<int>(m);
+        const int last = chooser.cone_index(view.left);
         const int span =
             ((last - first) % static_cast<int>(m) + static_cast<int>(m)) % static_cast<int>(m) + 1;
         bool arc_added = false;

@@ -29,11 +29,13 @@ struct Setup {
   bool grid = false;
   unsigned grid_density = 12;  // percent of blocked cells
   const char* graph = "visibility";
+  BuildMethod method = BuildMethod::expansion;
 };
 
 RoadmapOptions options_of(const Setup& setup) {
   RoadmapOptions options;
   options.radius = setup.radius;
+  options.method = setup.method;
   EXPECT_TRUE(parse_graph_spec(setup.graph, &options.graph).is_ok()) << setup.graph;
   return options;
 }
@@ -236,6 +238,19 @@ TEST(Incremental, ConePolygonEditsEqualRebuilds) { run_cone_sequences(21, 20, {}
 TEST(Incremental, ConeBoundedEditsEqualRebuilds) { run_cone_sequences(31, 12, {0.0, true, false}); }
 TEST(Incremental, ConeInflatedEditsEqualRebuilds) { run_cone_sequences(41, 12, {0.4, false, false}); }
 TEST(Incremental, ConeGridLayerEditsEqualRebuilds) { run_cone_sequences(51, 12, {0.0, false, true}); }
+// The other builders re-search the cones a change reaches with their own
+// visibility (no window pruning): the same roadmaps.
+TEST(Incremental, ConeSweepAndNaiveBuildersEditsEqualRebuilds) {
+  for (BuildMethod method : {BuildMethod::sweep, BuildMethod::naive}) {
+    for (const char* graph : {"theta:8", "yao:5"}) {
+      ::Setup setup;
+      setup.graph = graph;
+      setup.method = method;
+      run_sequences(71, 6, 8, setup);
+      if (HasFatalFailure()) return;
+    }
+  }
+}
 TEST(Incremental, ConeDenseGridLayerEditsEqualRebuilds) { run_cone_sequences(61, 8, {0.0, false, true, 45}); }
 
 // The local union of a grid and obstacles (grid_union.h) against the global
