@@ -15,6 +15,8 @@
 //  - a new or changed node gets its whole row by a full expansion.
 // The result is exactly the roadmap build_roadmap gives on the new space
 // (tests/unit/test_incremental.cpp holds them equal over random edit runs).
+// Θ / Yao roadmaps are carried over by the same boxes and the same fact,
+// cone by cone (update_cone_roadmap, incremental_cone.cpp).
 #pragma once
 
 #include <algorithm>

@@ -40,7 +40,17 @@
 //      function is least over a box at a corner).
 // A node with a cone whose region a box meets expands again, keeping its
 // other cones' choices (ConeChooser::keep), so the best-first expansion
-// looks only through the windows those cones still want.
+// looks only through the windows the met cones still want. A met cone whose
+// old choice w stays a candidate (w unchanged, segment uw missing the
+// boxes) or that was empty is only looked at towards the boxes: a candidate
+// x whose segment ux misses every box was a candidate before (x is
+// unchanged, being outside the boxes), so it does not beat w or was not
+// there; any other candidate that beats w (or fills the empty cone) lies in
+// R and has its segment, hence its direction, meet a box that meets R. The
+// arcs of directions towards those boxes are the only ones the cone opens
+// (ConeChooser::add_arc); every other met cone is searched whole. The
+// expansion never cuts a window, it skips those nobody wants, so a skipped
+// window hides nothing a cone could still take.
 //
 // The roadmap is the undirected union of the choices (build_roadmap). A row
 // changes only where a choice enters or leaves it: rows of new nodes, and
