@@ -307,7 +307,7 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
       chooser.store(row);
     }
   };
-  const unsigned workers = worker_count(threads, n / 4);
+  const unsigned workers = worker_count(threads, n);
   run_on_threads(workers, [&](unsigned t) { work(t, workers); });
   const auto t_rows = std::chrono::steady_clock::now();
   rep.rows_ms = std::chrono::duration<double, std::milli>(t_rows - t_matched).count();

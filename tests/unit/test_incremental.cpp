@@ -251,6 +251,16 @@ TEST(Incremental, ConeSweepAndNaiveBuildersEditsEqualRebuilds) {
     }
   }
 }
+// Four cones: bisectors at 45 degrees, so lattice obstacles tie on Θ's key
+// (and on Yao's distance) all the time; the tie-break must pick as before.
+TEST(Incremental, ConeTiesOnLatticesEqualRebuilds) {
+  for (const char* graph : {"theta:4", "yao:4"}) {
+    ::Setup setup{0.0, false, true};
+    setup.graph = graph;
+    run_sequences(81, 30, 10, setup);
+    if (HasFatalFailure()) return;
+  }
+}
 TEST(Incremental, ConeDenseGridLayerEditsEqualRebuilds) { run_cone_sequences(61, 8, {0.0, false, true, 45}); }
 
 // The local union of a grid and obstacles (grid_union.h) against the global
