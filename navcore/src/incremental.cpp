@@ -59,9 +59,13 @@ bool same_location(const FreeSpace& a, std::uint32_t i, const FreeSpace& b, std:
 }
 
 /// A changed location's item box: its point and its incident boundary edges.
-/// A boundary edge is stored as its two end locations' wedges, so an edge
-/// with an unchanged end exists in both spaces; every edge that differs
-/// therefore has both ends among the changed locations and lies in their boxes.
+/// A boundary edge is stored as its two end locations' wedges, whose rays are
+/// the exact vectors to the neighbouring ring vertices (not just directions),
+/// so an edge with an unchanged end exists in both spaces; every edge that
+/// differs therefore has both ends among the changed locations and lies in
+/// their boxes. (An old edge split by a new location in its middle changes
+/// the wedge vectors at both of its ends, so both ends count as changed and
+/// the old edge lies in their boxes.)
 ChangeBox location_box(const FreeSpace& fs, std::uint32_t loc) {
   ChangeBox b = box_of(fs.locations()[loc].p);
   for (std::uint32_t e : fs.incident_edges(loc)) {
