@@ -398,8 +398,10 @@ bool FreeSpace::segment_interior_clear_naive(IPoint a, IPoint b) const {
   return true;
 }
 
-bool FreeSpace::segment_valid(IPoint a, IPoint b) const {
-  const PointContext ca = classify(a), cb = classify(b);
+bool FreeSpace::segment_valid(IPoint a, IPoint b) const { return segment_valid(classify(a), classify(b)); }
+
+bool FreeSpace::segment_valid(const PointContext& ca, const PointContext& cb) const {
+  const IPoint a = ca.p, b = cb.p;
   if (ca.kind == PointContext::Kind::blocked || cb.kind == PointContext::Kind::blocked) return false;
   if (a == b) return true;
   if (!direction_free(ca, sub(b, a)) || !direction_free(cb, sub(a, b))) return false;

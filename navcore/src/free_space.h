@@ -144,6 +144,8 @@ class FreeSpace {
   bool segment_interior_clear_naive(IPoint a, IPoint b) const;
   /// Full validity of a path piece between two arbitrary points (ends included).
   bool segment_valid(IPoint a, IPoint b) const;
+  /// The same, with both ends already classified (ca.p, cb.p are the ends).
+  bool segment_valid(const PointContext& ca, const PointContext& cb) const;
 
   std::size_t memory_bytes() const;
 

@@ -81,7 +81,11 @@ namespace detail {
 // sector on one side between the incoming and outgoing pieces holds no wedge
 // interior. Equivalently, no wedge pokes strictly into both sides.
 bool bend_valid(const FreeSpace& fs, IPoint prev, IPoint p, IPoint next) {
-  const auto ctx = fs.classify(p);
+  return bend_valid(fs, prev, fs.classify(p), next);
+}
+
+bool bend_valid(const FreeSpace& fs, IPoint prev, const PointContext& ctx, IPoint next) {
+  const IPoint p = ctx.p;
   if (ctx.kind != PointContext::Kind::on_location && ctx.kind != PointContext::Kind::on_edge) return true;
   const IPoint in = sub(prev, p);
   const IPoint out = sub(next, p);

@@ -58,6 +58,8 @@ namespace detail {
 /// Is the bend at p, arriving from prev and leaving to next, valid under
 /// CONTRACT.md §3 (one side free)? Always true away from the boundary.
 bool bend_valid(const FreeSpace& fs, IPoint prev, IPoint p, IPoint next);
+/// The same, with the bend point already classified (at.p is the point).
+bool bend_valid(const FreeSpace& fs, IPoint prev, const PointContext& at, IPoint next);
 
 /// Builds a roadmap of the given kind over a free space.
 Status build_roadmap(std::shared_ptr<const FreeSpace> space, const RoadmapOptions& options,

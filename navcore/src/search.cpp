@@ -450,16 +450,25 @@ void SlicedSearch::smooth_path() {
   };
   // Pulls pts taut through its corridor of triangles (funnel.cpp), kept only
   // when every piece and bend is valid and it is no longer.
+  // Each point's context, classified once (every test below needs them).
+  std::vector<PointContext> at(pts.size());
+  for (std::size_t k = 0; k < pts.size(); ++k) at[k] = fs.classify(pts[k]);
   const VisibilityMesh* mesh = fs.mesh();
   std::vector<IPoint> taut;
+  std::vector<PointContext> taut_at;
   auto pull = [&]() {
     if (!mesh || pts.size() < 3 || !mesh->taut_path(fs, pts, ws_->funnel, taut)) return;
     if (!(taut.front() == s_) || !(taut.back() == t_)) return;
+    taut_at.resize(taut.size());
+    for (std::size_t k = 0; k < taut.size(); ++k) taut_at[k] = fs.classify(taut[k]);
     for (std::size_t k = 0; k + 1 < taut.size(); ++k) {
-      if (!fs.segment_valid(taut[k], taut[k + 1])) return;
-      if (k > 0 && !bend_valid(fs, taut[k - 1], taut[k], taut[k + 1])) return;
+      if (!fs.segment_valid(taut_at[k], taut_at[k + 1])) return;
+      if (k > 0 && !bend_valid(fs, taut[k - 1], taut_at[k], taut[k + 1])) return;
     }
-    if (length_of(taut) <= length_of(pts)) pts.swap(taut);
+    if (length_of(taut) <= length_of(pts)) {
+      pts.swap(taut);
+      at.swap(taut_at);
+    }
   };
   // Greedy farthest-first shortcuts, keeping both bends of each valid. After
   // the funnel they can still help: a shortcut may pass an obstacle on its
@@ -471,9 +480,9 @@ void SlicedSearch::smooth_path() {
     while (i < last) {
       std::size_t next = i + 1;
       for (std::size_t j = last; j > i + 1; --j) {
-        if (kept.size() >= 2 && !bend_valid(fs, pts[kept[kept.size() - 2]], pts[i], pts[j])) continue;
-        if (j < last && !bend_valid(fs, pts[i], pts[j], pts[j + 1])) continue;
-        if (!fs.segment_valid(pts[i], pts[j])) continue;
+        if (kept.size() >= 2 && !bend_valid(fs, pts[kept[kept.size() - 2]], at[i], pts[j])) continue;
+        if (j < last && !bend_valid(fs, pts[i], at[j], pts[j + 1])) continue;
+        if (!fs.segment_valid(at[i], at[j])) continue;
         next = j;
         break;
       }
@@ -482,9 +491,15 @@ void SlicedSearch::smooth_path() {
     }
     if (kept.size() == pts.size()) return false;
     std::vector<IPoint> cut;
+    std::vector<PointContext> cut_at;
     cut.reserve(kept.size());
-    for (std::size_t k : kept) cut.push_back(pts[k]);
+    cut_at.reserve(kept.size());
+    for (std::size_t k : kept) {
+      cut.push_back(pts[k]);
+      cut_at.push_back(at[k]);
+    }
     pts.swap(cut);
+    at.swap(cut_at);
     return true;
   };
   pull();
