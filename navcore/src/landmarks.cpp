@@ -162,35 +162,38 @@ double repair_landmarks(const Roadmap::Impl& old, Roadmap::Impl& rm) {
     }
   }
   // Lower every potential to min(P(w), P(u) + |uw|) until no edge is
-  // violated: a Dijkstra per landmark seeded at the violated edges' far ends
-  // (everything else keeps its value, so the work is local to the change).
+  // violated: one pass over the edges finds the violated ones for all
+  // landmarks at once (a node's potentials share a cache line), then a
+  // Dijkstra per landmark spreads the lowering from their far ends
+  // (everything else keeps its value, so that work is local to the change).
   using Item = std::pair<double, std::uint32_t>;
-  std::vector<Item> heap;
-  for (unsigned k = 0; k < m; ++k) {
-    auto P = [&](std::size_t v) -> double& { return table->distance[v * m + k]; };
-    heap.clear();
-    for (std::uint32_t u = 0; u < n; ++u) {
-      const double pu = P(u);
-      if (pu == inf) continue;
-      for (std::uint32_t e = rm.offsets[u]; e < rm.offsets[u + 1]; ++e) {
-        const std::uint32_t w = rm.targets[e];
-        if (pu + rm.lengths[e] < P(w)) {
-          P(w) = pu + rm.lengths[e];
-          heap.push_back({P(w), w});
+  std::vector<std::vector<Item>> seeds(m);
+  double* P = table->distance.data();
+  for (std::uint32_t u = 0; u < n; ++u) {
+    const double* pu = P + static_cast<std::size_t>(u) * m;
+    for (std::uint32_t e = rm.offsets[u]; e < rm.offsets[u + 1]; ++e) {
+      double* pw = P + static_cast<std::size_t>(rm.targets[e]) * m;
+      for (unsigned k = 0; k < m; ++k) {
+        if (pu[k] + rm.lengths[e] < pw[k]) {
+          pw[k] = pu[k] + rm.lengths[e];
+          seeds[k].push_back({pw[k], rm.targets[e]});
         }
       }
     }
+  }
+  for (unsigned k = 0; k < m; ++k) {
+    std::vector<Item>& heap = seeds[k];
     std::make_heap(heap.begin(), heap.end(), std::greater<Item>());
     while (!heap.empty()) {
       std::pop_heap(heap.begin(), heap.end(), std::greater<Item>());
       const auto [d, u] = heap.back();
       heap.pop_back();
-      if (d > P(u)) continue;  // lowered again since
+      if (d > P[static_cast<std::size_t>(u) * m + k]) continue;  // lowered again since
       for (std::uint32_t e = rm.offsets[u]; e < rm.offsets[u + 1]; ++e) {
-        const std::uint32_t w = rm.targets[e];
-        if (d + rm.lengths[e] < P(w)) {
-          P(w) = d + rm.lengths[e];
-          heap.push_back({P(w), w});
+        double& pw = P[static_cast<std::size_t>(rm.targets[e]) * m + k];
+        if (d + rm.lengths[e] < pw) {
+          pw = d + rm.lengths[e];
+          heap.push_back({pw, rm.targets[e]});
           std::push_heap(heap.begin(), heap.end(), std::greater<Item>());
         }
       }
