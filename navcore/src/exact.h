@@ -53,6 +53,19 @@ inline i128 dot(i64 ax, i64 ay, i64 bx, i64 by) {
 
 inline IPoint sub(IPoint a, IPoint b) { return {a.x - b.x, a.y - b.y}; }
 
+/// u and v point the same way (parallel, not opposite; exact).
+inline bool same_direction(IPoint u, IPoint v) {
+  return cross_sign(u, v) == 0 && dot(u.x, u.y, v.x, v.y) > 0;
+}
+
+/// Both coordinates below 2^53 in magnitude: the integer is exact as a
+/// double, and so is its world value (a division by 2^31), which is what the
+/// triangulation's floating-point-filtered exact predicates need.
+inline bool exact_as_double(IPoint q) {
+  constexpr double kLimit = 9007199254740992.0;  // 2^53
+  return std::abs(static_cast<double>(q.x)) < kLimit && std::abs(static_cast<double>(q.y)) < kLimit;
+}
+
 /// Squared length of b - a. Differences are below 2^62, so each square is below 2^124
 /// and their sum below 2^125: exact in int128.
 inline i128 dist2(IPoint a, IPoint b) {

@@ -9,7 +9,6 @@
 namespace navcore::detail {
 
 namespace {
-constexpr double kExactDoubleLimit = 9007199254740992.0;  // 2^53
 
 // A lower bound on the distance from q to the segment ab (fixed-point
 // units): the double computation, shrunk by more than its rounding error.
@@ -49,11 +48,8 @@ void VisibilityMesh::build(const FreeSpace& fs) {
   std::vector<Vec2> pts;
   pts.reserve(locs.size());
   for (const auto& l : locs) {
-    const double x = static_cast<double>(l.p.x), y = static_cast<double>(l.p.y);
-    if (std::abs(x) >= kExactDoubleLimit || std::abs(y) >= kExactDoubleLimit) return;
-    // Below 2^53 the fixed-point integer is exact as a double, and so is its
-    // world value (a division by 2^31): the triangulation's exact predicates
-    // then see exactly our points.
+    // The triangulation's exact predicates then see exactly our points.
+    if (!exact_as_double(l.p)) return;
     pts.push_back(to_world(l.p));
   }
   std::vector<PointIndexPair> segments;
@@ -176,9 +172,7 @@ std::uint32_t VisibilityMesh::hint_for(IPoint q) const {
 }
 
 int VisibilityMesh::blocked_at(IPoint q) const {
-  if (!usable_ || std::abs(static_cast<double>(q.x)) >= kExactDoubleLimit ||
-      std::abs(static_cast<double>(q.y)) >= kExactDoubleLimit)
-    return -1;
+  if (!usable_ || !exact_as_double(q)) return -1;
   const TriangleLocation where = locate_point(tri_, to_world(q), hint_for(q));
   if (where.kind == TriangleLocation::Kind::inside) return free_[where.triangle] ? 0 : 1;
   if (where.kind == TriangleLocation::Kind::on_edge && !tri_.constrained[where.edge]) {
@@ -207,7 +201,6 @@ template <class Report>
 void VisibilityMesh::walk_ray(const FreeSpace& fs, IPoint q, std::uint32_t v, Report&& report) const {
   const auto locs = fs.locations();
   const IPoint d = sub(locs[v].p, q);
-  auto same_dir = [](IPoint a, IPoint b) { return cross_sign(a, b) == 0 && dot(a.x, a.y, b.x, b.y) > 0; };
   while (true) {
     // At vertex v on the ray, which lets the ray pass: find where it goes on.
     const IPoint pv = locs[v].p;
@@ -218,9 +211,9 @@ void VisibilityMesh::walk_ray(const FreeSpace& fs, IPoint q, std::uint32_t v, Re
       const std::uint32_t h = vertex_triangles_[k];  // v -> u in triangle (v, u, w)
       const std::uint32_t u = tri_.triangles[next_half_edge(h)], w = tri_.triangles[prev_half_edge(h)];
       const IPoint du = sub(locs[u].p, pv), dw = sub(locs[w].p, pv);
-      if (same_dir(d, du)) {
+      if (same_direction(d, du)) {
         next_vertex = u;  // along a triangle edge (a wall or not): nothing is crossed
-      } else if (same_dir(d, dw)) {
+      } else if (same_direction(d, dw)) {
         next_vertex = w;  // (a hull edge is listed in one triangle only, so look both ways)
       } else if (cross_sign(du, d) > 0 && cross_sign(d, dw) > 0) {
         if (!free_[h / 3]) return;
@@ -246,8 +239,7 @@ void VisibilityMesh::walk_ray(const FreeSpace& fs, IPoint q, std::uint32_t v, Re
 void VisibilityMesh::visible_nodes(const FreeSpace& fs, IPoint q, Scratch& scratch,
                                    std::vector<std::uint32_t>& out) const {
   const auto locs = fs.locations();
-  if (std::abs(static_cast<double>(q.x)) >= kExactDoubleLimit ||
-      std::abs(static_cast<double>(q.y)) >= kExactDoubleLimit) {
+  if (!exact_as_double(q)) {
     // Not exact as a double: fall back to the sweep for this point.
     std::vector<std::uint32_t> swept;
     SweepScratch sweep;
@@ -264,9 +256,7 @@ void VisibilityMesh::visible_nodes(const FreeSpace& fs, IPoint q, Scratch& scrat
 
 bool VisibilityMesh::visible_nodes_best_first(const FreeSpace& fs, IPoint q, Scratch& scratch,
                                               WindowVisitor& visitor) const {
-  if (std::abs(static_cast<double>(q.x)) >= kExactDoubleLimit ||
-      std::abs(static_cast<double>(q.y)) >= kExactDoubleLimit)
-    return false;
+  if (!exact_as_double(q)) return false;
   expand<true>(fs, q, scratch, visitor);
   return true;
 }

@@ -11,8 +11,6 @@ namespace navcore::detail {
 
 namespace {
 
-bool same_direction(IPoint u, IPoint v) { return cross_sign(u, v) == 0 && dot(u.x, u.y, v.x, v.y) > 0; }
-
 // Counter-clockwise angle from u to v is at least 180 degrees (v == u counts as 0).
 bool gap_at_least_half_turn(IPoint u, IPoint v) {
   const int c = cross_sign(u, v);
@@ -54,6 +52,31 @@ bool strictly_inside_wedge(IPoint d, IPoint r1, IPoint r2) {
   if (same_direction(r1, r2)) return false;
   // d is inside iff, going counter-clockwise from r1, we meet d before r2.
   return angle_less_from(r1, d, r2);
+}
+
+BendSides free_sides_of_bend(const FreeSpace& fs, const PointContext& at, IPoint back, IPoint ahead) {
+  BendSides sides;
+  if (at.kind != PointContext::Kind::on_location && at.kind != PointContext::Kind::on_edge) return sides;
+  // Two open arcs (a1, a2) and (b1, b2) overlap iff a1 lies in (b1, b2), b1
+  // lies in (a1, a2), or they start together.
+  auto overlaps = [](IPoint a1, IPoint a2, IPoint b1, IPoint b2) {
+    return strictly_inside_wedge(a1, b1, b2) || strictly_inside_wedge(b1, a1, a2) || same_direction(a1, b1);
+  };
+  auto mark = [&](IPoint r1, IPoint r2) {
+    if (overlaps(r1, r2, back, ahead)) sides.right_free = false;
+    if (overlaps(r1, r2, ahead, back)) sides.left_free = false;
+  };
+  if (at.kind == PointContext::Kind::on_edge) {
+    const IPoint dir = sub(fs.edge_to(at.index), fs.edge_from(at.index));
+    mark(dir, IPoint{-dir.x, -dir.y});
+  } else {
+    const Location& L = fs.locations()[at.index];
+    for (std::uint32_t k = 0; k < L.wedge_count; ++k) {
+      const Wedge& w = fs.wedges()[L.first_wedge + k];
+      mark(w.r1, w.r2);
+    }
+  }
+  return sides;
 }
 
 // ---------------------------------------------------------------- EdgeGrid

@@ -196,6 +196,18 @@ inline bool angle_less_from(IPoint base, IPoint u, IPoint v) {
 /// d strictly inside the wedge from r1 counter-clockwise to r2.
 bool strictly_inside_wedge(IPoint d, IPoint r1, IPoint r2);
 
+/// The two sides of a path through a boundary point `at` (a location or a
+/// point on a boundary edge), arriving from direction `back` (pointing back
+/// to where it came from) and leaving along `ahead`: whether the open sector
+/// counter-clockwise from back to ahead (the path's right) and the one from
+/// ahead to back (its left) are free of the blocked region there. A bend is
+/// valid (CONTRACT.md §3) when at least one side is; a free point has both.
+struct BendSides {
+  bool right_free = true;
+  bool left_free = true;
+};
+BendSides free_sides_of_bend(const FreeSpace& fs, const PointContext& at, IPoint back, IPoint ahead);
+
 // ---- template implementations ----
 
 inline int EdgeGrid::col_of(double x) const {

@@ -18,32 +18,13 @@
 
 namespace navcore::detail {
 
-namespace {
-
-bool same_dir(IPoint u, IPoint v) { return cross_sign(u, v) == 0 && dot(u.x, u.y, v.x, v.y) > 0; }
-
-// d strictly inside the open sector swept counter-clockwise from a to b
-// (a and b not the same direction).
-bool inside_sector(IPoint d, IPoint a, IPoint b) {
-  return !same_dir(d, a) && !same_dir(d, b) && angle_less_from(a, d, b);
-}
-
-// The open sectors (a1 -> a2) and (b1 -> b2), both counter-clockwise, overlap.
-bool sectors_overlap(IPoint a1, IPoint a2, IPoint b1, IPoint b2) {
-  return inside_sector(a1, b1, b2) || inside_sector(b1, a1, a2) || same_dir(a1, b1);
-}
-
-}  // namespace
-
 bool VisibilityMesh::taut_path(const FreeSpace& fs, std::span<const IPoint> path, FunnelScratch& scratch,
                                std::vector<IPoint>& out) const {
   out.clear();
   if (!usable_ || path.size() < 3) return false;
   const auto locs = fs.locations();
   for (const IPoint& p : path) {
-    if (std::abs(static_cast<double>(p.x)) >= 9007199254740992.0 ||
-        std::abs(static_cast<double>(p.y)) >= 9007199254740992.0)
-      return false;
+    if (!exact_as_double(p)) return false;
   }
   auto& portals = scratch.portals;
   portals.clear();
@@ -61,27 +42,23 @@ bool VisibilityMesh::taut_path(const FreeSpace& fs, std::span<const IPoint> path
   auto vertex = [&](std::uint32_t h) { return tri_.triangles[h]; };
   auto point = [&](std::uint32_t v) { return locs[v].p; };
 
-  // Portals around vertex v for a path arriving from direction `in` (v - prev
-  // reversed: pointing back) and leaving along `out_dir`.
+  // Portals around vertex v for a path that arrives from direction `back`
+  // (pointing back along the path) and leaves along `ahead`.
   std::vector<std::uint32_t>& around = scratch.around;
   auto fan = [&](std::uint32_t v, IPoint back, IPoint ahead) {
-    if (same_dir(back, ahead)) return false;  // a U-turn: no side to pass on
-    const Location& L = locs[v];
-    // Right of the path: counter-clockwise from back to ahead; left: from ahead to back.
-    bool right_free = true, left_free = true;
-    for (std::uint32_t k = 0; k < L.wedge_count; ++k) {
-      const Wedge& w = fs.wedges()[L.first_wedge + k];
-      if (sectors_overlap(w.r1, w.r2, back, ahead)) right_free = false;
-      if (sectors_overlap(w.r1, w.r2, ahead, back)) left_free = false;
-    }
-    if (right_free == left_free) return false;  // both free: not a corner; neither: invalid
+    if (same_direction(back, ahead)) return false;  // a U-turn: no side to pass on
+    const PointContext at{PointContext::Kind::on_location, v, point(v)};
+    const BendSides sides = free_sides_of_bend(fs, at, back, ahead);
+    const bool right_free = sides.right_free;
+    if (sides.right_free == sides.left_free) return false;  // both free: not a corner; neither: invalid
     // The neighbours of v strictly inside the free sector, in travel order.
     around.clear();
     for (std::uint32_t k = vertex_offsets_[v]; k < vertex_offsets_[v + 1]; ++k) {
       const std::uint32_t h = vertex_triangles_[k];
       for (std::uint32_t x : {vertex(next_half_edge(h)), vertex(prev_half_edge(h))}) {
         const IPoint d = sub(point(x), point(v));
-        const bool inside = right_free ? inside_sector(d, back, ahead) : inside_sector(d, ahead, back);
+        const bool inside =
+            right_free ? strictly_inside_wedge(d, back, ahead) : strictly_inside_wedge(d, ahead, back);
         if (inside && std::find(around.begin(), around.end(), x) == around.end()) around.push_back(x);
       }
     }
@@ -128,9 +105,9 @@ bool VisibilityMesh::taut_path(const FreeSpace& fs, std::span<const IPoint> path
           const std::uint32_t h = vertex_triangles_[k];  // v -> u in triangle (v, u, w)
           const std::uint32_t u = vertex(next_half_edge(h)), w = vertex(prev_half_edge(h));
           const IPoint du = sub(point(u), pv), dw = sub(point(w), pv);
-          if (same_dir(d, du)) {
+          if (same_direction(d, du)) {
             next_vertex = u;
-          } else if (same_dir(d, dw)) {
+          } else if (same_direction(d, dw)) {
             next_vertex = w;
           } else if (cross_sign(du, d) > 0 && cross_sign(d, dw) > 0) {
             if (!free_[h / 3]) return false;

@@ -85,34 +85,11 @@ bool bend_valid(const FreeSpace& fs, IPoint prev, IPoint p, IPoint next) {
 }
 
 bool bend_valid(const FreeSpace& fs, IPoint prev, const PointContext& ctx, IPoint next) {
-  const IPoint p = ctx.p;
-  if (ctx.kind != PointContext::Kind::on_location && ctx.kind != PointContext::Kind::on_edge) return true;
-  const IPoint in = sub(prev, p);
-  const IPoint out = sub(next, p);
+  const IPoint in = sub(prev, ctx.p);
+  const IPoint out = sub(next, ctx.p);
   if (in == IPoint{} || out == IPoint{}) return true;
-  // Side A: directions strictly counter-clockwise from out to in; side B:
-  // from in to out. Two open arcs (a1, a2) and (b1, b2) overlap iff a1 lies
-  // in (b1, b2), b1 lies in (a1, a2), or they start together.
-  auto same_dir = [](IPoint u, IPoint v) { return cross_sign(u, v) == 0 && dot(u.x, u.y, v.x, v.y) > 0; };
-  auto overlaps = [&](IPoint a1, IPoint a2, IPoint b1, IPoint b2) {
-    return strictly_inside_wedge(a1, b1, b2) || strictly_inside_wedge(b1, a1, a2) || same_dir(a1, b1);
-  };
-  bool a_blocked = false, b_blocked = false;
-  auto mark = [&](IPoint r1, IPoint r2) {
-    if (overlaps(r1, r2, out, in)) a_blocked = true;
-    if (overlaps(r1, r2, in, out)) b_blocked = true;
-  };
-  if (ctx.kind == PointContext::Kind::on_edge) {
-    const IPoint dir = sub(fs.edge_to(ctx.index), fs.edge_from(ctx.index));
-    mark(dir, IPoint{-dir.x, -dir.y});
-  } else {
-    const auto& L = fs.locations()[ctx.index];
-    for (std::uint32_t k = 0; k < L.wedge_count; ++k) {
-      const auto& w = fs.wedges()[L.first_wedge + k];
-      mark(w.r1, w.r2);
-    }
-  }
-  return !(a_blocked && b_blocked);
+  const BendSides sides = free_sides_of_bend(fs, ctx, in, out);
+  return sides.right_free || sides.left_free;
 }
 
 Status build_roadmap(std::shared_ptr<const FreeSpace> space, const RoadmapOptions& options,

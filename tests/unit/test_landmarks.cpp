@@ -149,14 +149,16 @@ TEST(Landmarks, RepairedPotentialsStayValidThroughEdits) {
     world.set_boundary({{0, 0}, {36, 0}, {36, 36}, {0, 36}});
     plain.set_boundary({{0, 0}, {36, 0}, {36, 36}, {0, 36}});
     std::vector<ObstacleId> live, plain_live;
-    for (int i = 0; i < 10; ++i) {
+    // The same new obstacle in both worlds.
+    auto add_to_both = [&]() {
       const ObstacleDef o = obstacle();
       ObstacleId a, b;
-      ASSERT_TRUE(world.add_obstacle(o, &a));
-      ASSERT_TRUE(plain.add_obstacle(o, &b));
+      const bool added = world.add_obstacle(o, &a).is_ok() && plain.add_obstacle(o, &b).is_ok();
       live.push_back(a);
       plain_live.push_back(b);
-    }
+      return added;
+    };
+    for (int i = 0; i < 10; ++i) ASSERT_TRUE(add_to_both());
     std::shared_ptr<const Roadmap> rm;
     ASSERT_TRUE(world.roadmap({}, &rm));
     for (int step = 0; step < 12; ++step) {
@@ -168,12 +170,7 @@ TEST(Landmarks, RepairedPotentialsStayValidThroughEdits) {
           live.erase(live.begin() + static_cast<std::ptrdiff_t>(i));
           plain_live.erase(plain_live.begin() + static_cast<std::ptrdiff_t>(i));
           if (live.empty()) {
-            ObstacleId a, b;
-            const ObstacleDef o = obstacle();
-            ASSERT_TRUE(world.add_obstacle(o, &a));
-            ASSERT_TRUE(plain.add_obstacle(o, &b));
-            live.push_back(a);
-            plain_live.push_back(b);
+            ASSERT_TRUE(add_to_both());
           }
           break;
         }
@@ -183,14 +180,8 @@ TEST(Landmarks, RepairedPotentialsStayValidThroughEdits) {
           ASSERT_TRUE(plain.move_obstacle(plain_live[i], o));
           break;
         }
-        default: {  // add
-          const ObstacleDef o = obstacle();
-          ObstacleId a, b;
-          ASSERT_TRUE(world.add_obstacle(o, &a));
-          ASSERT_TRUE(plain.add_obstacle(o, &b));
-          live.push_back(a);
-          plain_live.push_back(b);
-        }
+        default:  // add
+          ASSERT_TRUE(add_to_both());
       }
       ASSERT_TRUE(world.roadmap({}, &rm));
       const auto& impl = rm->impl();
