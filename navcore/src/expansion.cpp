@@ -43,6 +43,7 @@ bool VisibilityMesh::Scratch::later(const Keyed& a, const Keyed& b) {
 
 void VisibilityMesh::build(const FreeSpace& fs) {
   usable_ = false;
+  patched_ = false;
   const auto locs = fs.locations();
   if (locs.size() < 3) return;
   std::vector<Vec2> pts;
@@ -62,27 +63,33 @@ void VisibilityMesh::build(const FreeSpace& fs) {
   const std::uint32_t T = tri_.triangle_count();
   if (T == 0) return;
 
-  // Free triangles. A constrained half-edge u -> v that is a boundary edge in
-  // the same direction has the blocked side on its left, where its triangle
-  // is; in the opposite direction its triangle is free. Labels spread across
-  // unconstrained edges; a component with no constrained edge at all is free
-  // (it can only occur without an outer boundary).
-  std::vector<std::uint64_t> directed;
-  directed.reserve(fs.edges().size());
-  for (const auto& e : fs.edges()) directed.push_back((static_cast<std::uint64_t>(e.a) << 32) | e.b);
-  std::sort(directed.begin(), directed.end());
-  auto is_boundary = [&](std::uint32_t u, std::uint32_t v) {
-    return std::binary_search(directed.begin(), directed.end(), (static_cast<std::uint64_t>(u) << 32) | v);
-  };
-  std::vector<std::int8_t> label(T, -1);  // -1 unknown, 0 blocked, 1 free
+  free_.assign(T, 0);
+  label_free(fs, 0);
+  index_vertices(locs);
+  usable_ = true;
+}
+
+// Free triangles. A constrained half-edge u -> v that is a boundary edge in
+// the same direction has the blocked side on its left, where its triangle
+// is; in the opposite direction its triangle is free. Labels spread across
+// unconstrained edges, and come in across them from the triangles before
+// `first` (labelled already); a component with no constrained edge at all
+// is free (it can only occur without an outer boundary).
+void VisibilityMesh::label_free(const FreeSpace& fs, std::uint32_t first) {
+  const std::uint32_t T = tri_.triangle_count();
+  std::vector<std::int8_t> label(T - first, -1);  // -1 unknown, 0 blocked, 1 free
   std::vector<std::uint32_t> queue;
-  for (std::uint32_t h = 0; h < 3 * T; ++h) {
-    if (!tri_.constrained[h]) continue;
-    const std::uint32_t u = tri_.triangles[h], v = tri_.triangles[next_half_edge(h)];
-    const std::int8_t l = is_boundary(u, v) ? 0 : is_boundary(v, u) ? 1 : -1;
-    if (l < 0 || label[h / 3] >= 0) continue;
-    label[h / 3] = l;
-    queue.push_back(h / 3);
+  for (std::uint32_t t = first; t < T; ++t) {
+    for (std::uint32_t s = 0; s < 3 && label[t - first] < 0; ++s) {
+      const std::uint32_t h = 3 * t + s;
+      if (tri_.constrained[h]) {
+        const int d = fs.edge_direction(tri_.triangles[h], tri_.triangles[next_half_edge(h)]);
+        if (d != 0) label[t - first] = d > 0 ? 0 : 1;
+      } else if (tri_.twins[h] != kNoIndex && tri_.twins[h] / 3 < first) {
+        label[t - first] = static_cast<std::int8_t>(free_[tri_.twins[h] / 3]);
+      }
+    }
+    if (label[t - first] >= 0) queue.push_back(t);
   }
   auto spread = [&]() {
     while (!queue.empty()) {
@@ -92,24 +99,28 @@ void VisibilityMesh::build(const FreeSpace& fs) {
         const std::uint32_t h = 3 * t + k;
         if (tri_.constrained[h] || tri_.twins[h] == kNoIndex) continue;
         const std::uint32_t n = tri_.twins[h] / 3;
-        if (label[n] < 0) {
-          label[n] = label[t];
+        if (n >= first && label[n - first] < 0) {
+          label[n - first] = label[t - first];
           queue.push_back(n);
         }
       }
     }
   };
   spread();
-  for (std::uint32_t t = 0; t < T; ++t) {
-    if (label[t] < 0) {
-      label[t] = 1;
+  for (std::uint32_t t = first; t < T; ++t) {
+    if (label[t - first] < 0) {
+      label[t - first] = 1;
       queue.push_back(t);
       spread();
     }
+    free_[t] = label[t - first] == 1 ? 1 : 0;
   }
-  free_.assign(T, 0);
-  for (std::uint32_t t = 0; t < T; ++t) free_[t] = label[t] == 1 ? 1 : 0;
+}
 
+// The per-vertex structures that follow from the triangles: incident
+// half-edges (CSR), the point-location hint grid, the half-edges on the hull.
+void VisibilityMesh::index_vertices(std::span<const Location> locs) {
+  const std::uint32_t T = tri_.triangle_count();
   vertex_offsets_.assign(locs.size() + 1, 0);
   for (std::uint32_t h = 0; h < 3 * T; ++h) ++vertex_offsets_[tri_.triangles[h] + 1];
   for (std::size_t i = 0; i < locs.size(); ++i) vertex_offsets_[i + 1] += vertex_offsets_[i];
@@ -149,7 +160,6 @@ void VisibilityMesh::build(const FreeSpace& fs) {
   for (std::uint32_t h = 0; h < 3 * T; ++h) {
     if (tri_.twins[h] == kNoIndex) hull_half_edges_.push_back(h);
   }
-  usable_ = true;
 }
 
 std::uint32_t VisibilityMesh::hint_for(IPoint q) const {

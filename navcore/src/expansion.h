@@ -27,7 +27,18 @@ class VisibilityMesh {
   /// (callers then use the rotational sweep) when the fixed-point coordinates
   /// exceed 2^53 (not exact as doubles) or the triangulation cannot be made.
   void build(const FreeSpace& fs);
+  /// The same triangulation's job for `fs`, made from `old` (the mesh of
+  /// `old_fs`) by re-triangulating only the triangles that meet a box around
+  /// what changed (mesh_patch.cpp); everything else is copied. The result is
+  /// a constrained triangulation of `fs` (not necessarily the Delaunay one a
+  /// build gives), which is all visibility needs. False, and this mesh
+  /// unusable, when the change cannot be patched locally (a hull vertex
+  /// removed, a new location outside the old hull, coordinates beyond 2^53);
+  /// the caller then builds.
+  bool patch(const VisibilityMesh& old, const FreeSpace& old_fs, const FreeSpace& fs);
   bool usable() const { return usable_; }
+  /// Whether the last patch() succeeded (the mesh was not built from scratch).
+  bool patched() const { return patched_; }
   std::size_t memory_bytes() const;
 
   struct Scratch {
@@ -120,7 +131,11 @@ class VisibilityMesh {
   template <class Report>
   void walk_ray(const FreeSpace& fs, IPoint q, std::uint32_t v, Report&& report) const;
 
+  void index_vertices(std::span<const Location> locs);
+  void label_free(const FreeSpace& fs, std::uint32_t first_triangle);
+
   bool usable_ = false;
+  bool patched_ = false;
   Triangulation tri_;
   std::vector<std::uint8_t> free_;             // per triangle
   std::vector<std::uint32_t> vertex_offsets_;  // incident triangles per vertex (CSR)

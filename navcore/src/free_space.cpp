@@ -22,6 +22,8 @@ bool gap_exactly_half_turn(IPoint u, IPoint v) {
   return cross_sign(u, v) == 0 && dot(u.x, u.y, v.x, v.y) < 0;
 }
 
+}  // namespace
+
 // Removes repeated points, straight-through vertices and zero-width spikes.
 void simplify_ring(std::vector<IPoint>& ring) {
   bool changed = true;
@@ -45,7 +47,21 @@ void simplify_ring(std::vector<IPoint>& ring) {
   if (ring.size() < 3) ring.clear();
 }
 
-}  // namespace
+std::uint64_t ring_hash(std::span<const IPoint> ring) {
+  // FNV-1a over the coordinates, each mixed (splitmix64) first.
+  std::uint64_t h = 1469598103934665603ull ^ ring.size();
+  auto mix = [](std::uint64_t z) {
+    z += 0x9e3779b97f4a7c15ull;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return z ^ (z >> 31);
+  };
+  for (const IPoint& p : ring) {
+    h = (h ^ mix(static_cast<std::uint64_t>(p.x))) * 1099511628211ull;
+    h = (h ^ mix(static_cast<std::uint64_t>(p.y))) * 1099511628211ull;
+  }
+  return h;
+}
 
 bool strictly_inside_wedge(IPoint d, IPoint r1, IPoint r2) {
   if (same_direction(d, r1) || same_direction(d, r2)) return false;
@@ -144,11 +160,48 @@ void EdgeGrid::build(std::span<const IPoint> points, std::span<const BoundaryEdg
 
 // ---------------------------------------------------------------- FreeSpace
 
+void FreeSpace::set_hull(Location& L) const {
+  // The wedges are sorted by their start direction and have disjoint
+  // interiors. They fit in a sector < 180 iff one of the gaps between
+  // consecutive wedges (cyclically) exceeds 180; then the hull runs from the
+  // wedge after that gap to the wedge before it.
+  L.hull = HullKind::none;
+  const std::uint32_t k = L.wedge_count;
+  for (std::uint32_t g = 0; g < k; ++g) {
+    const Wedge& before = wedges_[L.first_wedge + g];
+    const Wedge& after = wedges_[L.first_wedge + (g + 1) % k];
+    if (!gap_at_least_half_turn(before.r2, after.r1)) continue;
+    if (k == 1 && same_direction(before.r2, after.r1)) continue;  // a full turn cannot happen
+    L.hull = gap_exactly_half_turn(before.r2, after.r1) ? HullKind::flat : HullKind::convex;
+    L.hull_start = after.r1;
+    L.hull_end = before.r2;
+    break;
+  }
+}
+
+void FreeSpace::index_incidence() {
+  incident_offsets_.assign(locations_.size() + 1, 0);
+  for (const auto& e : edges_) {
+    ++incident_offsets_[e.a + 1];
+    ++incident_offsets_[e.b + 1];
+  }
+  for (std::size_t i = 0; i < locations_.size(); ++i) incident_offsets_[i + 1] += incident_offsets_[i];
+  incident_.assign(incident_offsets_.back(), 0);
+  std::vector<std::uint32_t> fill(incident_offsets_.begin(), incident_offsets_.end() - 1);
+  for (std::uint32_t i = 0; i < edges_.size(); ++i) {
+    incident_[fill[edges_[i].a]++] = i;
+    incident_[fill[edges_[i].b]++] = i;
+  }
+}
+
 void FreeSpace::build(std::vector<std::vector<IPoint>> rings, bool bounded) {
   bounded_ = bounded;
+  patched_ = false;
   for (auto& r : rings) simplify_ring(r);
   rings.erase(std::remove_if(rings.begin(), rings.end(), [](const auto& r) { return r.empty(); }),
               rings.end());
+  ring_hashes_.clear();
+  for (const auto& r : rings) ring_hashes_.push_back(ring_hash(r));
 
   // 1. Unique locations.
   std::vector<IPoint> pts;
@@ -158,23 +211,36 @@ void FreeSpace::build(std::vector<std::vector<IPoint>> rings, bool bounded) {
 
   // 2. Split ring edges at locations lying strictly inside them (T-junctions,
   // where one ring touches another's edge), so that every point where rings
-  // meet is a location of each ring involved.
+  // meet is a location of each ring involved. Each ring vertex's location
+  // index is kept along (ring_locs), and which vertices the split inserted.
+  std::vector<std::vector<std::uint32_t>> ring_locs(rings.size());
+  edge_starts_inserted_.clear();
   {
-    std::vector<BoundaryEdge> tmp_edges;
-    std::vector<IPoint> tmp_pts = pts;
     // A grid of the points, built as degenerate edges, finds candidates fast.
     std::vector<BoundaryEdge> point_items(pts.size());
     for (std::uint32_t i = 0; i < pts.size(); ++i) point_items[i] = {i, i};
     EdgeGrid point_grid;
     point_grid.build(pts, point_items);
+    auto loc_of = [&](IPoint p) {
+      return static_cast<std::uint32_t>(std::lower_bound(pts.begin(), pts.end(), p) - pts.begin());
+    };
     std::vector<std::uint32_t> hits;
-    for (auto& ring : rings) {
+    for (std::size_t r = 0; r < rings.size(); ++r) {
+      auto& ring = rings[r];
       std::vector<IPoint> out;
+      auto& locs = ring_locs[r];
       out.reserve(ring.size());
+      locs.reserve(ring.size());
       const std::size_t n = ring.size();
+      std::uint32_t loc_a = loc_of(ring[0]);
+      const std::uint32_t loc_first = loc_a;
       for (std::size_t i = 0; i < n; ++i) {
         const IPoint a = ring[i], b = ring[(i + 1) % n];
+        const std::uint32_t loc_b = i + 1 < n ? loc_of(b) : loc_first;
         out.push_back(a);
+        locs.push_back(loc_a);
+        edge_starts_inserted_.push_back(0);
+        loc_a = loc_b;
         hits.clear();
         point_grid.for_each_near_segment(a, b, [&](std::uint32_t k) {
           const IPoint c = pts[k];
@@ -186,39 +252,38 @@ void FreeSpace::build(std::vector<std::vector<IPoint>> rings, bool bounded) {
         hits.erase(std::unique(hits.begin(), hits.end()), hits.end());
         std::sort(hits.begin(), hits.end(),
                   [&](std::uint32_t u, std::uint32_t v) { return dist2(a, pts[u]) < dist2(a, pts[v]); });
-        for (std::uint32_t k : hits) out.push_back(pts[k]);
+        for (std::uint32_t k : hits) {
+          out.push_back(pts[k]);
+          locs.push_back(k);
+          edge_starts_inserted_.push_back(1);
+        }
       }
       ring.swap(out);
     }
   }
 
-  // 3. Locations, edges and wedges.
+  // 3. Locations, edges (ring by ring, one per ring vertex: edge
+  // ring_edge_offsets_[r] + i leaves vertex i of split ring r) and wedges.
   locations_.assign(pts.size(), Location{});
   for (std::size_t i = 0; i < pts.size(); ++i) locations_[i].p = pts[i];
-  auto loc_of = [&](IPoint p) {
-    return static_cast<std::uint32_t>(std::lower_bound(pts.begin(), pts.end(), p) - pts.begin());
-  };
   edges_.clear();
-  struct RawWedge {
-    std::uint32_t loc;
-    Wedge w;
-  };
-  std::vector<RawWedge> raw;
-  for (const auto& ring : rings) {
-    const std::size_t n = ring.size();
-    for (std::size_t i = 0; i < n; ++i) {
-      const IPoint prev = ring[(i + n - 1) % n], cur = ring[i], next = ring[(i + 1) % n];
-      const std::uint32_t l = loc_of(cur);
-      edges_.push_back({l, loc_of(next)});
-      // The blocked side is left of prev->cur and of cur->next, so seen from
-      // cur it runs counter-clockwise from the direction of next to that of prev.
-      raw.push_back({l, Wedge{sub(next, cur), sub(prev, cur)}});
-    }
+  ring_edge_offsets_.assign(1, 0);
+  for (const auto& locs : ring_locs) {
+    const std::size_t n = locs.size();
+    for (std::size_t i = 0; i < n; ++i) edges_.push_back({locs[i], locs[(i + 1) % n]});
+    ring_edge_offsets_.push_back(static_cast<std::uint32_t>(edges_.size()));
   }
-  std::sort(raw.begin(), raw.end(), [](const RawWedge& x, const RawWedge& y) {
-    if (x.loc != y.loc) return x.loc < y.loc;
-    return angle_less(x.w.r1, y.w.r1);
-  });
+  index_incidence();
+  wedges_.clear();
+  wedges_.reserve(edges_.size());
+  for (std::uint32_t l = 0; l < locations_.size(); ++l) append_wedges(l);
+  rings_ = std::move(rings);
+
+  // 4. Spatial index.
+  grid_.build(pts, edges_);
+}
+
+void FreeSpace::append_wedges(std::uint32_t loc) {
   // Where several corners meet, a blocked wedge runs from a leaving edge to
   // the NEXT arriving edge counter-clockwise, whichever ring it belongs to.
   // For rings that already pair up that way (each corner's wedge free of
@@ -226,70 +291,38 @@ void FreeSpace::build(std::vector<std::vector<IPoint>> rings, bool bounded) {
   // splitting a pinch correctly: two holes of one blocked region touching at
   // a vertex (as a Clipper union gives them) claim 270 degrees each, yet the
   // sectors between their edges are the same two 90-degree blocked wedges.
-  std::vector<IPoint> arriving;
-  for (std::size_t i = 0; i < raw.size();) {
-    std::size_t j = i;
-    while (j < raw.size() && raw[j].loc == raw[i].loc) ++j;
-    if (j - i > 1) {
-      arriving.clear();
-      for (std::size_t a = i; a < j; ++a) arriving.push_back(raw[a].w.r2);
-      for (std::size_t a = i; a < j; ++a) {
-        const IPoint r1 = raw[a].w.r1;
-        IPoint best = raw[a].w.r2;
-        for (const IPoint& d : arriving) {
-          if (angle_less_from(r1, d, best) && !same_direction(d, r1)) best = d;
-        }
-        raw[a].w.r2 = best;
-      }
+  // So the wedges at a location depend on its incident edges alone (the
+  // blocked side is left of each edge: seen from the location, a wedge runs
+  // counter-clockwise from a leaving edge's direction to an arriving one's).
+  Location& L = locations_[loc];
+  L.first_wedge = static_cast<std::uint32_t>(wedges_.size());
+  const IPoint p = L.p;
+  for (std::uint32_t e : incident_edges(loc)) {
+    if (edges_[e].a != loc) continue;
+    const IPoint r1 = sub(locations_[edges_[e].b].p, p);
+    bool any = false;
+    IPoint best{};
+    for (std::uint32_t f : incident_edges(loc)) {
+      if (edges_[f].b != loc) continue;
+      const IPoint d = sub(locations_[edges_[f].a].p, p);
+      if (same_direction(d, r1)) continue;
+      if (!any || angle_less_from(r1, d, best)) best = d;
+      any = true;
     }
-    i = j;
+    wedges_.push_back(Wedge{r1, any ? best : r1});
   }
-  wedges_.clear();
-  wedges_.reserve(raw.size());
-  for (std::size_t i = 0; i < raw.size();) {
-    std::size_t j = i;
-    Location& L = locations_[raw[i].loc];
-    L.first_wedge = static_cast<std::uint32_t>(wedges_.size());
-    while (j < raw.size() && raw[j].loc == raw[i].loc) wedges_.push_back(raw[j++].w);
-    L.wedge_count = static_cast<std::uint32_t>(j - i);
-    // The wedges are sorted by their start direction and have disjoint
-    // interiors. They fit in a sector < 180 iff one of the gaps between
-    // consecutive wedges (cyclically) exceeds 180; then the hull runs from the
-    // wedge after that gap to the wedge before it.
-    L.hull = HullKind::none;
-    const std::uint32_t k = L.wedge_count;
-    for (std::uint32_t g = 0; g < k; ++g) {
-      const Wedge& before = wedges_[L.first_wedge + g];
-      const Wedge& after = wedges_[L.first_wedge + (g + 1) % k];
-      if (!gap_at_least_half_turn(before.r2, after.r1)) continue;
-      if (k == 1 && same_direction(before.r2, after.r1)) continue;  // a full turn cannot happen
-      L.hull = gap_exactly_half_turn(before.r2, after.r1) ? HullKind::flat : HullKind::convex;
-      L.hull_start = after.r1;
-      L.hull_end = before.r2;
-      break;
-    }
-    i = j;
-  }
+  std::sort(wedges_.begin() + L.first_wedge, wedges_.end(),
+            [](const Wedge& x, const Wedge& y) { return angle_less(x.r1, y.r1); });
+  L.wedge_count = static_cast<std::uint32_t>(wedges_.size() - L.first_wedge);
+  set_hull(L);
+}
 
-  // 4. Incident edges per location.
-  incident_offsets_.assign(locations_.size() + 1, 0);
-  for (const auto& e : edges_) {
-    ++incident_offsets_[e.a + 1];
-    ++incident_offsets_[e.b + 1];
+int FreeSpace::edge_direction(std::uint32_t u, std::uint32_t v) const {
+  for (std::uint32_t e : incident_edges(u)) {
+    if (edges_[e].a == u && edges_[e].b == v) return 1;
+    if (edges_[e].a == v && edges_[e].b == u) return -1;
   }
-  for (std::size_t i = 0; i < locations_.size(); ++i) incident_offsets_[i + 1] += incident_offsets_[i];
-  incident_.assign(incident_offsets_.back(), 0);
-  {
-    std::vector<std::uint32_t> fill(incident_offsets_.begin(), incident_offsets_.end() - 1);
-    for (std::uint32_t i = 0; i < edges_.size(); ++i) {
-      incident_[fill[edges_[i].a]++] = i;
-      incident_[fill[edges_[i].b]++] = i;
-    }
-  }
-  rings_ = std::move(rings);
-
-  // 5. Spatial index.
-  grid_.build(pts, edges_);
+  return 0;
 }
 
 std::int64_t FreeSpace::find_location(IPoint p) const {
@@ -438,7 +471,8 @@ bool FreeSpace::segment_valid(const PointContext& ca, const PointContext& cb) co
 std::size_t FreeSpace::memory_bytes() const {
   std::size_t bytes = locations_.capacity() * sizeof(Location) + wedges_.capacity() * sizeof(Wedge) +
                       edges_.capacity() * sizeof(BoundaryEdge) + incident_offsets_.capacity() * 4 +
-                      incident_.capacity() * 4 + grid_.memory_bytes();
+                      incident_.capacity() * 4 + grid_.memory_bytes() + ring_hashes_.capacity() * 8 +
+                      ring_edge_offsets_.capacity() * 4 + edge_starts_inserted_.capacity();
   for (const auto& r : rings_) bytes += r.capacity() * sizeof(IPoint);
   if (mesh_) bytes += mesh_->memory_bytes();
   return bytes;

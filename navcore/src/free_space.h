@@ -34,6 +34,12 @@ namespace navcore::detail {
 
 class VisibilityMesh;
 
+/// Removes repeated points, straight-through vertices and zero-width spikes
+/// (a ring left with fewer than 3 vertices is cleared).
+void simplify_ring(std::vector<IPoint>& ring);
+/// A hash of a ring's vertex sequence.
+std::uint64_t ring_hash(std::span<const IPoint> ring);
+
 /// A blocked wedge at a location: directions from r1 counter-clockwise to r2
 /// (both non-zero direction vectors, closed). Its angle lies in (0, 360).
 struct Wedge {
@@ -68,6 +74,13 @@ struct BoundaryEdge {
 class EdgeGrid {
  public:
   void build(std::span<const IPoint> points, std::span<const BoundaryEdge> edges);
+  /// The grid of `edges` made from `old` (the grid of an earlier edge list)
+  /// with its cell layout: old edge i is edge new_of_old[i] now (kNoEdge:
+  /// gone), and `fresh` lists the edges that are new. False (nothing done)
+  /// when a fresh edge leaves the old grid's extent.
+  static constexpr std::uint32_t kNoEdge = 0xffffffffu;
+  bool patch(const EdgeGrid& old, std::span<const IPoint> points, std::span<const BoundaryEdge> edges,
+             std::span<const std::uint32_t> new_of_old, std::span<const std::uint32_t> fresh);
 
   /// Calls f(edge_index) for every edge registered in a cell the segment ab may
   /// touch (an edge can be reported more than once). f returns false to stop;
@@ -114,8 +127,18 @@ class FreeSpace {
   /// `bounded`: the region outside every ring's reach is blocked (an outer
   /// boundary exists); otherwise the plane is open at infinity.
   void build(std::vector<std::vector<IPoint>> rings, bool bounded);
+  /// The same result, made from `previous` (a free space built from other
+  /// rings) when only a few rings differ: the rings both have are matched by
+  /// content, and only the locations and edges near the rings that differ
+  /// are computed again (free_space_patch.cpp); everything else is copied.
+  /// Every array equals what build() gives, except the edge grid's cell
+  /// layout (kept from `previous`). Falls back to build() when the change is
+  /// not local. `previous` may be null.
+  void build(std::vector<std::vector<IPoint>> rings, bool bounded, const FreeSpace* previous);
 
   bool bounded() const { return bounded_; }
+  /// Whether the last build patched a previous space (else it built from scratch).
+  bool patched() const { return patched_; }
   std::span<const Location> locations() const { return locations_; }
   std::span<const Wedge> wedges() const { return wedges_; }
   std::span<const BoundaryEdge> edges() const { return edges_; }
@@ -125,6 +148,9 @@ class FreeSpace {
   const std::vector<std::vector<IPoint>>& rings() const { return rings_; }
   IPoint edge_from(std::uint32_t e) const { return locations_[edges_[e].a].p; }
   IPoint edge_to(std::uint32_t e) const { return locations_[edges_[e].b].p; }
+
+  /// 1 when u -> v is a boundary edge, -1 when v -> u is, else 0.
+  int edge_direction(std::uint32_t u, std::uint32_t v) const;
 
   /// The location at exactly p, or -1.
   std::int64_t find_location(IPoint p) const;
@@ -161,14 +187,27 @@ class FreeSpace {
 
  private:
   bool edge_blocks_segment(std::uint32_t e, IPoint a, IPoint b) const;
+  // Steps shared by build and patch.
+  void set_hull(Location& L) const;       // from L's wedges
+  void index_incidence();                 // incident_offsets_ / incident_ from edges_
+  void append_wedges(std::uint32_t loc);  // loc's wedges and hull, from its incident edges
+  bool patch(const FreeSpace& previous, std::vector<std::vector<IPoint>>& rings);
 
   bool bounded_ = false;
+  bool patched_ = false;
   std::vector<Location> locations_;  // sorted by point
   std::vector<Wedge> wedges_;
   std::vector<BoundaryEdge> edges_;
   std::vector<std::uint32_t> incident_offsets_;
   std::vector<std::uint32_t> incident_;
   std::vector<std::vector<IPoint>> rings_;  // after splitting, for drawing
+  // Bookkeeping that lets a later space be patched from this one: per ring
+  // the hash of its simplified form (before splitting); edges are laid out
+  // ring by ring, edge ring_edge_offsets_[r] + i leaving vertex i of split
+  // ring r; per edge, whether its start vertex was inserted by the split.
+  std::vector<std::uint64_t> ring_hashes_;
+  std::vector<std::uint32_t> ring_edge_offsets_;
+  std::vector<std::uint8_t> edge_starts_inserted_;
   EdgeGrid grid_;
   std::shared_ptr<const VisibilityMesh> mesh_;
 };

@@ -166,6 +166,13 @@ std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radiu
     }
   }
   const auto t0 = std::chrono::steady_clock::now();
+  // The previous free space of this radius: the new one is patched from it
+  // around the rings that changed (free_space_patch.cpp), and so is its
+  // triangulation (mesh_patch.cpp).
+  const detail::FreeSpace* previous = nullptr;
+  for (const auto& e : spaces) {
+    if (e.radius == radius) previous = e.space.get();
+  }
   auto fs = std::make_shared<detail::FreeSpace>();
   bool any_obstacle = false;
   for (const auto& s : slots) any_obstacle = any_obstacle || s.alive;
@@ -174,7 +181,7 @@ std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radiu
   if (grid && radius == 0.0 && !any_obstacle && !boundary) {
     // The grid alone: its traced rings (outside the rectangle counts as
     // blocked) already are the free region's boundary.
-    fs->build(detail::trace_grid_rings(*grid, true, unit, grid_origin), true);
+    fs->build(detail::trace_grid_rings(*grid, true, unit, grid_origin), true, previous);
   } else if (grid && radius == 0.0 && !boundary) {
     // Grid and polygons: the grid's union is kept, only the groups of rings
     // and obstacles that changed are unioned again (grid_union.h).
@@ -187,7 +194,7 @@ std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radiu
     for (const auto& s : slots) {
       if (s.alive) obstacles.push_back(obstacle_paths(s.def, def.circle_tolerance));
     }
-    fs->build(grid_union->rings_with(obstacles), true);
+    fs->build(grid_union->rings_with(obstacles), true, previous);
   } else {
     // Union of every obstacle interior, in fixed point (Clipper, exact integer
     // topology, intersections rounded to the grid), then inflation by the
@@ -256,7 +263,7 @@ std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radiu
       merged.erase(std::remove_if(merged.begin(), merged.end(),
                                   [&](const ClipperLib::Path& ring) { return !inside_grid(ring); }),
                    merged.end());
-      fs->build(to_rings(merged, false), true);
+      fs->build(to_rings(merged, false), true, previous);
     } else if (boundary) {
       outline = to_path(*boundary);
     }
@@ -278,14 +285,14 @@ std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radiu
       c.Execute(ClipperLib::ctDifference, free_region, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
       // Free-region rings have the free side on the left: reverse them so the
       // blocked side is on the left. An empty result: nothing is walkable.
-      fs->build(to_rings(free_region, true), true);
+      fs->build(to_rings(free_region, true), true, previous);
     } else if (!framed_grid) {
-      fs->build(to_rings(merged, false), false);
+      fs->build(to_rings(merged, false), false, previous);
     }
   }
   {
     auto mesh = std::make_shared<detail::VisibilityMesh>();
-    mesh->build(*fs);
+    if (!previous || !previous->mesh() || !mesh->patch(*previous->mesh(), *previous, *fs)) mesh->build(*fs);
     if (mesh->usable()) fs->set_mesh(std::move(mesh));
   }
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -1,0 +1,333 @@
+// free_space_patch.cpp: a free space made from the previous one when only a
+// few rings changed (an obstacle added, removed or moved).
+//
+// A free space is a function of its split rings: the simplified input rings
+// with every location lying strictly inside one of their edges inserted (a
+// T-junction). The locations are the rings' vertices, the edges run ring by
+// ring, and a location's wedges depend on its incident edges alone
+// (append_wedges). So, with D the old rings that are gone and A the new
+// rings that were not there, and B the closed box around their vertices:
+//  - a location outside B is a vertex of a ring in both spaces (every vertex
+//    of a ring in D or A is in B), so the points outside B are the same;
+//  - an original ring edge that misses B has no point of B on it, hence the
+//    same T-junctions in both spaces: its pieces are copied;
+//  - an edge that meets B is split again, against the old locations outside
+//    B (found through the old edge grid: every location ends an edge) and
+//    the new points inside B (the vertices of the new rings there);
+//  - a location keeps its wedges unless one of its incident edges is new or
+//    gone.
+// The result equals build() array for array (the tests compare them); only
+// the edge grid keeps the old cell layout.
+#include <algorithm>
+
+#include "free_space.h"
+#include "incremental.h"
+
+namespace navcore::detail {
+
+bool EdgeGrid::patch(const EdgeGrid& old, std::span<const IPoint> points, std::span<const BoundaryEdge> edges,
+                     std::span<const std::uint32_t> new_of_old, std::span<const std::uint32_t> fresh) {
+  if (old.nx_ == 0) return false;
+  // A fresh edge must lie where the old grid has cells (its walk drops what
+  // lies outside).
+  const double max_x = old.cell_ * (old.nx_ - 1), max_y = old.cell_ * (old.ny_ - 1);
+  for (std::uint32_t e : fresh) {
+    for (std::uint32_t v : {edges[e].a, edges[e].b}) {
+      const double x = static_cast<double>(points[v].x - old.origin_x_);
+      const double y = static_cast<double>(points[v].y - old.origin_y_);
+      if (x < 0 || y < 0 || x > max_x || y > max_y) return false;
+    }
+  }
+  origin_x_ = old.origin_x_;
+  origin_y_ = old.origin_y_;
+  cell_ = old.cell_;
+  pad_ = old.pad_;
+  nx_ = old.nx_;
+  ny_ = old.ny_;
+  const std::size_t cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
+  auto walk = [&](const BoundaryEdge& e, auto&& visit) {
+    for_cells_of_segment(static_cast<double>(points[e.a].x - origin_x_),
+                         static_cast<double>(points[e.a].y - origin_y_),
+                         static_cast<double>(points[e.b].x - origin_x_),
+                         static_cast<double>(points[e.b].y - origin_y_), visit);
+  };
+  offsets_.assign(cells + 1, 0);
+  for (std::size_t c = 0; c < cells; ++c) {
+    for (std::uint32_t k = old.offsets_[c]; k < old.offsets_[c + 1]; ++k)
+      offsets_[c + 1] += new_of_old[old.items_[k]] != kNoEdge ? 1 : 0;
+  }
+  for (std::uint32_t e : fresh) {
+    walk(edges[e], [&](std::size_t c) {
+      ++offsets_[c + 1];
+      return true;
+    });
+  }
+  for (std::size_t c = 0; c < cells; ++c) offsets_[c + 1] += offsets_[c];
+  items_.resize(offsets_[cells]);
+  std::vector<std::uint32_t> fill(offsets_.begin(), offsets_.end() - 1);
+  for (std::size_t c = 0; c < cells; ++c) {
+    for (std::uint32_t k = old.offsets_[c]; k < old.offsets_[c + 1]; ++k) {
+      const std::uint32_t e = new_of_old[old.items_[k]];
+      if (e != kNoEdge) items_[fill[c]++] = e;
+    }
+  }
+  for (std::uint32_t e : fresh) {
+    walk(edges[e], [&](std::size_t c) {
+      items_[fill[c]++] = e;
+      return true;
+    });
+  }
+  return true;
+}
+
+void FreeSpace::build(std::vector<std::vector<IPoint>> rings, bool bounded, const FreeSpace* previous) {
+  if (previous && previous->bounded_ == bounded) {
+    bounded_ = bounded;
+    if (patch(*previous, rings)) return;
+  }
+  build(std::move(rings), bounded);
+}
+
+bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& rings) {
+  constexpr std::uint32_t kNone = 0xffffffffu;
+  if (old.grid_.empty() || old.ring_hashes_.size() != old.rings_.size()) return false;
+  for (auto& r : rings) simplify_ring(r);
+  rings.erase(std::remove_if(rings.begin(), rings.end(), [](const auto& r) { return r.empty(); }),
+              rings.end());
+  const std::size_t R = rings.size(), R0 = old.rings_.size();
+
+  // 1. The rings both spaces have, matched by content (the old split ring
+  // without its inserted vertices is the old simplified ring).
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> old_by_hash(R0);
+  for (std::uint32_t o = 0; o < R0; ++o) old_by_hash[o] = {old.ring_hashes_[o], o};
+  std::sort(old_by_hash.begin(), old_by_hash.end());
+  auto same_ring = [&](const std::vector<IPoint>& ring, std::uint32_t o) {
+    const auto& split = old.rings_[o];
+    const std::uint32_t off = old.ring_edge_offsets_[o];
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < split.size(); ++i) {
+      if (old.edge_starts_inserted_[off + i]) continue;
+      if (k >= ring.size() || !(split[i] == ring[k])) return false;
+      ++k;
+    }
+    return k == ring.size();
+  };
+  std::vector<std::uint64_t> hashes(R);
+  std::vector<std::uint32_t> old_ring_of(R, kNone);
+  std::vector<std::uint8_t> old_ring_kept(R0, 0);
+  for (std::uint32_t r = 0; r < R; ++r) {
+    hashes[r] = ring_hash(rings[r]);
+    auto it = std::lower_bound(old_by_hash.begin(), old_by_hash.end(),
+                               std::pair<std::uint64_t, std::uint32_t>{hashes[r], 0});
+    for (; it != old_by_hash.end() && it->first == hashes[r]; ++it) {
+      if (!old_ring_kept[it->second] && same_ring(rings[r], it->second)) {
+        old_ring_of[r] = it->second;
+        old_ring_kept[it->second] = 1;
+        break;
+      }
+    }
+  }
+
+  // 2. The box around the rings that differ.
+  bool any_change = false;
+  ChangeBox box{0, 0, 0, 0};
+  std::size_t changed_vertices = 0, total_vertices = 0;
+  auto add = [&](IPoint p) {
+    if (!any_change) box = {p.x, p.y, p.x, p.y};
+    any_change = true;
+    box.add(p);
+  };
+  for (std::uint32_t o = 0; o < R0; ++o) {
+    if (old_ring_kept[o]) continue;
+    for (const IPoint& p : old.rings_[o]) add(p);
+    changed_vertices += old.rings_[o].size();
+  }
+  for (std::uint32_t r = 0; r < R; ++r) {
+    total_vertices += rings[r].size();
+    if (old_ring_of[r] != kNone) continue;
+    for (const IPoint& p : rings[r]) add(p);
+    changed_vertices += rings[r].size();
+  }
+  // A change of a quarter of everything: build.
+  if (4 * changed_vertices > total_vertices + 64) return false;
+
+  // The new points inside the box: the vertices of the new rings there.
+  std::vector<IPoint> box_points;
+  if (any_change) {
+    for (const auto& ring : rings) {
+      for (const IPoint& p : ring) {
+        if (box.contains(p)) box_points.push_back(p);
+      }
+    }
+    std::sort(box_points.begin(), box_points.end());
+    box_points.erase(std::unique(box_points.begin(), box_points.end()), box_points.end());
+  }
+
+  // 3. Split rings: pieces of original edges that miss the box are copied
+  // (with the old edge each vertex starts), the others split again.
+  std::vector<std::vector<IPoint>> split_rings(R);
+  std::vector<std::uint8_t> inserted;
+  std::vector<std::uint32_t> old_edge_of_vertex;  // per new edge (= vertex), the old edge it equals, or kNone
+  inserted.reserve(old.edge_starts_inserted_.size() + 64);
+  old_edge_of_vertex.reserve(inserted.capacity());
+  std::vector<IPoint> hits;
+  auto split_again = [&](IPoint a, IPoint b) {
+    hits.clear();
+    auto consider = [&](IPoint c) {
+      if (!(c == a) && !(c == b) && orient(a, b, c) == 0 && strictly_between(a, b, c)) hits.push_back(c);
+    };
+    if (!(box.contains(a) && box.contains(b))) {
+      old.grid_.for_each_near_segment(a, b, [&](std::uint32_t e) {
+        for (IPoint c : {old.edge_from(e), old.edge_to(e)}) {
+          if (!box.contains(c)) consider(c);
+        }
+        return true;
+      });
+    }
+    for (const IPoint& c : box_points) consider(c);
+    std::sort(hits.begin(), hits.end());
+    hits.erase(std::unique(hits.begin(), hits.end()), hits.end());
+    std::sort(hits.begin(), hits.end(), [&](IPoint u, IPoint v) { return dist2(a, u) < dist2(a, v); });
+  };
+  auto push = [&](std::vector<IPoint>& out, IPoint p, std::uint8_t was_inserted, std::uint32_t old_edge) {
+    out.push_back(p);
+    inserted.push_back(was_inserted);
+    old_edge_of_vertex.push_back(old_edge);
+  };
+  auto push_split = [&](std::vector<IPoint>& out, IPoint a, IPoint b) {
+    push(out, a, 0, kNone);
+    split_again(a, b);
+    for (const IPoint& c : hits) push(out, c, 1, kNone);
+  };
+  for (std::uint32_t r = 0; r < R; ++r) {
+    auto& out = split_rings[r];
+    const std::uint32_t o = old_ring_of[r];
+    if (o == kNone) {
+      const auto& ring = rings[r];
+      out.reserve(ring.size());
+      for (std::size_t i = 0; i < ring.size(); ++i) push_split(out, ring[i], ring[(i + 1) % ring.size()]);
+      continue;
+    }
+    const auto& split = old.rings_[o];
+    const std::uint32_t off = old.ring_edge_offsets_[o];
+    const std::size_t n = split.size();
+    out.reserve(n);
+    // Original vertices are the ones the split did not insert; vertex 0 is one.
+    for (std::size_t i = 0; i < n;) {
+      std::size_t j = i + 1;
+      while (j < n && old.edge_starts_inserted_[off + j]) ++j;
+      const IPoint a = split[i], b = split[j % n];
+      if (any_change && segment_touches_box(a, b, box)) {
+        push_split(out, a, b);
+      } else {
+        for (std::size_t t = i; t < j; ++t)
+          push(out, split[t], old.edge_starts_inserted_[off + t], off + static_cast<std::uint32_t>(t));
+      }
+      i = j;
+    }
+  }
+
+  // 4. Locations: the old ones outside the box and the new points inside it.
+  const auto L0 = old.locations();
+  std::vector<std::uint32_t> new_loc_of_old(L0.size(), kNone);
+  std::vector<std::uint32_t> old_loc_of_new;
+  old_loc_of_new.reserve(L0.size() + box_points.size());
+  locations_.clear();
+  locations_.reserve(L0.size() + box_points.size());
+  auto push_location = [&](IPoint p) {
+    Location L;
+    L.p = p;
+    locations_.push_back(L);
+  };
+  for (std::size_t i = 0, j = 0; i < L0.size() || j < box_points.size();) {
+    const auto next = static_cast<std::uint32_t>(locations_.size());
+    if (i < L0.size() && j < box_points.size() && L0[i].p == box_points[j]) {
+      new_loc_of_old[i] = next;
+      old_loc_of_new.push_back(static_cast<std::uint32_t>(i));
+      push_location(box_points[j]);
+      ++i;
+      ++j;
+    } else if (j == box_points.size() || (i < L0.size() && L0[i].p < box_points[j])) {
+      if (!any_change || !box.contains(L0[i].p)) {
+        new_loc_of_old[i] = next;
+        old_loc_of_new.push_back(static_cast<std::uint32_t>(i));
+        push_location(L0[i].p);
+      }
+      ++i;
+    } else {
+      old_loc_of_new.push_back(kNone);
+      push_location(box_points[j]);
+      ++j;
+    }
+  }
+  auto loc_at = [&](IPoint p) {
+    return static_cast<std::uint32_t>(
+        std::lower_bound(locations_.begin(), locations_.end(), p,
+                         [](const Location& l, const IPoint& q) { return l.p < q; }) -
+        locations_.begin());
+  };
+
+  // 5. Edges, ring by ring; which are carried over and which are fresh.
+  edges_.clear();
+  edges_.reserve(inserted.size());
+  ring_edge_offsets_.assign(1, 0);
+  std::vector<std::uint32_t> vertex_locs;
+  for (const auto& ring : split_rings) {
+    const std::size_t first = edges_.size();
+    vertex_locs.clear();
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+      const std::uint32_t old_edge = old_edge_of_vertex[first + i];
+      vertex_locs.push_back(old_edge != kNone ? new_loc_of_old[old.edges_[old_edge].a] : loc_at(ring[i]));
+    }
+    for (std::size_t i = 0; i < ring.size(); ++i)
+      edges_.push_back({vertex_locs[i], vertex_locs[(i + 1) % ring.size()]});
+    ring_edge_offsets_.push_back(static_cast<std::uint32_t>(edges_.size()));
+  }
+  std::vector<std::uint32_t> new_edge_of_old(old.edges_.size(), EdgeGrid::kNoEdge);
+  std::vector<std::uint32_t> fresh;
+  std::vector<std::uint8_t> dirty(locations_.size(), 0);
+  for (std::uint32_t e = 0; e < edges_.size(); ++e) {
+    if (old_edge_of_vertex[e] != kNone) {
+      new_edge_of_old[old_edge_of_vertex[e]] = e;
+    } else {
+      fresh.push_back(e);
+      dirty[edges_[e].a] = dirty[edges_[e].b] = 1;
+    }
+  }
+  for (std::uint32_t e = 0; e < old.edges_.size(); ++e) {
+    if (new_edge_of_old[e] != EdgeGrid::kNoEdge) continue;
+    for (std::uint32_t v : {old.edges_[e].a, old.edges_[e].b}) {
+      if (new_loc_of_old[v] != kNone) dirty[new_loc_of_old[v]] = 1;
+    }
+  }
+
+  // 6. Incidence, then wedges: copied where no incident edge changed.
+  index_incidence();
+  wedges_.clear();
+  wedges_.reserve(edges_.size());
+  for (std::uint32_t l = 0; l < locations_.size(); ++l) {
+    const std::uint32_t o = old_loc_of_new[l];
+    if (o == kNone || dirty[l]) {
+      append_wedges(l);
+      continue;
+    }
+    Location& L = locations_[l];
+    L = L0[o];
+    L.first_wedge = static_cast<std::uint32_t>(wedges_.size());
+    wedges_.insert(wedges_.end(), old.wedges_.begin() + L0[o].first_wedge,
+                   old.wedges_.begin() + L0[o].first_wedge + L0[o].wedge_count);
+  }
+  rings_ = std::move(split_rings);
+  ring_hashes_ = std::move(hashes);
+  edge_starts_inserted_ = std::move(inserted);
+  mesh_.reset();
+
+  // 7. The edge grid, patched in its old layout when the new edges fit in it.
+  std::vector<IPoint> pts(locations_.size());
+  for (std::size_t l = 0; l < locations_.size(); ++l) pts[l] = locations_[l].p;
+  if (!grid_.patch(old.grid_, pts, edges_, new_edge_of_old, fresh)) grid_.build(pts, edges_);
+  patched_ = true;
+  return true;
+}
+
+}  // namespace navcore::detail

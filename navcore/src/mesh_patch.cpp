@@ -1,0 +1,369 @@
+// mesh_patch.cpp: carrying a visibility triangulation over to a changed free
+// space by re-triangulating only a cavity around the change.
+//
+// The mesh is a constrained triangulation whose vertices are the free space's
+// locations (in their order) and whose constrained edges are exactly its
+// boundary edges. After an edit, let B be the closed box around every
+// location that was removed or added, every location whose incident
+// boundary edges differ, and the far ends of those edges (old and new). Then
+//  - every boundary edge that differs has both ends in B, so it lies in B
+//    (B is convex);
+//  - the cavity C, the triangles meeting the open box B padded by one unit,
+//    contains every triangle that meets B; a triangle outside C is disjoint
+//    from B, so its vertices and edges are unchanged, and the cavity's
+//    boundary edges (between C and the rest) miss B too: no removed location
+//    is on them and no new location or edge touches them;
+//  - the triangles of C cover B (inside the hull), so every new location and
+//    edge lies strictly inside the cavity.
+// The cavity is re-triangulated on its own: a constrained Delaunay
+// triangulation of its remaining and new vertices, with its boundary edges
+// and the new space's boundary edges among those vertices as constraints.
+// Only the triangles on the cavity's side of its boundary are kept (a flood
+// from the boundary that never crosses it; the rest of the local hull, holes
+// of the cavity included, belongs to triangles that stay). Because the
+// triangles of C meeting the open padded box form one edge-connected set
+// (a path through the open box can avoid every vertex), one seed reaches the
+// whole cavity.
+#include <algorithm>
+
+#include "expansion.h"
+#include "incremental.h"
+
+namespace navcore::detail {
+
+namespace {
+
+/// Exact: the closed counter-clockwise triangle abc meets the closed box
+/// (separating axes: the box's two and the triangle's three edge normals).
+bool triangle_meets_box(IPoint a, IPoint b, IPoint c, const ChangeBox& box) {
+  if (std::max({a.x, b.x, c.x}) < box.x0 || std::min({a.x, b.x, c.x}) > box.x1 ||
+      std::max({a.y, b.y, c.y}) < box.y0 || std::min({a.y, b.y, c.y}) > box.y1)
+    return false;
+  const IPoint corners[4] = {{box.x0, box.y0}, {box.x1, box.y0}, {box.x1, box.y1}, {box.x0, box.y1}};
+  const IPoint tri[3] = {a, b, c};
+  for (int k = 0; k < 3; ++k) {
+    const IPoint p = tri[k], q = tri[(k + 1) % 3];
+    // The triangle lies left of (or on) pq; every corner strictly right separates.
+    if (std::all_of(std::begin(corners), std::end(corners), [&](IPoint r) { return orient(p, q, r) < 0; }))
+      return false;
+  }
+  return true;
+}
+
+/// The other end of boundary edge e at location loc, and whether e leaves loc.
+struct EdgeEnd {
+  IPoint other;
+  bool leaves;
+  bool operator==(const EdgeEnd& o) const { return other == o.other && leaves == o.leaves; }
+};
+
+EdgeEnd edge_end(const FreeSpace& fs, std::uint32_t e, std::uint32_t loc) {
+  const BoundaryEdge& be = fs.edges()[e];
+  return be.a == loc ? EdgeEnd{fs.locations()[be.b].p, true} : EdgeEnd{fs.locations()[be.a].p, false};
+}
+
+/// Whether the boundary edges at location i of fs0 and at j of fs1 (the same
+/// point) are the same edges, with the same directions.
+bool same_incident_edges(const FreeSpace& fs0, std::uint32_t i, const FreeSpace& fs1, std::uint32_t j) {
+  const auto e0 = fs0.incident_edges(i), e1 = fs1.incident_edges(j);
+  if (e0.size() != e1.size()) return false;
+  for (std::uint32_t a : e0) {
+    const EdgeEnd end = edge_end(fs0, a, i);
+    bool found = false;
+    for (std::uint32_t b : e1) found = found || edge_end(fs1, b, j) == end;
+    if (!found) return false;
+  }
+  return true;
+}
+
+std::uint64_t key(std::uint32_t u, std::uint32_t v) { return (static_cast<std::uint64_t>(u) << 32) | v; }
+
+}  // namespace
+
+bool VisibilityMesh::patch(const VisibilityMesh& old, const FreeSpace& fs0, const FreeSpace& fs1) {
+  usable_ = false;
+  patched_ = false;
+  const auto L0 = fs0.locations(), L1 = fs1.locations();
+  if (!old.usable_ || old.tri_.points.size() != L0.size() || L1.size() < 3) return false;
+  for (const Location& l : L1) {
+    if (!exact_as_double(l.p)) return false;
+  }
+
+  // 1. Locations matched by point (both arrays are sorted by point).
+  std::vector<std::uint32_t> new_of_old(L0.size(), kNoIndex);
+  std::vector<std::uint8_t> matched_new(L1.size(), 0);
+  for (std::size_t i = 0, j = 0; i < L0.size() && j < L1.size();) {
+    if (L0[i].p == L1[j].p) {
+      new_of_old[i] = static_cast<std::uint32_t>(j);
+      matched_new[j] = 1;
+      ++i;
+      ++j;
+    } else if (L0[i].p < L1[j].p) {
+      ++i;
+    } else {
+      ++j;
+    }
+  }
+
+  // 2. The box around the change.
+  bool any_change = false;
+  ChangeBox change{0, 0, 0, 0};
+  auto grow = [&](IPoint p) {
+    if (!any_change) change = {p.x, p.y, p.x, p.y};
+    any_change = true;
+    change.add(p);
+  };
+  std::uint32_t seed_old_vertex = kNoIndex, seed_new_vertex = kNoIndex;
+  auto add_with_edges = [&](const FreeSpace& fs, std::uint32_t loc) {
+    grow(fs.locations()[loc].p);
+    for (std::uint32_t e : fs.incident_edges(loc)) {
+      grow(fs.edge_from(e));
+      grow(fs.edge_to(e));
+    }
+  };
+  for (std::uint32_t i = 0; i < L0.size(); ++i) {
+    const std::uint32_t j = new_of_old[i];
+    if (j != kNoIndex && same_incident_edges(fs0, i, fs1, j)) continue;
+    add_with_edges(fs0, i);
+    if (j != kNoIndex) add_with_edges(fs1, j);
+    if (seed_old_vertex == kNoIndex) seed_old_vertex = i;
+  }
+  for (std::uint32_t j = 0; j < L1.size(); ++j) {
+    if (matched_new[j]) continue;
+    add_with_edges(fs1, j);
+    if (seed_new_vertex == kNoIndex) seed_new_vertex = j;
+  }
+  const Triangulation& t0 = old.tri_;
+  const std::uint32_t T0 = t0.triangle_count();
+  if (!any_change) {
+    // Same locations, same edges: the old mesh as it is.
+    *this = old;
+    patched_ = true;
+    return true;
+  }
+  const ChangeBox padded = change.padded(1);
+
+  // 3. The cavity: triangles meeting the padded box, grown from one seed
+  // triangle meeting the box across shared edges.
+  std::uint32_t seed = kNoIndex;
+  if (seed_old_vertex != kNoIndex) {
+    seed = old.vertex_triangles_[old.vertex_offsets_[seed_old_vertex]] / 3;
+  } else {
+    const TriangleLocation where =
+        locate_point(t0, to_world(L1[seed_new_vertex].p), old.hint_for(L1[seed_new_vertex].p));
+    if (where.kind == TriangleLocation::Kind::outside) return false;
+    seed = where.kind == TriangleLocation::Kind::on_edge ? where.edge / 3 : where.triangle;
+  }
+  auto p0 = [&](std::uint32_t h) { return L0[t0.triangles[h]].p; };
+  std::vector<std::uint8_t> in_cavity(T0, 0);
+  std::vector<std::uint32_t> cavity{seed};
+  in_cavity[seed] = 1;
+  for (std::size_t k = 0; k < cavity.size(); ++k) {
+    const std::uint32_t t = cavity[k];
+    for (std::uint32_t s = 0; s < 3; ++s) {
+      const std::uint32_t g = t0.twins[3 * t + s];
+      if (g == kNoIndex || in_cavity[g / 3]) continue;
+      const std::uint32_t n = g / 3;
+      if (!triangle_meets_box(p0(3 * n), p0(3 * n + 1), p0(3 * n + 2), padded)) continue;
+      in_cavity[n] = 1;
+      cavity.push_back(n);
+    }
+  }
+  // Past a quarter of the mesh a build is about as cheap and simpler.
+  if (cavity.size() > T0 / 4 + 64) return false;
+
+  // 4. The cavity's vertices (local numbering) and its boundary half-edges
+  // (cavity triangle on their left; hull edges included).
+  std::vector<std::uint32_t> local_of_new(L1.size(), kNoIndex);
+  std::vector<std::uint32_t> new_of_local;
+  auto local = [&](std::uint32_t v_new) {
+    if (local_of_new[v_new] == kNoIndex) {
+      local_of_new[v_new] = static_cast<std::uint32_t>(new_of_local.size());
+      new_of_local.push_back(v_new);
+    }
+    return local_of_new[v_new];
+  };
+  struct BoundaryHalfEdge {
+    std::uint32_t old_half_edge;  // in a cavity triangle
+    std::uint32_t u, v;           // local ends
+  };
+  std::vector<BoundaryHalfEdge> boundary;
+  for (std::uint32_t t : cavity) {
+    for (std::uint32_t s = 0; s < 3; ++s) {
+      const std::uint32_t h = 3 * t + s;
+      const std::uint32_t vn = new_of_old[t0.triangles[h]];
+      if (vn != kNoIndex) local(vn);
+      const std::uint32_t g = t0.twins[h];
+      if (g != kNoIndex && in_cavity[g / 3]) continue;
+      const std::uint32_t wn = new_of_old[t0.triangles[next_half_edge(h)]];
+      // A removed location on the cavity's boundary: only a hull vertex can be
+      // one (every other's triangles all meet the box), and the hull changes.
+      if (vn == kNoIndex || wn == kNoIndex) return false;
+      boundary.push_back({h, local(vn), local(wn)});
+    }
+  }
+  for (std::uint32_t j = 0; j < L1.size(); ++j) {
+    if (!matched_new[j]) local(j);
+  }
+  const auto n_local = static_cast<std::uint32_t>(new_of_local.size());
+
+  // 5. Constraints: the cavity's boundary and the new space's boundary edges
+  // among the cavity's vertices.
+  std::vector<PointIndexPair> segments;
+  std::vector<std::uint64_t> boundary_keys;
+  for (const BoundaryHalfEdge& b : boundary) {
+    segments.emplace_back(std::min(b.u, b.v), std::max(b.u, b.v));
+    boundary_keys.push_back(key(b.u, b.v));
+  }
+  std::sort(boundary_keys.begin(), boundary_keys.end());
+  auto is_cavity_boundary = [&](std::uint32_t a, std::uint32_t b) {
+    return std::binary_search(boundary_keys.begin(), boundary_keys.end(), key(a, b)) ||
+           std::binary_search(boundary_keys.begin(), boundary_keys.end(), key(b, a));
+  };
+  for (std::uint32_t a = 0; a < n_local; ++a) {
+    for (std::uint32_t e : fs1.incident_edges(new_of_local[a])) {
+      const BoundaryEdge& be = fs1.edges()[e];
+      const std::uint32_t other = be.a == new_of_local[a] ? be.b : be.a;
+      const std::uint32_t b = local_of_new[other];
+      if (b != kNoIndex && a < b) segments.emplace_back(a, b);
+    }
+  }
+  std::sort(segments.begin(), segments.end());
+  segments.erase(std::unique(segments.begin(), segments.end()), segments.end());
+  std::vector<Vec2> pts(n_local);
+  for (std::uint32_t a = 0; a < n_local; ++a) pts[a] = to_world(L1[new_of_local[a]].p);
+  Triangulation lt;
+  if (!constrained_delaunay(pts, segments, {}, &lt).is_ok() || lt.points.size() != n_local) return false;
+
+  // 6. Keep the local triangles on the cavity's side of its boundary.
+  const std::uint32_t LT = lt.triangle_count();
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> local_half_edges(3 * LT);
+  for (std::uint32_t h = 0; h < 3 * LT; ++h)
+    local_half_edges[h] = {key(lt.triangles[h], lt.triangles[next_half_edge(h)]), h};
+  std::sort(local_half_edges.begin(), local_half_edges.end());
+  auto local_half_edge = [&](std::uint32_t a, std::uint32_t b) {
+    const auto it = std::lower_bound(local_half_edges.begin(), local_half_edges.end(),
+                                     std::pair<std::uint64_t, std::uint32_t>{key(a, b), 0});
+    return it != local_half_edges.end() && it->first == key(a, b) ? it->second : kNoIndex;
+  };
+  std::vector<std::uint8_t> kept(LT, 0);
+  std::vector<std::uint32_t> queue;
+  std::vector<std::uint32_t> boundary_local(boundary.size());
+  for (std::size_t k = 0; k < boundary.size(); ++k) {
+    const std::uint32_t h = local_half_edge(boundary[k].u, boundary[k].v);
+    if (h == kNoIndex) return false;
+    boundary_local[k] = h;
+    if (!kept[h / 3]) {
+      kept[h / 3] = 1;
+      queue.push_back(h / 3);
+    }
+  }
+  while (!queue.empty()) {
+    const std::uint32_t t = queue.back();
+    queue.pop_back();
+    for (std::uint32_t s = 0; s < 3; ++s) {
+      const std::uint32_t h = 3 * t + s;
+      if (is_cavity_boundary(lt.triangles[h], lt.triangles[next_half_edge(h)])) continue;
+      const std::uint32_t g = lt.twins[h];
+      if (g == kNoIndex) return false;  // the flood left the cavity: its boundary is not closed
+      if (!kept[g / 3]) {
+        kept[g / 3] = 1;
+        queue.push_back(g / 3);
+      }
+    }
+  }
+  // Every vertex of the cavity must be a corner of a kept triangle (a new
+  // location outside the old hull is not).
+  {
+    std::vector<std::uint8_t> covered(n_local, 0);
+    for (std::uint32_t t = 0; t < LT; ++t) {
+      if (!kept[t]) continue;
+      for (std::uint32_t s = 0; s < 3; ++s) covered[lt.triangles[3 * t + s]] = 1;
+    }
+    if (std::find(covered.begin(), covered.end(), 0) != covered.end()) return false;
+  }
+
+  // 7. Assemble: the old triangles outside the cavity (renumbered), then the kept local ones.
+  std::vector<std::uint32_t> new_triangle_of_old(T0, kNoIndex);
+  std::uint32_t T1 = 0;
+  for (std::uint32_t t = 0; t < T0; ++t) {
+    if (!in_cavity[t]) new_triangle_of_old[t] = T1++;
+  }
+  const std::uint32_t first_local = T1;
+  std::vector<std::uint32_t> new_triangle_of_local(LT, kNoIndex);
+  for (std::uint32_t t = 0; t < LT; ++t) {
+    if (kept[t]) new_triangle_of_local[t] = T1++;
+  }
+  auto new_half_edge_of_local = [&](std::uint32_t h) { return 3 * new_triangle_of_local[h / 3] + h % 3; };
+  tri_.points.resize(L1.size());
+  for (std::size_t j = 0; j < L1.size(); ++j) tri_.points[j] = to_world(L1[j].p);
+  tri_.triangles.resize(3 * static_cast<std::size_t>(T1));
+  tri_.twins.resize(3 * static_cast<std::size_t>(T1));
+  tri_.constrained.resize(3 * static_cast<std::size_t>(T1));
+  tri_.inside.assign(T1, 0);
+  free_.resize(T1);
+  // Old boundary half-edge (in the cavity) -> the kept local half-edge replacing it.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> replacement(boundary.size());
+  for (std::size_t k = 0; k < boundary.size(); ++k)
+    replacement[k] = {boundary[k].old_half_edge, new_half_edge_of_local(boundary_local[k])};
+  std::sort(replacement.begin(), replacement.end());
+  for (std::uint32_t t = 0; t < T0; ++t) {
+    const std::uint32_t nt = new_triangle_of_old[t];
+    if (nt == kNoIndex) continue;
+    free_[nt] = old.free_[t];
+    for (std::uint32_t s = 0; s < 3; ++s) {
+      const std::uint32_t h = 3 * t + s, nh = 3 * nt + s;
+      tri_.triangles[nh] = new_of_old[t0.triangles[h]];
+      tri_.constrained[nh] = t0.constrained[h];
+      const std::uint32_t g = t0.twins[h];
+      if (g == kNoIndex) {
+        tri_.twins[nh] = kNoIndex;
+      } else if (!in_cavity[g / 3]) {
+        tri_.twins[nh] = 3 * new_triangle_of_old[g / 3] + g % 3;
+      } else {
+        const auto it = std::lower_bound(replacement.begin(), replacement.end(),
+                                         std::pair<std::uint32_t, std::uint32_t>{g, 0});
+        tri_.twins[nh] = it->second;
+        tri_.twins[it->second] = nh;
+      }
+    }
+  }
+  for (std::uint32_t t = 0; t < LT; ++t) {
+    if (!kept[t]) continue;
+    const std::uint32_t nt = new_triangle_of_local[t];
+    for (std::uint32_t s = 0; s < 3; ++s) {
+      const std::uint32_t h = 3 * t + s, nh = 3 * nt + s;
+      const std::uint32_t u = new_of_local[lt.triangles[h]],
+                          w = new_of_local[lt.triangles[next_half_edge(h)]];
+      tri_.triangles[nh] = u;
+      tri_.constrained[nh] = fs1.edge_direction(u, w) != 0 ? 1 : 0;
+      if (is_cavity_boundary(lt.triangles[h], lt.triangles[next_half_edge(h)])) {
+        continue;  // twinned with the outside triangle above; on the hull, none (below)
+      }
+      tri_.twins[nh] = new_half_edge_of_local(lt.twins[h]);
+    }
+  }
+  // Boundary half-edges on the hull keep no twin.
+  for (const BoundaryHalfEdge& b : boundary) {
+    if (t0.twins[b.old_half_edge] == kNoIndex) {
+      const auto it = std::lower_bound(replacement.begin(), replacement.end(),
+                                       std::pair<std::uint32_t, std::uint32_t>{b.old_half_edge, 0});
+      tri_.twins[it->second] = kNoIndex;
+    }
+  }
+
+  // 8. Free labels of the new triangles, as build() gives them, the old
+  // triangles' labels coming in across the cavity's boundary.
+  label_free(fs1, first_local);
+
+  tri_.hull.clear();
+  for (std::uint32_t v : t0.hull) {
+    if (new_of_old[v] != kNoIndex) tri_.hull.push_back(new_of_old[v]);
+  }
+  index_vertices(L1);
+  usable_ = true;
+  patched_ = true;
+  return true;
+}
+
+}  // namespace navcore::detail

@@ -1,0 +1,270 @@
+// test_space_patch.cpp: a free space patched from the previous one
+// (free_space_patch.cpp) equals the one a fresh world builds, and a patched
+// triangulation (mesh_patch.cpp) is a valid constrained triangulation of it
+// that sees exactly what a built one sees. Edit runs: crates added, moved
+// and removed on grid maps (touching walls and each other on lattice points,
+// so T-junctions come and go) and in polygon scenes, bounded and not, at
+// radius 0 and 0.3.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <random>
+#include <set>
+#include <tuple>
+
+#include "expansion.h"
+#include "free_space.h"
+#include "navcore/navcore.h"
+#include "random_scenes.h"
+#include "roadmap_impl.h"
+
+namespace navcore {
+namespace {
+
+using detail::FreeSpace;
+using detail::IPoint;
+
+// Arrays that do not depend on the order the union lists its rings in:
+// locations (sorted by point) with their wedges and hulls, and the edges as
+// a sorted list of point pairs.
+void expect_same_space(const FreeSpace& a, const FreeSpace& b, const std::string& where) {
+  ASSERT_EQ(a.locations().size(), b.locations().size()) << where;
+  for (std::size_t i = 0; i < a.locations().size(); ++i) {
+    const auto& x = a.locations()[i];
+    const auto& y = b.locations()[i];
+    ASSERT_TRUE(x.p == y.p) << where << " location " << i;
+    ASSERT_EQ(x.hull, y.hull) << where << " location " << i;
+    ASSERT_EQ(x.wedge_count, y.wedge_count) << where << " location " << i;
+    if (x.hull != detail::HullKind::none) {
+      EXPECT_TRUE(x.hull_start == y.hull_start && x.hull_end == y.hull_end) << where << " location " << i;
+    }
+    for (std::uint32_t k = 0; k < x.wedge_count; ++k) {
+      const auto& wx = a.wedges()[x.first_wedge + k];
+      const auto& wy = b.wedges()[y.first_wedge + k];
+      EXPECT_TRUE(wx.r1 == wy.r1 && wx.r2 == wy.r2) << where << " location " << i << " wedge " << k;
+    }
+  }
+  auto edge_points = [](const FreeSpace& fs) {
+    std::vector<std::tuple<detail::i64, detail::i64, detail::i64, detail::i64>> out;
+    for (std::uint32_t e = 0; e < fs.edges().size(); ++e)
+      out.emplace_back(fs.edge_from(e).x, fs.edge_from(e).y, fs.edge_to(e).x, fs.edge_to(e).y);
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  EXPECT_EQ(edge_points(a), edge_points(b)) << where;
+  for (std::uint32_t l = 0; l < a.locations().size(); ++l)
+    EXPECT_EQ(a.incident_edges(l).size(), b.incident_edges(l).size()) << where << " location " << l;
+  auto ring_set = [](const FreeSpace& fs) {
+    std::multiset<std::vector<std::pair<detail::i64, detail::i64>>> out;
+    for (const auto& r : fs.rings()) {
+      std::vector<std::pair<detail::i64, detail::i64>> v;
+      for (const IPoint& p : r) v.emplace_back(p.x, p.y);
+      // A union may start a ring anywhere: start at its smallest vertex.
+      std::rotate(v.begin(), std::min_element(v.begin(), v.end()), v.end());
+      out.insert(v);
+    }
+    return out;
+  };
+  EXPECT_EQ(ring_set(a), ring_set(b)) << where;
+  // Queries through the edge grid (kept in the old layout when patched).
+  std::mt19937 rng(5);
+  for (int k = 0; k < 200 && !a.locations().empty(); ++k) {
+    const IPoint p = a.locations()[rng() % a.locations().size()].p;
+    const IPoint q = a.locations()[rng() % a.locations().size()].p;
+    EXPECT_EQ(a.segment_interior_clear(p, q), b.segment_interior_clear(p, q)) << where;
+    EXPECT_EQ(a.segment_interior_clear(p, q), a.segment_interior_clear_naive(p, q)) << where;
+  }
+}
+
+// The triangulation's own invariants, read through its public queries: the
+// point location agrees with crossing parity, and every point sees the same
+// nodes as through the built mesh of the fresh space.
+void expect_mesh_sees_the_same(const FreeSpace& patched, const FreeSpace& built, std::mt19937& rng, double lo,
+                               double hi, const std::string& where) {
+  ASSERT_NE(patched.mesh(), nullptr) << where;
+  ASSERT_NE(built.mesh(), nullptr) << where;
+  std::uniform_real_distribution<double> coord(lo, hi);
+  detail::VisibilityMesh::Scratch s1, s2;
+  int free_points = 0;
+  for (int k = 0; k < 150; ++k) {
+    const Vec2 w{coord(rng), coord(rng)};
+    const IPoint q = detail::to_fixed(w);
+    const detail::PointContext c = patched.classify(q);
+    if (c.kind == detail::PointContext::Kind::free || c.kind == detail::PointContext::Kind::blocked) {
+      const int mesh_says = patched.mesh()->blocked_at(q);
+      if (mesh_says >= 0) {
+        EXPECT_EQ(mesh_says == 1, patched.point_blocked_by_parity(q)) << where;
+      }
+    }
+    if (c.kind != detail::PointContext::Kind::free) continue;
+    ++free_points;
+    std::vector<std::uint32_t> a, b;
+    patched.mesh()->visible_nodes(patched, q, s1, a);
+    built.mesh()->visible_nodes(built, q, s2, b);
+    std::sort(a.begin(), a.end());
+    std::sort(b.begin(), b.end());
+    EXPECT_EQ(a, b) << where << " from (" << w.x << ", " << w.y << ")";
+  }
+  EXPECT_GT(free_points, 10) << where;
+}
+
+ObstacleDef crate(double x, double y, double w, double h) {
+  return ObstacleDef::make_polygon("crate", {{x, y}, {x + w, y}, {x + w, y + h}, {x, y + h}});
+}
+
+struct EditCounts {
+  int steps = 0;
+  int patched_spaces = 0;
+  int patched_meshes = 0;
+};
+
+// One edit run in `world` (its grid / boundary set by the caller, applied
+// again to each fresh twin by `setup`).
+template <class Setup>
+void edit_run(NavWorld& world, const Setup& setup, std::mt19937& rng, double extent, double radius,
+              const std::string& name, EditCounts* run) {
+  RoadmapOptions options;
+  options.radius = radius;
+  std::vector<ObstacleId> live;
+  std::vector<ObstacleDef> defs;
+  std::shared_ptr<const Roadmap> rm;
+  ASSERT_TRUE(world.roadmap(options, &rm));
+  for (int step = 0; step < 30; ++step) {
+    const int op = live.empty() ? 0 : static_cast<int>(rng() % 3);
+    // Lattice positions and sizes: crates touch walls and each other.
+    const double x = static_cast<double>(rng() % static_cast<unsigned>(extent - 2));
+    const double y = static_cast<double>(rng() % static_cast<unsigned>(extent - 2));
+    const double w = rng() % 4 == 0 ? 0.5 : 1.0 + static_cast<double>(rng() % 2);
+    const double h = rng() % 4 == 0 ? 0.5 : 1.0 + static_cast<double>(rng() % 2);
+    if (op == 0) {
+      ObstacleId id;
+      defs.push_back(crate(x, y, w, h));
+      ASSERT_TRUE(world.add_obstacle(defs.back(), &id));
+      live.push_back(id);
+    } else if (op == 1) {
+      const std::size_t k = rng() % live.size();
+      defs[k] = crate(x, y, w, h);
+      ASSERT_TRUE(world.move_obstacle(live[k], defs[k]));
+    } else {
+      const std::size_t k = rng() % live.size();
+      ASSERT_TRUE(world.remove_obstacle(live[k]));
+      live.erase(live.begin() + static_cast<std::ptrdiff_t>(k));
+      defs.erase(defs.begin() + static_cast<std::ptrdiff_t>(k));
+    }
+    ASSERT_TRUE(world.roadmap(options, &rm));
+    NavWorld fresh;
+    setup(fresh);
+    for (const auto& d : defs) ASSERT_TRUE(fresh.add_obstacle(d));
+    std::shared_ptr<const Roadmap> fresh_rm;
+    ASSERT_TRUE(fresh.roadmap(options, &fresh_rm));
+    const FreeSpace& patched = *rm->impl().space;
+    const FreeSpace& built = *fresh_rm->impl().space;
+    const std::string where = name + " step " + std::to_string(step);
+    ASSERT_FALSE(built.patched()) << where;
+    expect_same_space(patched, built, where);
+    expect_mesh_sees_the_same(patched, built, rng, -0.5, extent + 0.5, where);
+    ++run->steps;
+    run->patched_spaces += patched.patched() ? 1 : 0;
+    run->patched_meshes += patched.mesh() && patched.mesh()->patched() ? 1 : 0;
+  }
+}
+
+TEST(SpacePatch, GridEditRunsEqualFreshWorlds) {
+  std::mt19937 rng(21);
+  EditCounts run;
+  for (int seed = 0; seed < 6; ++seed) {
+    const GridMap grid = test::random_grid(rng, 24, 20, 0.12);
+    auto setup = [&](NavWorld& w) { ASSERT_TRUE(w.set_grid(grid)); };
+    NavWorld world;
+    setup(world);
+    edit_run(world, setup, rng, 20.0, 0.0, "grid " + std::to_string(seed), &run);
+  }
+  // Most edits must have taken the patch path (a run that always fell back
+  // to a build would test nothing). A crate touching the walls around the
+  // frame changes that whole outline, a change too large to patch.
+  EXPECT_GT(run.patched_spaces, run.steps / 2) << run.steps;
+  EXPECT_GT(run.patched_meshes, run.steps / 2) << run.steps;
+  std::printf("grid runs: %d steps, %d spaces and %d meshes patched\n", run.steps, run.patched_spaces,
+              run.patched_meshes);
+}
+
+TEST(SpacePatch, PolygonEditRunsEqualFreshWorlds) {
+  std::mt19937 rng(22);
+  EditCounts run;
+  for (int scene = 0; scene < 8; ++scene) {
+    const bool bounded = scene % 2 == 0;
+    const double radius = scene % 4 < 2 ? 0.0 : 0.3;
+    std::vector<ObstacleDef> walls;
+    for (int k = 0; k < 10; ++k) {
+      const double x = static_cast<double>(rng() % 20), y = static_cast<double>(rng() % 20);
+      walls.push_back(
+          crate(x, y, 1.0 + static_cast<double>(rng() % 4), 1.0 + static_cast<double>(rng() % 4)));
+    }
+    auto setup = [&](NavWorld& w) {
+      if (bounded) {
+        ASSERT_TRUE(w.set_boundary({{-1, -1}, {25, -1}, {25, 25}, {-1, 25}}));
+      }
+      for (const auto& d : walls) ASSERT_TRUE(w.add_obstacle(d));
+    };
+    NavWorld world;
+    setup(world);
+    edit_run(world, setup, rng, 24.0, radius, "scene " + std::to_string(scene), &run);
+  }
+  EXPECT_GT(run.patched_spaces, run.steps / 2) << run.steps;
+  EXPECT_GT(run.patched_meshes, run.steps / 2) << run.steps;
+  std::printf("polygon runs: %d steps, %d spaces and %d meshes patched\n", run.steps, run.patched_spaces,
+              run.patched_meshes);
+}
+
+// A T-junction far from the change on an edge the change box meets: a
+// triangle touches a long diagonal wall at one point (a location inside the
+// wall's edge), and a crate whose bounding box crosses that edge (the crate
+// itself stays clear of it) comes, moves and goes. The wall's edge is split
+// again each time, and its far T-junction must be found again.
+TEST(SpacePatch, FarTJunctionOnAnEdgeTheChangeBoxMeets) {
+  for (const bool bounded : {false, true}) {
+    auto setup = [&](NavWorld& w) {
+      if (bounded) {
+        ASSERT_TRUE(w.set_boundary({{-5, -5}, {30, -5}, {30, 30}, {-5, 30}}));
+      }
+      ASSERT_TRUE(w.add_obstacle(ObstacleDef::make_polygon("wall", {{0, 0}, {1, 0}, {21, 20}, {20, 20}})));
+      ASSERT_TRUE(w.add_obstacle(ObstacleDef::make_polygon("touching", {{10, 10}, {8, 13}, {6, 11}})));
+    };
+    const std::vector<std::vector<Vec2>> crates = {{{15, 17}, {17, 18.5}, {14, 16.2}},
+                                                   {{15.5, 17.2}, {17.5, 18.7}, {14.5, 16.4}},
+                                                   {{4, 6}, {6, 7.5}, {3, 5.2}}};
+    NavWorld world;
+    setup(world);
+    std::shared_ptr<const Roadmap> rm;
+    ASSERT_TRUE(world.roadmap({}, &rm));
+    ObstacleId id;
+    for (std::size_t k = 0; k <= crates.size(); ++k) {
+      if (k == 0) {
+        ASSERT_TRUE(world.add_obstacle(ObstacleDef::make_polygon("crate", crates[0]), &id));
+      } else if (k < crates.size()) {
+        ASSERT_TRUE(world.move_obstacle(id, ObstacleDef::make_polygon("crate", crates[k])));
+      } else {
+        ASSERT_TRUE(world.remove_obstacle(id));
+      }
+      ASSERT_TRUE(world.roadmap({}, &rm));
+      NavWorld fresh;
+      setup(fresh);
+      if (k < crates.size()) {
+        ASSERT_TRUE(fresh.add_obstacle(ObstacleDef::make_polygon("crate", crates[k])));
+      }
+      std::shared_ptr<const Roadmap> fresh_rm;
+      ASSERT_TRUE(fresh.roadmap({}, &fresh_rm));
+      const std::string where = std::string(bounded ? "bounded" : "open") + " edit " + std::to_string(k);
+      EXPECT_TRUE(rm->impl().space->patched()) << where;
+      // The T-junction is there: the wall's edge is split at (10, 10).
+      const std::int64_t junction = rm->impl().space->find_location(detail::to_fixed(Vec2{10, 10}));
+      ASSERT_GE(junction, 0) << where;
+      EXPECT_EQ(rm->impl().space->incident_edges(static_cast<std::uint32_t>(junction)).size(), 4u) << where;
+      expect_same_space(*rm->impl().space, *fresh_rm->impl().space, where);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace navcore
