@@ -24,7 +24,7 @@ if(NAVCORE_BUILD_TESTS)
     gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
   endfunction()
 
-  navcore_add_test_dir(unit navcore::navcore)
+  navcore_add_test_dir(unit navcore::navcore PkgConfig::NAVCORE_CLIPPER)  # Clipper: the union twins
   # Its own binary: it replaces the global operator new to count allocations.
   navcore_add_test_dir(alloc navcore::navcore)
   if(NAVCORE_BUILD_IO)

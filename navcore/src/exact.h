@@ -58,6 +58,18 @@ inline bool same_direction(IPoint u, IPoint v) {
   return cross_sign(u, v) == 0 && dot(u.x, u.y, v.x, v.y) > 0;
 }
 
+/// splitmix64's finaliser: a good 64-bit mix, for content hashes.
+inline std::uint64_t mix64(std::uint64_t z) {
+  z += 0x9e3779b97f4a7c15ull;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
+/// One step of an FNV-1a style hash over 64-bit words, each mixed first.
+inline std::uint64_t hash_step(std::uint64_t h, std::int64_t word) {
+  return (h ^ mix64(static_cast<std::uint64_t>(word))) * 1099511628211ull;
+}
+
 /// Both coordinates below 2^53 in magnitude: the integer is exact as a
 /// double, and so is its world value (a division by 2^31), which is what the
 /// triangulation's floating-point-filtered exact predicates need.

@@ -48,18 +48,8 @@ void simplify_ring(std::vector<IPoint>& ring) {
 }
 
 std::uint64_t ring_hash(std::span<const IPoint> ring) {
-  // FNV-1a over the coordinates, each mixed (splitmix64) first.
   std::uint64_t h = 1469598103934665603ull ^ ring.size();
-  auto mix = [](std::uint64_t z) {
-    z += 0x9e3779b97f4a7c15ull;
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return z ^ (z >> 31);
-  };
-  for (const IPoint& p : ring) {
-    h = (h ^ mix(static_cast<std::uint64_t>(p.x))) * 1099511628211ull;
-    h = (h ^ mix(static_cast<std::uint64_t>(p.y))) * 1099511628211ull;
-  }
+  for (const IPoint& p : ring) h = hash_step(hash_step(h, p.x), p.y);
   return h;
 }
 

@@ -293,3 +293,213 @@ std::vector<std::vector<IPoint>> GridUnion::rings_with(const std::vector<Paths>&
 }
 
 }  // namespace navcore::detail
+
+namespace navcore::detail {
+
+namespace {
+
+std::uint64_t paths_hash(const Paths& paths) {
+  std::uint64_t h = 1469598103934665603ull ^ paths.size();
+  for (const Path& p : paths) {
+    h = hash_step(h, static_cast<std::int64_t>(p.size()));
+    for (const IntPoint& q : p) h = hash_step(hash_step(h, q.X), q.Y);
+  }
+  return h;
+}
+
+}  // namespace
+
+ClipperLib::Paths round_offset(const ClipperLib::Paths& paths, double delta, double chord_tolerance) {
+  ClipperLib::ClipperOffset off;
+  off.ArcTolerance = chord_tolerance;
+  off.AddPaths(paths, ClipperLib::jtRound, ClipperLib::etClosedPolygon);
+  ClipperLib::Paths out;
+  off.Execute(out, delta);
+  return out;
+}
+
+void append_rings(const ClipperLib::Paths& paths, bool reverse, std::vector<std::vector<IPoint>>& out) {
+  for (const Path& path : paths) {
+    std::vector<IPoint> ring;
+    ring.reserve(path.size());
+    for (const IntPoint& q : path) ring.push_back({q.X, q.Y});
+    if (reverse) std::reverse(ring.begin(), ring.end());
+    out.push_back(std::move(ring));
+  }
+}
+
+std::vector<std::vector<IPoint>> PolygonUnion::rings(const std::vector<Paths>& obstacles, double delta,
+                                                     double chord_tolerance, const Path* outline) {
+  // Another inflation or outline: nothing kept applies.
+  const bool same_outline = outline ? has_outline_ && same_paths({outline_}, {*outline}) : !has_outline_;
+  if (delta != delta_ || chord_tolerance != tolerance_ || !same_outline) {
+    previous_.clear();
+    border_hashes_.clear();
+    border_inputs_.clear();
+    border_output_.clear();
+    border_valid_ = false;
+    delta_ = delta;
+    tolerance_ = chord_tolerance;
+    has_outline_ = outline != nullptr;
+    outline_ = outline ? *outline : Path{};
+    walkable_.clear();
+    if (outline) {
+      walkable_ = {*outline};
+      if (delta > 0) walkable_ = round_offset(walkable_, -delta, chord_tolerance);
+    }
+  }
+
+  // 1. Groups: obstacles whose grown boxes meet (a sweep in x).
+  const std::size_t k = obstacles.size();
+  const auto grow = static_cast<ClipperLib::cInt>(std::ceil(delta)) + 2;
+  std::vector<ClipBox> boxes(k);
+  std::vector<std::uint8_t> empty(k, 1);
+  std::vector<IntPoint> first_point(k);
+  for (std::size_t i = 0; i < k; ++i) {
+    for (const Path& path : obstacles[i]) {
+      for (const IntPoint& q : path) {
+        if (empty[i]) {
+          boxes[i] = {q.X, q.Y, q.X, q.Y};
+          first_point[i] = q;
+        }
+        empty[i] = 0;
+        boxes[i] = {std::min(boxes[i].x0, q.X), std::min(boxes[i].y0, q.Y), std::max(boxes[i].x1, q.X),
+                    std::max(boxes[i].y1, q.Y)};
+      }
+    }
+    boxes[i] = {boxes[i].x0 - grow, boxes[i].y0 - grow, boxes[i].x1 + grow, boxes[i].y1 + grow};
+  }
+  std::vector<std::uint32_t> by_x;
+  for (std::uint32_t i = 0; i < k; ++i) {
+    if (!empty[i]) by_x.push_back(i);
+  }
+  std::sort(by_x.begin(), by_x.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return boxes[a].x0 < boxes[b].x0; });
+  UnionFind sets(k);
+  std::vector<std::uint32_t> active;
+  for (std::uint32_t i : by_x) {
+    active.erase(std::remove_if(active.begin(), active.end(),
+                                [&](std::uint32_t a) { return boxes[a].x1 < boxes[i].x0; }),
+                 active.end());
+    for (std::uint32_t a : active) {
+      if (boxes[a].overlaps(boxes[i])) sets.unite(a, i);
+    }
+    active.push_back(i);
+  }
+  std::vector<std::int32_t> group_of_root(k, -1);
+  std::vector<Group> groups;
+  std::vector<ClipBox> group_boxes;
+  std::vector<std::vector<std::uint32_t>> members;
+  for (std::uint32_t i : by_x) {
+    const std::uint32_t root = sets.find(i);
+    if (group_of_root[root] < 0) {
+      group_of_root[root] = static_cast<std::int32_t>(groups.size());
+      groups.emplace_back();
+      group_boxes.push_back(boxes[i]);
+      members.emplace_back();
+    }
+    const auto g = static_cast<std::size_t>(group_of_root[root]);
+    members[g].push_back(i);
+    ClipBox& b = group_boxes[g];
+    b = {std::min(b.x0, boxes[i].x0), std::min(b.y0, boxes[i].y0), std::max(b.x1, boxes[i].x1),
+         std::max(b.y1, boxes[i].y1)};
+  }
+
+  // 2. Each group's union and inflation, reused when its input is the same.
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    std::sort(members[g].begin(), members[g].end(), [&](std::uint32_t a, std::uint32_t b) {
+      return std::lexicographical_compare(obstacles[a].begin(), obstacles[a].end(), obstacles[b].begin(),
+                                          obstacles[b].end(), path_less);
+    });
+    Group& group = groups[g];
+    for (std::uint32_t i : members[g])
+      group.input.insert(group.input.end(), obstacles[i].begin(), obstacles[i].end());
+    group.hash = paths_hash(group.input);
+    auto it = std::lower_bound(previous_.begin(), previous_.end(), group.hash,
+                               [](const Group& p, std::uint64_t h) { return p.hash < h; });
+    for (; it != previous_.end() && it->hash == group.hash; ++it) {
+      if (same_paths(it->input, group.input)) break;
+    }
+    if (it != previous_.end() && it->hash == group.hash) {
+      group.output = it->output;
+      continue;
+    }
+    ClipperLib::Clipper c;
+    c.StrictlySimple(true);
+    c.AddPaths(group.input, ClipperLib::ptSubject, true);
+    c.Execute(ClipperLib::ctUnion, group.output, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+    if (delta > 0 && !group.output.empty()) {
+      // The inflation the whole union would get (world.cpp explains the tolerance).
+      group.output = round_offset(group.output, delta, chord_tolerance);
+    }
+  }
+
+  // 3. The rings: every group's as it is in the open plane; with an outline,
+  // the groups at its edges are subtracted from it, the inner ones kept.
+  std::vector<std::vector<IPoint>> out;
+  if (!outline) {
+    for (const Group& group : groups) append_rings(group.output, false, out);
+  } else {
+    std::vector<ClipBox> edge_boxes;
+    for (const Path& ring : walkable_) {
+      for (std::size_t i = 0; i < ring.size(); ++i) {
+        const IntPoint& a = ring[i];
+        const IntPoint& b = ring[(i + 1) % ring.size()];
+        edge_boxes.push_back(
+            {std::min(a.X, b.X), std::min(a.Y, b.Y), std::max(a.X, b.X), std::max(a.Y, b.Y)});
+      }
+    }
+    std::vector<std::uint64_t> border_hashes;
+    std::vector<Paths> border_inputs;
+    Paths border_clip;
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+      const bool at_border = std::any_of(edge_boxes.begin(), edge_boxes.end(),
+                                         [&](const ClipBox& e) { return e.overlaps(group_boxes[g]); });
+      if (at_border) {
+        border_hashes.push_back(groups[g].hash);
+        border_inputs.push_back(groups[g].input);
+        border_clip.insert(border_clip.end(), groups[g].output.begin(), groups[g].output.end());
+        continue;
+      }
+      // Wholly inside or outside the walkable region (its grown box meets no
+      // outline edge): one vertex tells which, by crossing parity.
+      const IntPoint& v = first_point[members[g].front()];
+      int inside = 0;
+      for (const Path& ring : walkable_) inside ^= ClipperLib::PointInPolygon(v, ring) != 0 ? 1 : 0;
+      if (inside) append_rings(groups[g].output, false, out);
+    }
+    // Groups come in x order of their first obstacle; the difference's key
+    // is the set of border groups, in hash order.
+    std::vector<std::size_t> order(border_hashes.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t a, std::size_t b) { return border_hashes[a] < border_hashes[b]; });
+    std::vector<std::uint64_t> sorted_hashes;
+    std::vector<Paths> sorted_inputs;
+    for (std::size_t i : order) {
+      sorted_hashes.push_back(border_hashes[i]);
+      sorted_inputs.push_back(std::move(border_inputs[i]));
+    }
+    bool same_border = sorted_hashes == border_hashes_ && sorted_inputs.size() == border_inputs_.size();
+    for (std::size_t i = 0; same_border && i < sorted_inputs.size(); ++i)
+      same_border = same_paths(sorted_inputs[i], border_inputs_[i]);
+    if (!same_border || !border_valid_) {
+      ClipperLib::Clipper c;
+      c.StrictlySimple(true);
+      c.AddPaths(walkable_, ClipperLib::ptSubject, true);
+      c.AddPaths(border_clip, ClipperLib::ptClip, true);
+      border_output_.clear();
+      c.Execute(ClipperLib::ctDifference, border_output_, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+      border_hashes_ = std::move(sorted_hashes);
+      border_inputs_ = std::move(sorted_inputs);
+      border_valid_ = true;
+    }
+    // Free-region rings have the free side on the left: reversed, the blocked side is.
+    append_rings(border_output_, true, out);
+  }
+  std::sort(groups.begin(), groups.end(), [](const Group& a, const Group& b) { return a.hash < b.hash; });
+  previous_ = std::move(groups);
+  return out;
+}
+
+}  // namespace navcore::detail

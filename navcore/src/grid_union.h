@@ -34,6 +34,18 @@
 
 namespace navcore::detail {
 
+/// Closed paths grown by delta (shrunk when negative) with round joins of
+/// the given arc tolerance (world.cpp's free_space explains the values).
+ClipperLib::Paths round_offset(const ClipperLib::Paths& paths, double delta, double chord_tolerance);
+/// Appends Clipper paths as rings (reversed when `reverse`).
+void append_rings(const ClipperLib::Paths& paths, bool reverse, std::vector<std::vector<IPoint>>& out);
+
+/// A closed box of Clipper coordinates.
+struct ClipBox {
+  ClipperLib::cInt x0, y0, x1, y1;
+  bool overlaps(const ClipBox& b) const { return x0 <= b.x1 && b.x0 <= x1 && y0 <= b.y1 && b.y0 <= y1; }
+};
+
 class GridUnion {
  public:
   /// Unions the grid's blocked cells with a frame around its rectangle
@@ -46,10 +58,7 @@ class GridUnion {
   std::vector<std::vector<IPoint>> rings_with(const std::vector<ClipperLib::Paths>& obstacles);
 
  private:
-  struct Box {
-    ClipperLib::cInt x0, y0, x1, y1;
-    bool overlaps(const Box& b) const { return x0 <= b.x1 && b.x0 <= x1 && y0 <= b.y1 && b.y0 <= y1; }
-  };
+  using Box = ClipBox;
   // Calls f(ring) for every U0 ring with an edge whose bounding box meets `b` (repeats possible).
   template <class F>
   void for_each_ring_near(const Box& b, F&& f) const;
@@ -81,6 +90,46 @@ class GridUnion {
     ClipperLib::Paths output;
   };
   std::vector<Group> previous_;
+};
+
+/// The blocked region of polygon obstacles without a grid (any agent
+/// radius, with or without a walkable outline), unioned locally in the same
+/// way. Obstacles whose boxes, grown by the inflation and two units, meet
+/// form a group; each group is unioned and inflated on its own. Grown boxes
+/// of different groups are disjoint, so their unions and inflations cannot
+/// touch: together they are the union and inflation of everything at once.
+/// With a walkable outline, the groups that meet its edges' boxes are
+/// subtracted from it in one difference; a group inside it stays the holes
+/// its union gives (blocked on the left already, as the difference would
+/// give them), one outside it is dropped. The last call's group unions and
+/// difference are kept and reused where their inputs are the same again (a
+/// group's input is its obstacles sorted by content), so an edit unions only
+/// the groups it touches, and the outline again only when it touches the
+/// groups at the outline.
+class PolygonUnion {
+ public:
+  /// The free region's boundary rings (blocked on the left). `delta`: the
+  /// inflation in fixed-point units (0: none), `chord_tolerance` its arc
+  /// tolerance; `outline`: the walkable outline (positive), null when the
+  /// plane is open.
+  std::vector<std::vector<IPoint>> rings(const std::vector<ClipperLib::Paths>& obstacles, double delta,
+                                         double chord_tolerance, const ClipperLib::Path* outline);
+
+ private:
+  struct Group {
+    std::uint64_t hash = 0;
+    ClipperLib::Paths input;   // the obstacles' paths, sorted by content
+    ClipperLib::Paths output;  // unioned, inflated
+  };
+  std::vector<Group> previous_;  // sorted by hash
+  double delta_ = -1.0, tolerance_ = -1.0;
+  bool has_outline_ = false;
+  ClipperLib::Path outline_;
+  ClipperLib::Paths walkable_;                // the outline, shrunk by delta
+  std::vector<std::uint64_t> border_hashes_;  // the last difference's groups
+  std::vector<ClipperLib::Paths> border_inputs_;
+  ClipperLib::Paths border_output_;
+  bool border_valid_ = false;
 };
 
 }  // namespace navcore::detail

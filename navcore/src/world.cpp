@@ -97,13 +97,7 @@ ClipperLib::Paths obstacle_paths(const ObstacleDef& d, double circle_tolerance) 
 std::vector<std::vector<IPoint>> to_rings(const ClipperLib::Paths& paths, bool reverse) {
   std::vector<std::vector<IPoint>> rings;
   rings.reserve(paths.size());
-  for (const auto& path : paths) {
-    std::vector<IPoint> ring;
-    ring.reserve(path.size());
-    for (const auto& q : path) ring.push_back({q.X, q.Y});
-    if (reverse) std::reverse(ring.begin(), ring.end());
-    rings.push_back(std::move(ring));
-  }
+  detail::append_rings(paths, reverse, rings);
   return rings;
 }
 
@@ -136,6 +130,8 @@ struct NavWorld::Impl {
   std::vector<SpaceEntry> spaces;
   std::unique_ptr<detail::GridUnion> grid_union;  // radius 0, grid without boundary
   std::uint64_t grid_union_layout = 0;
+  // Without a grid: per agent radius, the group unions of the last build.
+  std::vector<std::pair<double, std::unique_ptr<detail::PolygonUnion>>> polygon_unions;
   std::vector<RoadmapEntry> roadmaps;
   SearchWorkspace workspace;
   detail::WorldLinks links;  // off-mesh links (offmesh.h)
@@ -156,6 +152,12 @@ struct NavWorld::Impl {
     ++layout;
   }
   std::shared_ptr<const detail::FreeSpace> free_space(double radius, double* build_ms);
+  // The inflation of the blocked region for an agent radius and its chord
+  // tolerance, in fixed-point units (free_space() explains both).
+  double inflation(double radius) const {
+    return radius > 0 ? (radius + def.arc_tolerance) * kFixedPointScale + 2.0 : 0.0;
+  }
+  double chord_tolerance_units() const { return def.arc_tolerance * kFixedPointScale / 2.5; }
 };
 
 std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radius, double* build_ms) {
@@ -195,6 +197,30 @@ std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radiu
       if (s.alive) obstacles.push_back(obstacle_paths(s.def, def.circle_tolerance));
     }
     fs->build(grid_union->rings_with(obstacles), true, previous);
+  } else if (!grid) {
+    // Polygons only: the same union, inflation and difference as below,
+    // computed group by group and kept per radius, so that an edit unions
+    // again only the groups it touches (grid_union.h).
+    const double delta = inflation(radius), chord_tolerance = chord_tolerance_units();
+    detail::PolygonUnion* unions = nullptr;
+    for (auto& [r, u] : polygon_unions) {
+      if (r == radius) unions = u.get();
+    }
+    if (!unions) {
+      polygon_unions.emplace_back(radius, std::make_unique<detail::PolygonUnion>());
+      unions = polygon_unions.back().second.get();
+    }
+    std::vector<ClipperLib::Paths> obstacles;
+    for (const auto& s : slots) {
+      if (s.alive) obstacles.push_back(obstacle_paths(s.def, def.circle_tolerance));
+    }
+    std::optional<ClipperLib::Path> outline;
+    if (boundary) {
+      outline = to_path(*boundary);
+      make_positive(*outline);
+    }
+    fs->build(unions->rings(obstacles, delta, chord_tolerance, outline ? &*outline : nullptr),
+              outline.has_value(), previous);
   } else {
     // Union of every obstacle interior, in fixed point (Clipper, exact integer
     // topology, intersections rounded to the grid), then inflation by the
@@ -242,15 +268,9 @@ std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radiu
     // With y = arc_tolerance / 2.5 and an offset of r + arc_tolerance (+ 2
     // units of rounding) every chord stays at least r from the obstacle, and
     // the outline lies at most arc_tolerance outside the exact Minkowski sum.
-    const double delta = radius > 0 ? (radius + def.arc_tolerance) * kFixedPointScale + 2.0 : 0.0;
-    const double chord_tolerance = def.arc_tolerance * kFixedPointScale / 2.5;
+    const double delta = inflation(radius), chord_tolerance = chord_tolerance_units();
     if (radius > 0 && !merged.empty()) {
-      ClipperLib::ClipperOffset off;
-      off.ArcTolerance = chord_tolerance;
-      off.AddPaths(merged, ClipperLib::jtRound, ClipperLib::etClosedPolygon);
-      ClipperLib::Paths grown;
-      off.Execute(grown, delta);
-      merged.swap(grown);
+      merged = detail::round_offset(merged, delta, chord_tolerance);
     }
     std::optional<ClipperLib::Path> outline;
     if (framed_grid) {
@@ -270,13 +290,7 @@ std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radiu
     if (outline) {
       make_positive(*outline);
       ClipperLib::Paths walkable{*outline};
-      if (radius > 0) {
-        ClipperLib::ClipperOffset off;
-        off.ArcTolerance = chord_tolerance;
-        off.AddPath(*outline, ClipperLib::jtRound, ClipperLib::etClosedPolygon);
-        walkable.clear();
-        off.Execute(walkable, -delta);
-      }
+      if (radius > 0) walkable = detail::round_offset(walkable, -delta, chord_tolerance);
       ClipperLib::Paths free_region;
       ClipperLib::Clipper c;
       c.StrictlySimple(true);

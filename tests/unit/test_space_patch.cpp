@@ -15,6 +15,7 @@
 
 #include "expansion.h"
 #include "free_space.h"
+#include "grid_union.h"
 #include "navcore/navcore.h"
 #include "random_scenes.h"
 #include "roadmap_impl.h"
@@ -263,6 +264,64 @@ TEST(SpacePatch, FarTJunctionOnAnEdgeTheChangeBoxMeets) {
       EXPECT_EQ(rm->impl().space->incident_edges(static_cast<std::uint32_t>(junction)).size(), 4u) << where;
       expect_same_space(*rm->impl().space, *fresh_rm->impl().space, where);
     }
+  }
+}
+
+// The group-by-group union (PolygonUnion) against its brute-force twin: one
+// Clipper union of everything, one inflation, one difference with the
+// outline. The two ring sets build the same free space.
+TEST(PolygonUnion, EqualsOneUnionOfEverything) {
+  std::mt19937 rng(31);
+  const double scale = kFixedPointScale;
+  for (int scene = 0; scene < 40; ++scene) {
+    const bool bounded = scene % 2 == 0;
+    const double delta = scene % 4 < 2 ? 0.0 : 0.3 * scale + 2.0;
+    const double tolerance = 0.01 * scale / 2.5;
+    std::vector<ClipperLib::Paths> obstacles;
+    const int count = 5 + static_cast<int>(rng() % 30);
+    for (int k = 0; k < count; ++k) {
+      // Lattice boxes and triangles: overlapping, touching, at the outline.
+      const auto x = static_cast<ClipperLib::cInt>(rng() % 24) - 2,
+                 y = static_cast<ClipperLib::cInt>(rng() % 24) - 2;
+      const auto w = 1 + static_cast<ClipperLib::cInt>(rng() % 4),
+                 h = 1 + static_cast<ClipperLib::cInt>(rng() % 4);
+      const auto u = static_cast<ClipperLib::cInt>(scale);
+      if (rng() % 3 == 0) {
+        obstacles.push_back({{{x * u, y * u}, {(x + w) * u, y * u}, {x * u, (y + h) * u}}});
+      } else {
+        obstacles.push_back(
+            {{{x * u, y * u}, {(x + w) * u, y * u}, {(x + w) * u, (y + h) * u}, {x * u, (y + h) * u}}});
+      }
+    }
+    const auto u = static_cast<ClipperLib::cInt>(scale);
+    const ClipperLib::Path outline{{0, 0}, {20 * u, 0}, {20 * u, 20 * u}, {0, 20 * u}};
+    detail::PolygonUnion grouped;
+    const auto grouped_rings = grouped.rings(obstacles, delta, tolerance, bounded ? &outline : nullptr);
+
+    ClipperLib::Paths all, merged;
+    for (const auto& o : obstacles) all.insert(all.end(), o.begin(), o.end());
+    ClipperLib::Clipper c;
+    c.StrictlySimple(true);
+    c.AddPaths(all, ClipperLib::ptSubject, true);
+    c.Execute(ClipperLib::ctUnion, merged, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+    if (delta > 0) merged = detail::round_offset(merged, delta, tolerance);
+    std::vector<std::vector<IPoint>> twin_rings;
+    if (bounded) {
+      ClipperLib::Paths walkable{outline}, free_region;
+      if (delta > 0) walkable = detail::round_offset(walkable, -delta, tolerance);
+      ClipperLib::Clipper d;
+      d.StrictlySimple(true);
+      d.AddPaths(walkable, ClipperLib::ptSubject, true);
+      d.AddPaths(merged, ClipperLib::ptClip, true);
+      d.Execute(ClipperLib::ctDifference, free_region, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+      detail::append_rings(free_region, true, twin_rings);
+    } else {
+      detail::append_rings(merged, false, twin_rings);
+    }
+    FreeSpace a, b;
+    a.build(grouped_rings, bounded);
+    b.build(twin_rings, bounded);
+    expect_same_space(a, b, "scene " + std::to_string(scene));
   }
 }
 
