@@ -6,7 +6,9 @@
 // T-junction). The locations are the rings' vertices, the edges run ring by
 // ring, and a location's wedges depend on its incident edges alone
 // (append_wedges). So, with D the old rings that are gone and A the new
-// rings that were not there, and B the closed box around their vertices:
+// rings that were not there, and B the union of closed boxes around each of
+// their rings (overlapping boxes merged; every argument below holds box by
+// box):
 //  - a location outside B is a vertex of a ring in both spaces (every vertex
 //    of a ring in D or A is in B), so the points outside B are the same;
 //  - an original ring edge that misses B has no point of B on it, hence the
@@ -80,6 +82,34 @@ bool EdgeGrid::patch(const EdgeGrid& old, std::span<const IPoint> points, std::s
   return true;
 }
 
+std::vector<ChangeBox> merge_overlapping_boxes(std::vector<ChangeBox> boxes) {
+  bool merged = true;
+  while (merged) {
+    merged = false;
+    std::sort(boxes.begin(), boxes.end(), [](const ChangeBox& a, const ChangeBox& b) { return a.x0 < b.x0; });
+    std::vector<ChangeBox> out;
+    for (const ChangeBox& b : boxes) {
+      bool joined = false;
+      for (auto it = out.rbegin(); it != out.rend(); ++it) {
+        if (it->overlaps(b)) {
+          it->add(b);
+          joined = merged = true;
+          break;
+        }
+      }
+      if (!joined) out.push_back(b);
+    }
+    boxes.swap(out);
+  }
+  // Many far-apart clusters: one box is cheaper to test against than many.
+  if (boxes.size() > 16) {
+    ChangeBox all = boxes[0];
+    for (const ChangeBox& b : boxes) all.add(b);
+    boxes.assign(1, all);
+  }
+  return boxes;
+}
+
 void FreeSpace::build(std::vector<std::vector<IPoint>> rings, bool bounded, const FreeSpace* previous) {
   if (previous && previous->bounded_ == bounded) {
     bounded_ = bounded;
@@ -128,35 +158,44 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
     }
   }
 
-  // 2. The box around the rings that differ.
-  bool any_change = false;
-  ChangeBox box{0, 0, 0, 0};
+  // 2. The boxes around the rings that differ (one per ring, overlapping
+  // ones merged: an edit's old and new place far apart stay two small boxes).
+  std::vector<ChangeBox> ring_boxes;
   std::size_t changed_vertices = 0, total_vertices = 0;
-  auto add = [&](IPoint p) {
-    if (!any_change) box = {p.x, p.y, p.x, p.y};
-    any_change = true;
-    box.add(p);
+  auto box_of_ring = [](const std::vector<IPoint>& ring) {
+    ChangeBox b{ring[0].x, ring[0].y, ring[0].x, ring[0].y};
+    for (const IPoint& p : ring) b.add(p);
+    return b;
   };
   for (std::uint32_t o = 0; o < R0; ++o) {
-    if (old_ring_kept[o]) continue;
-    for (const IPoint& p : old.rings_[o]) add(p);
+    if (old_ring_kept[o] || old.rings_[o].empty()) continue;
+    ring_boxes.push_back(box_of_ring(old.rings_[o]));
     changed_vertices += old.rings_[o].size();
   }
   for (std::uint32_t r = 0; r < R; ++r) {
     total_vertices += rings[r].size();
     if (old_ring_of[r] != kNone) continue;
-    for (const IPoint& p : rings[r]) add(p);
+    ring_boxes.push_back(box_of_ring(rings[r]));
     changed_vertices += rings[r].size();
   }
   // A change of a quarter of everything: build.
   if (4 * changed_vertices > total_vertices + 64) return false;
+  const std::vector<ChangeBox> boxes = merge_overlapping_boxes(std::move(ring_boxes));
+  const bool any_change = !boxes.empty();
+  auto in_boxes = [&](IPoint p) {
+    return std::any_of(boxes.begin(), boxes.end(), [&](const ChangeBox& b) { return b.contains(p); });
+  };
+  auto touches_boxes = [&](IPoint a, IPoint b) {
+    return std::any_of(boxes.begin(), boxes.end(),
+                       [&](const ChangeBox& x) { return segment_touches_box(a, b, x); });
+  };
 
-  // The new points inside the box: the vertices of the new rings there.
+  // The new points inside the boxes: the vertices of the new rings there.
   std::vector<IPoint> box_points;
   if (any_change) {
     for (const auto& ring : rings) {
       for (const IPoint& p : ring) {
-        if (box.contains(p)) box_points.push_back(p);
+        if (in_boxes(p)) box_points.push_back(p);
       }
     }
     std::sort(box_points.begin(), box_points.end());
@@ -176,15 +215,18 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
     auto consider = [&](IPoint c) {
       if (!(c == a) && !(c == b) && orient(a, b, c) == 0 && strictly_between(a, b, c)) hits.push_back(c);
     };
-    if (!(box.contains(a) && box.contains(b))) {
+    // Within one box (convex) the segment meets only points of the boxes.
+    const bool within_one_box = std::any_of(
+        boxes.begin(), boxes.end(), [&](const ChangeBox& x) { return x.contains(a) && x.contains(b); });
+    if (!within_one_box) {
       old.grid_.for_each_near_segment(a, b, [&](std::uint32_t e) {
         for (IPoint c : {old.edge_from(e), old.edge_to(e)}) {
-          if (!box.contains(c)) consider(c);
+          if (!in_boxes(c)) consider(c);
         }
         return true;
       });
     }
-    for (const IPoint& c : box_points) consider(c);
+    for (const IPoint& c : box_points) consider(c);  // few: the boxes are small
     std::sort(hits.begin(), hits.end());
     hits.erase(std::unique(hits.begin(), hits.end()), hits.end());
     std::sort(hits.begin(), hits.end(), [&](IPoint u, IPoint v) { return dist2(a, u) < dist2(a, v); });
@@ -217,7 +259,7 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
       std::size_t j = i + 1;
       while (j < n && old.edge_starts_inserted_[off + j]) ++j;
       const IPoint a = split[i], b = split[j % n];
-      if (any_change && segment_touches_box(a, b, box)) {
+      if (any_change && touches_boxes(a, b)) {
         push_split(out, a, b);
       } else {
         for (std::size_t t = i; t < j; ++t)
@@ -248,7 +290,7 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
       ++i;
       ++j;
     } else if (j == box_points.size() || (i < L0.size() && L0[i].p < box_points[j])) {
-      if (!any_change || !box.contains(L0[i].p)) {
+      if (!any_change || !in_boxes(L0[i].p)) {
         new_loc_of_old[i] = next;
         old_loc_of_new.push_back(static_cast<std::uint32_t>(i));
         push_location(L0[i].p);

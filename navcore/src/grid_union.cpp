@@ -22,13 +22,18 @@ bool path_less(const Path& a, const Path& b) {
       [](const IntPoint& p, const IntPoint& q) { return p.X < q.X || (p.X == q.X && p.Y < q.Y); });
 }
 
+bool same_path(const Path& a, const Path& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    if (a[k].X != b[k].X || a[k].Y != b[k].Y) return false;
+  }
+  return true;
+}
+
 bool same_paths(const Paths& a, const Paths& b) {
   if (a.size() != b.size()) return false;
   for (std::size_t i = 0; i < a.size(); ++i) {
-    if (a[i].size() != b[i].size()) return false;
-    for (std::size_t k = 0; k < a[i].size(); ++k) {
-      if (a[i][k].X != b[i][k].X || a[i][k].Y != b[i][k].Y) return false;
-    }
+    if (!same_path(a[i], b[i])) return false;
   }
   return true;
 }
@@ -331,7 +336,7 @@ void append_rings(const ClipperLib::Paths& paths, bool reverse, std::vector<std:
 std::vector<std::vector<IPoint>> PolygonUnion::rings(const std::vector<Paths>& obstacles, double delta,
                                                      double chord_tolerance, const Path* outline) {
   // Another inflation or outline: nothing kept applies.
-  const bool same_outline = outline ? has_outline_ && same_paths({outline_}, {*outline}) : !has_outline_;
+  const bool same_outline = outline ? has_outline_ && same_path(outline_, *outline) : !has_outline_;
   if (delta != delta_ || chord_tolerance != tolerance_ || !same_outline) {
     previous_.clear();
     border_hashes_.clear();
@@ -405,25 +410,48 @@ std::vector<std::vector<IPoint>> PolygonUnion::rings(const std::vector<Paths>& o
          std::max(b.y1, boxes[i].y1)};
   }
 
-  // 2. Each group's union and inflation, reused when its input is the same.
+  // 2. Each group's union and inflation, reused when its input is the same
+  // (members in hash order, ties by content; the kept result is moved over,
+  // not copied).
+  std::vector<std::uint64_t> obstacle_hash(k, 0);
+  for (std::uint32_t i : by_x) obstacle_hash[i] = paths_hash(obstacles[i]);
+  auto member_less = [&](std::uint32_t a, std::uint32_t b) {
+    if (obstacle_hash[a] != obstacle_hash[b]) return obstacle_hash[a] < obstacle_hash[b];
+    return std::lexicographical_compare(obstacles[a].begin(), obstacles[a].end(), obstacles[b].begin(),
+                                        obstacles[b].end(), path_less);
+  };
+  // Whether the group's members, in order, are exactly the paths of `input`.
+  auto members_equal = [&](const std::vector<std::uint32_t>& list, const Paths& input) {
+    std::size_t at = 0;
+    for (std::uint32_t i : list) {
+      for (const Path& path : obstacles[i]) {
+        if (at >= input.size() || !same_path(input[at], path)) return false;
+        ++at;
+      }
+    }
+    return at == input.size();
+  };
+  std::vector<std::uint8_t> taken(previous_.size(), 0);
   for (std::size_t g = 0; g < groups.size(); ++g) {
-    std::sort(members[g].begin(), members[g].end(), [&](std::uint32_t a, std::uint32_t b) {
-      return std::lexicographical_compare(obstacles[a].begin(), obstacles[a].end(), obstacles[b].begin(),
-                                          obstacles[b].end(), path_less);
-    });
+    std::sort(members[g].begin(), members[g].end(), member_less);
     Group& group = groups[g];
+    group.hash = 1469598103934665603ull ^ members[g].size();
     for (std::uint32_t i : members[g])
-      group.input.insert(group.input.end(), obstacles[i].begin(), obstacles[i].end());
-    group.hash = paths_hash(group.input);
+      group.hash = hash_step(group.hash, static_cast<std::int64_t>(obstacle_hash[i]));
     auto it = std::lower_bound(previous_.begin(), previous_.end(), group.hash,
                                [](const Group& p, std::uint64_t h) { return p.hash < h; });
     for (; it != previous_.end() && it->hash == group.hash; ++it) {
-      if (same_paths(it->input, group.input)) break;
+      const auto at = static_cast<std::size_t>(it - previous_.begin());
+      if (!taken[at] && members_equal(members[g], it->input)) break;
     }
     if (it != previous_.end() && it->hash == group.hash) {
-      group.output = it->output;
+      taken[static_cast<std::size_t>(it - previous_.begin())] = 1;
+      group.input = std::move(it->input);
+      group.output = std::move(it->output);
       continue;
     }
+    for (std::uint32_t i : members[g])
+      group.input.insert(group.input.end(), obstacles[i].begin(), obstacles[i].end());
     ClipperLib::Clipper c;
     c.StrictlySimple(true);
     c.AddPaths(group.input, ClipperLib::ptSubject, true);

@@ -50,6 +50,10 @@ struct ChangeBox {
 /// Exact: the closed segment ab meets the closed box.
 bool segment_touches_box(IPoint a, IPoint b, const ChangeBox& box);
 
+/// Boxes that overlap merged into one, until none do; more than 16 become
+/// their one bounding box (free_space_patch.cpp).
+std::vector<ChangeBox> merge_overlapping_boxes(std::vector<ChangeBox> boxes);
+
 /// What differs between an old and a new free space: the locations matched
 /// (same point, same wedges), and the changed items (the other locations,
 /// with their incident boundary edges) grouped into disjoint closed boxes.

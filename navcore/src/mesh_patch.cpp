@@ -23,7 +23,7 @@
 // of the cavity included, belongs to triangles that stay). Because the
 // triangles of C meeting the open padded box form one edge-connected set
 // (a path through the open box can avoid every vertex), one seed reaches the
-// whole cavity.
+// whole cavity around that box.
 #include <algorithm>
 
 #include "expansion.h"
@@ -106,65 +106,82 @@ bool VisibilityMesh::patch(const VisibilityMesh& old, const FreeSpace& fs0, cons
   }
 
   // 2. The box around the change.
-  bool any_change = false;
-  ChangeBox change{0, 0, 0, 0};
-  auto grow = [&](IPoint p) {
-    if (!any_change) change = {p.x, p.y, p.x, p.y};
-    any_change = true;
-    change.add(p);
+  // One box per changed location (with its incident edges, old and new),
+  // remembering a seed for it: an old vertex there, else a new location.
+  struct Item {
+    ChangeBox box;
+    std::uint32_t old_vertex, new_vertex;
   };
-  std::uint32_t seed_old_vertex = kNoIndex, seed_new_vertex = kNoIndex;
-  auto add_with_edges = [&](const FreeSpace& fs, std::uint32_t loc) {
-    grow(fs.locations()[loc].p);
+  std::vector<Item> items;
+  auto item_of = [&](const FreeSpace& fs, std::uint32_t loc, ChangeBox& box) {
+    box.add(fs.locations()[loc].p);
     for (std::uint32_t e : fs.incident_edges(loc)) {
-      grow(fs.edge_from(e));
-      grow(fs.edge_to(e));
+      box.add(fs.edge_from(e));
+      box.add(fs.edge_to(e));
     }
   };
   for (std::uint32_t i = 0; i < L0.size(); ++i) {
     const std::uint32_t j = new_of_old[i];
     if (j != kNoIndex && same_incident_edges(fs0, i, fs1, j)) continue;
-    add_with_edges(fs0, i);
-    if (j != kNoIndex) add_with_edges(fs1, j);
-    if (seed_old_vertex == kNoIndex) seed_old_vertex = i;
+    const IPoint p = L0[i].p;
+    Item item{{p.x, p.y, p.x, p.y}, i, kNoIndex};
+    item_of(fs0, i, item.box);
+    if (j != kNoIndex) item_of(fs1, j, item.box);
+    items.push_back(item);
   }
   for (std::uint32_t j = 0; j < L1.size(); ++j) {
     if (matched_new[j]) continue;
-    add_with_edges(fs1, j);
-    if (seed_new_vertex == kNoIndex) seed_new_vertex = j;
+    const IPoint p = L1[j].p;
+    Item item{{p.x, p.y, p.x, p.y}, kNoIndex, j};
+    item_of(fs1, j, item.box);
+    items.push_back(item);
   }
   const Triangulation& t0 = old.tri_;
   const std::uint32_t T0 = t0.triangle_count();
-  if (!any_change) {
+  if (items.empty()) {
     // Same locations, same edges: the old mesh as it is.
     *this = old;
     patched_ = true;
     return true;
   }
-  const ChangeBox padded = change.padded(1);
+  std::vector<ChangeBox> item_boxes;
+  for (const Item& item : items) item_boxes.push_back(item.box);
+  std::vector<ChangeBox> padded = merge_overlapping_boxes(std::move(item_boxes));
+  for (ChangeBox& b : padded) b = b.padded(1);
+  auto meets_padded = [&](IPoint a, IPoint b, IPoint c) {
+    return std::any_of(padded.begin(), padded.end(),
+                       [&](const ChangeBox& x) { return triangle_meets_box(a, b, c, x); });
+  };
 
-  // 3. The cavity: triangles meeting the padded box, grown from one seed
-  // triangle meeting the box across shared edges.
-  std::uint32_t seed = kNoIndex;
-  if (seed_old_vertex != kNoIndex) {
-    seed = old.vertex_triangles_[old.vertex_offsets_[seed_old_vertex]] / 3;
-  } else {
-    const TriangleLocation where =
-        locate_point(t0, to_world(L1[seed_new_vertex].p), old.hint_for(L1[seed_new_vertex].p));
-    if (where.kind == TriangleLocation::Kind::outside) return false;
-    seed = where.kind == TriangleLocation::Kind::on_edge ? where.edge / 3 : where.triangle;
-  }
+  // 3. The cavity: triangles meeting a padded box, grown across shared edges
+  // from a seed triangle per box (at a changed item inside it).
   auto p0 = [&](std::uint32_t h) { return L0[t0.triangles[h]].p; };
   std::vector<std::uint8_t> in_cavity(T0, 0);
-  std::vector<std::uint32_t> cavity{seed};
-  in_cavity[seed] = 1;
+  std::vector<std::uint32_t> cavity;
+  for (const ChangeBox& box : padded) {
+    const auto it = std::find_if(items.begin(), items.end(), [&](const Item& item) {
+      return box.contains(item.old_vertex != kNoIndex ? L0[item.old_vertex].p : L1[item.new_vertex].p);
+    });
+    std::uint32_t seed = kNoIndex;
+    if (it->old_vertex != kNoIndex) {
+      seed = old.vertex_triangles_[old.vertex_offsets_[it->old_vertex]] / 3;
+    } else {
+      const IPoint q = L1[it->new_vertex].p;
+      const TriangleLocation where = locate_point(t0, to_world(q), old.hint_for(q));
+      if (where.kind == TriangleLocation::Kind::outside) return false;
+      seed = where.kind == TriangleLocation::Kind::on_edge ? where.edge / 3 : where.triangle;
+    }
+    if (in_cavity[seed]) continue;
+    in_cavity[seed] = 1;
+    cavity.push_back(seed);
+  }
   for (std::size_t k = 0; k < cavity.size(); ++k) {
     const std::uint32_t t = cavity[k];
     for (std::uint32_t s = 0; s < 3; ++s) {
       const std::uint32_t g = t0.twins[3 * t + s];
       if (g == kNoIndex || in_cavity[g / 3]) continue;
       const std::uint32_t n = g / 3;
-      if (!triangle_meets_box(p0(3 * n), p0(3 * n + 1), p0(3 * n + 2), padded)) continue;
+      if (!meets_padded(p0(3 * n), p0(3 * n + 1), p0(3 * n + 2))) continue;
       in_cavity[n] = 1;
       cavity.push_back(n);
     }
