@@ -64,7 +64,9 @@ void VisibilityMesh::build(const FreeSpace& fs) {
   if (T == 0) return;
 
   free_.assign(T, 0);
-  label_free(fs, 0);
+  std::vector<std::uint32_t> all(T);
+  for (std::uint32_t t = 0; t < T; ++t) all[t] = t;
+  label_free(fs, all);
   index_vertices(locs);
   usable_ = true;
 }
@@ -72,24 +74,24 @@ void VisibilityMesh::build(const FreeSpace& fs) {
 // Free triangles. A constrained half-edge u -> v that is a boundary edge in
 // the same direction has the blocked side on its left, where its triangle
 // is; in the opposite direction its triangle is free. Labels spread across
-// unconstrained edges, and come in across them from the triangles before
-// `first` (labelled already); a component with no constrained edge at all
-// is free (it can only occur without an outer boundary).
-void VisibilityMesh::label_free(const FreeSpace& fs, std::uint32_t first) {
-  const std::uint32_t T = tri_.triangle_count();
-  std::vector<std::int8_t> label(T - first, -1);  // -1 unknown, 0 blocked, 1 free
+// unconstrained edges, and come in across them from the triangles not in
+// `triangles` (labelled already); a component with no constrained edge at
+// all is free (it can only occur without an outer boundary).
+void VisibilityMesh::label_free(const FreeSpace& fs, std::span<const std::uint32_t> triangles) {
+  constexpr std::uint8_t kUnknown = 2;
+  for (std::uint32_t t : triangles) free_[t] = kUnknown;
   std::vector<std::uint32_t> queue;
-  for (std::uint32_t t = first; t < T; ++t) {
-    for (std::uint32_t s = 0; s < 3 && label[t - first] < 0; ++s) {
+  for (std::uint32_t t : triangles) {
+    for (std::uint32_t s = 0; s < 3 && free_[t] == kUnknown; ++s) {
       const std::uint32_t h = 3 * t + s;
       if (tri_.constrained[h]) {
         const int d = fs.edge_direction(tri_.triangles[h], tri_.triangles[next_half_edge(h)]);
-        if (d != 0) label[t - first] = d > 0 ? 0 : 1;
-      } else if (tri_.twins[h] != kNoIndex && tri_.twins[h] / 3 < first) {
-        label[t - first] = static_cast<std::int8_t>(free_[tri_.twins[h] / 3]);
+        if (d != 0) free_[t] = d > 0 ? 0 : 1;
+      } else if (tri_.twins[h] != kNoIndex && free_[tri_.twins[h] / 3] != kUnknown) {
+        free_[t] = free_[tri_.twins[h] / 3];
       }
     }
-    if (label[t - first] >= 0) queue.push_back(t);
+    if (free_[t] != kUnknown) queue.push_back(t);
   }
   auto spread = [&]() {
     while (!queue.empty()) {
@@ -99,21 +101,20 @@ void VisibilityMesh::label_free(const FreeSpace& fs, std::uint32_t first) {
         const std::uint32_t h = 3 * t + k;
         if (tri_.constrained[h] || tri_.twins[h] == kNoIndex) continue;
         const std::uint32_t n = tri_.twins[h] / 3;
-        if (n >= first && label[n - first] < 0) {
-          label[n - first] = label[t - first];
+        if (free_[n] == kUnknown) {
+          free_[n] = free_[t];
           queue.push_back(n);
         }
       }
     }
   };
   spread();
-  for (std::uint32_t t = first; t < T; ++t) {
-    if (label[t - first] < 0) {
-      label[t - first] = 1;
+  for (std::uint32_t t : triangles) {
+    if (free_[t] == kUnknown) {
+      free_[t] = 1;
       queue.push_back(t);
       spread();
     }
-    free_[t] = label[t - first] == 1 ? 1 : 0;
   }
 }
 

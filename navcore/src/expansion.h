@@ -28,14 +28,16 @@ class VisibilityMesh {
   /// exceed 2^53 (not exact as doubles) or the triangulation cannot be made.
   void build(const FreeSpace& fs);
   /// The same triangulation's job for `fs`, made from `old` (the mesh of
-  /// `old_fs`) by re-triangulating only the triangles that meet a box around
-  /// what changed (mesh_patch.cpp); everything else is copied. The result is
-  /// a constrained triangulation of `fs` (not necessarily the Delaunay one a
+  /// `old_fs`, which `fs` was patched from, `change` saying how) by
+  /// re-triangulating only the triangles that meet boxes around what changed
+  /// (mesh_patch.cpp); everything else is kept in place. The result is a
+  /// constrained triangulation of `fs` (not necessarily the Delaunay one a
   /// build gives), which is all visibility needs. False, and this mesh
   /// unusable, when the change cannot be patched locally (a hull vertex
   /// removed, a new location outside the old hull, coordinates beyond 2^53);
   /// the caller then builds.
-  bool patch(const VisibilityMesh& old, const FreeSpace& old_fs, const FreeSpace& fs);
+  bool patch(const VisibilityMesh& old, const FreeSpace& old_fs, const FreeSpace& fs,
+             const SpaceChange& change);
   bool usable() const { return usable_; }
   /// Whether the last patch() succeeded (the mesh was not built from scratch).
   bool patched() const { return patched_; }
@@ -132,7 +134,7 @@ class VisibilityMesh {
   void walk_ray(const FreeSpace& fs, IPoint q, std::uint32_t v, Report&& report) const;
 
   void index_vertices(std::span<const Location> locs);
-  void label_free(const FreeSpace& fs, std::uint32_t first_triangle);
+  void label_free(const FreeSpace& fs, std::span<const std::uint32_t> triangles);
 
   bool usable_ = false;
   bool patched_ = false;

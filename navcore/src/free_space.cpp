@@ -190,8 +190,9 @@ void FreeSpace::build(std::vector<std::vector<IPoint>> rings, bool bounded) {
   for (auto& r : rings) simplify_ring(r);
   rings.erase(std::remove_if(rings.begin(), rings.end(), [](const auto& r) { return r.empty(); }),
               rings.end());
-  ring_hashes_.clear();
-  for (const auto& r : rings) ring_hashes_.push_back(ring_hash(r));
+  ring_hash_index_.clear();
+  for (std::uint32_t r = 0; r < rings.size(); ++r) ring_hash_index_.emplace_back(ring_hash(rings[r]), r);
+  std::sort(ring_hash_index_.begin(), ring_hash_index_.end());
 
   // 1. Unique locations.
   std::vector<IPoint> pts;
@@ -461,7 +462,7 @@ bool FreeSpace::segment_valid(const PointContext& ca, const PointContext& cb) co
 std::size_t FreeSpace::memory_bytes() const {
   std::size_t bytes = locations_.capacity() * sizeof(Location) + wedges_.capacity() * sizeof(Wedge) +
                       edges_.capacity() * sizeof(BoundaryEdge) + incident_offsets_.capacity() * 4 +
-                      incident_.capacity() * 4 + grid_.memory_bytes() + ring_hashes_.capacity() * 8 +
+                      incident_.capacity() * 4 + grid_.memory_bytes() + ring_hash_index_.capacity() * 16 +
                       ring_edge_offsets_.capacity() * 4 + edge_starts_inserted_.capacity();
   for (const auto& r : rings_) bytes += r.capacity() * sizeof(IPoint);
   if (mesh_) bytes += mesh_->memory_bytes();

@@ -121,6 +121,17 @@ struct PointContext {
   IPoint p;
 };
 
+/// What a free space patched from a previous one changed (FreeSpace::build
+/// with `previous`): valid only when it did patch.
+struct SpaceChange {
+  bool valid = false;
+  std::vector<std::uint32_t> new_of_old;  ///< per old location, its index now (kNoLocation: gone)
+  std::vector<std::uint32_t> old_of_new;  ///< per location now, its old index (kNoLocation: new)
+  std::vector<std::uint32_t> changed;     ///< locations now that are new or whose incident edges may differ
+  std::vector<std::uint32_t> removed;     ///< old locations that are gone
+  static constexpr std::uint32_t kNoLocation = 0xffffffffu;
+};
+
 class FreeSpace {
  public:
   /// Builds from rings whose edges have the blocked side on the left.
@@ -134,7 +145,9 @@ class FreeSpace {
   /// Every array equals what build() gives, except the edge grid's cell
   /// layout (kept from `previous`). Falls back to build() when the change is
   /// not local. `previous` may be null.
-  void build(std::vector<std::vector<IPoint>> rings, bool bounded, const FreeSpace* previous);
+  /// `change` (optional) says what changed when it patched (SpaceChange).
+  void build(std::vector<std::vector<IPoint>> rings, bool bounded, const FreeSpace* previous,
+             SpaceChange* change = nullptr);
 
   bool bounded() const { return bounded_; }
   /// Whether the last build patched a previous space (else it built from scratch).
@@ -191,7 +204,7 @@ class FreeSpace {
   void set_hull(Location& L) const;       // from L's wedges
   void index_incidence();                 // incident_offsets_ / incident_ from edges_
   void append_wedges(std::uint32_t loc);  // loc's wedges and hull, from its incident edges
-  bool patch(const FreeSpace& previous, std::vector<std::vector<IPoint>>& rings);
+  bool patch(const FreeSpace& previous, std::vector<std::vector<IPoint>>& rings, SpaceChange* change);
 
   bool bounded_ = false;
   bool patched_ = false;
@@ -201,11 +214,11 @@ class FreeSpace {
   std::vector<std::uint32_t> incident_offsets_;
   std::vector<std::uint32_t> incident_;
   std::vector<std::vector<IPoint>> rings_;  // after splitting, for drawing
-  // Bookkeeping that lets a later space be patched from this one: per ring
-  // the hash of its simplified form (before splitting); edges are laid out
+  // Bookkeeping that lets a later space be patched from this one: the
+  // rings by the hash of their simplified form (before splitting); edges are laid out
   // ring by ring, edge ring_edge_offsets_[r] + i leaving vertex i of split
   // ring r; per edge, whether its start vertex was inserted by the split.
-  std::vector<std::uint64_t> ring_hashes_;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> ring_hash_index_;  // (hash, ring), in hash order
   std::vector<std::uint32_t> ring_edge_offsets_;
   std::vector<std::uint8_t> edge_starts_inserted_;
   EdgeGrid grid_;

@@ -21,6 +21,7 @@
 // The result equals build() array for array (the tests compare them); only
 // the edge grid keeps the old cell layout.
 #include <algorithm>
+#include <iterator>
 
 #include "free_space.h"
 #include "incremental.h"
@@ -110,17 +111,19 @@ std::vector<ChangeBox> merge_overlapping_boxes(std::vector<ChangeBox> boxes) {
   return boxes;
 }
 
-void FreeSpace::build(std::vector<std::vector<IPoint>> rings, bool bounded, const FreeSpace* previous) {
+void FreeSpace::build(std::vector<std::vector<IPoint>> rings, bool bounded, const FreeSpace* previous,
+                      SpaceChange* change) {
+  if (change) change->valid = false;
   if (previous && previous->bounded_ == bounded) {
     bounded_ = bounded;
-    if (patch(*previous, rings)) return;
+    if (patch(*previous, rings, change)) return;
   }
   build(std::move(rings), bounded);
 }
 
-bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& rings) {
+bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& rings, SpaceChange* change) {
   constexpr std::uint32_t kNone = 0xffffffffu;
-  if (old.grid_.empty() || old.ring_hashes_.size() != old.rings_.size()) return false;
+  if (old.grid_.empty() || old.ring_hash_index_.size() != old.rings_.size()) return false;
   for (auto& r : rings) simplify_ring(r);
   rings.erase(std::remove_if(rings.begin(), rings.end(), [](const auto& r) { return r.empty(); }),
               rings.end());
@@ -128,9 +131,7 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
 
   // 1. The rings both spaces have, matched by content (the old split ring
   // without its inserted vertices is the old simplified ring).
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> old_by_hash(R0);
-  for (std::uint32_t o = 0; o < R0; ++o) old_by_hash[o] = {old.ring_hashes_[o], o};
-  std::sort(old_by_hash.begin(), old_by_hash.end());
+  const auto& old_by_hash = old.ring_hash_index_;
   auto same_ring = [&](const std::vector<IPoint>& ring, std::uint32_t o) {
     const auto& split = old.rings_[o];
     const std::uint32_t off = old.ring_edge_offsets_[o];
@@ -147,8 +148,8 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
   std::vector<std::uint8_t> old_ring_kept(R0, 0);
   for (std::uint32_t r = 0; r < R; ++r) {
     hashes[r] = ring_hash(rings[r]);
-    auto it = std::lower_bound(old_by_hash.begin(), old_by_hash.end(),
-                               std::pair<std::uint64_t, std::uint32_t>{hashes[r], 0});
+    auto it = std::lower_bound(old_by_hash.begin(), old_by_hash.end(), hashes[r],
+                               [](const auto& entry, std::uint64_t h) { return entry.first < h; });
     for (; it != old_by_hash.end() && it->first == hashes[r]; ++it) {
       if (!old_ring_kept[it->second] && same_ring(rings[r], it->second)) {
         old_ring_of[r] = it->second;
@@ -329,8 +330,19 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
   std::vector<std::uint32_t> fresh;
   std::vector<std::uint8_t> dirty(locations_.size(), 0);
   for (std::uint32_t e = 0; e < edges_.size(); ++e) {
-    if (old_edge_of_vertex[e] != kNone) {
-      new_edge_of_old[old_edge_of_vertex[e]] = e;
+    std::uint32_t old_edge = old_edge_of_vertex[e];
+    if (old_edge == kNone) {
+      // Split again the same way (a long edge near the change): still the old edge.
+      const std::uint32_t oa = old_loc_of_new[edges_[e].a], ob = old_loc_of_new[edges_[e].b];
+      if (oa != kNone && ob != kNone) {
+        for (std::uint32_t f : old.incident_edges(oa)) {
+          if (old.edges_[f].a == oa && old.edges_[f].b == ob && new_edge_of_old[f] == EdgeGrid::kNoEdge)
+            old_edge = f;
+        }
+      }
+    }
+    if (old_edge != kNone) {
+      new_edge_of_old[old_edge] = e;
     } else {
       fresh.push_back(e);
       dirty[edges_[e].a] = dirty[edges_[e].b] = 1;
@@ -360,7 +372,29 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
                    old.wedges_.begin() + L0[o].first_wedge + L0[o].wedge_count);
   }
   rings_ = std::move(split_rings);
-  ring_hashes_ = std::move(hashes);
+  // The new hash index: the old one with the kept rings renumbered (still in
+  // hash order), merged with the new rings' entries.
+  {
+    std::vector<std::uint32_t> new_ring_of_old(R0, kNone);
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> added;
+    for (std::uint32_t r = 0; r < R; ++r) {
+      if (old_ring_of[r] != kNone) {
+        new_ring_of_old[old_ring_of[r]] = r;
+      } else {
+        added.emplace_back(hashes[r], r);
+      }
+    }
+    std::sort(added.begin(), added.end());
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> kept;
+    kept.reserve(R);
+    for (const auto& [h, o] : old.ring_hash_index_) {
+      if (new_ring_of_old[o] != kNone) kept.emplace_back(h, new_ring_of_old[o]);
+    }
+    ring_hash_index_.clear();
+    ring_hash_index_.reserve(R);
+    std::merge(kept.begin(), kept.end(), added.begin(), added.end(), std::back_inserter(ring_hash_index_),
+               [](const auto& a, const auto& b) { return a.first < b.first; });
+  }
   edge_starts_inserted_ = std::move(inserted);
   mesh_.reset();
 
@@ -369,6 +403,19 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
   for (std::size_t l = 0; l < locations_.size(); ++l) pts[l] = locations_[l].p;
   if (!grid_.patch(old.grid_, pts, edges_, new_edge_of_old, fresh)) grid_.build(pts, edges_);
   patched_ = true;
+  if (change) {
+    change->valid = true;
+    change->new_of_old = std::move(new_loc_of_old);
+    change->old_of_new = std::move(old_loc_of_new);
+    change->changed.clear();
+    change->removed.clear();
+    for (std::uint32_t l = 0; l < locations_.size(); ++l) {
+      if (dirty[l] || change->old_of_new[l] == kNone) change->changed.push_back(l);
+    }
+    for (std::uint32_t i = 0; i < change->new_of_old.size(); ++i) {
+      if (change->new_of_old[i] == kNone) change->removed.push_back(i);
+    }
+  }
   return true;
 }
 

@@ -50,63 +50,21 @@ bool triangle_meets_box(IPoint a, IPoint b, IPoint c, const ChangeBox& box) {
   return true;
 }
 
-/// The other end of boundary edge e at location loc, and whether e leaves loc.
-struct EdgeEnd {
-  IPoint other;
-  bool leaves;
-  bool operator==(const EdgeEnd& o) const { return other == o.other && leaves == o.leaves; }
-};
-
-EdgeEnd edge_end(const FreeSpace& fs, std::uint32_t e, std::uint32_t loc) {
-  const BoundaryEdge& be = fs.edges()[e];
-  return be.a == loc ? EdgeEnd{fs.locations()[be.b].p, true} : EdgeEnd{fs.locations()[be.a].p, false};
-}
-
-/// Whether the boundary edges at location i of fs0 and at j of fs1 (the same
-/// point) are the same edges, with the same directions.
-bool same_incident_edges(const FreeSpace& fs0, std::uint32_t i, const FreeSpace& fs1, std::uint32_t j) {
-  const auto e0 = fs0.incident_edges(i), e1 = fs1.incident_edges(j);
-  if (e0.size() != e1.size()) return false;
-  for (std::uint32_t a : e0) {
-    const EdgeEnd end = edge_end(fs0, a, i);
-    bool found = false;
-    for (std::uint32_t b : e1) found = found || edge_end(fs1, b, j) == end;
-    if (!found) return false;
-  }
-  return true;
-}
-
 std::uint64_t key(std::uint32_t u, std::uint32_t v) { return (static_cast<std::uint64_t>(u) << 32) | v; }
 
 }  // namespace
 
-bool VisibilityMesh::patch(const VisibilityMesh& old, const FreeSpace& fs0, const FreeSpace& fs1) {
+bool VisibilityMesh::patch(const VisibilityMesh& old, const FreeSpace& fs0, const FreeSpace& fs1,
+                           const SpaceChange& change) {
   usable_ = false;
   patched_ = false;
   const auto L0 = fs0.locations(), L1 = fs1.locations();
-  if (!old.usable_ || old.tri_.points.size() != L0.size() || L1.size() < 3) return false;
-  for (const Location& l : L1) {
-    if (!exact_as_double(l.p)) return false;
-  }
+  if (!change.valid || !old.usable_ || old.tri_.points.size() != L0.size() || L1.size() < 3 ||
+      change.new_of_old.size() != L0.size() || change.old_of_new.size() != L1.size())
+    return false;
+  const std::vector<std::uint32_t>& new_of_old = change.new_of_old;
 
-  // 1. Locations matched by point (both arrays are sorted by point).
-  std::vector<std::uint32_t> new_of_old(L0.size(), kNoIndex);
-  std::vector<std::uint8_t> matched_new(L1.size(), 0);
-  for (std::size_t i = 0, j = 0; i < L0.size() && j < L1.size();) {
-    if (L0[i].p == L1[j].p) {
-      new_of_old[i] = static_cast<std::uint32_t>(j);
-      matched_new[j] = 1;
-      ++i;
-      ++j;
-    } else if (L0[i].p < L1[j].p) {
-      ++i;
-    } else {
-      ++j;
-    }
-  }
-
-  // 2. The box around the change.
-  // One box per changed location (with its incident edges, old and new),
+  // 1. One box per changed location (with its incident edges, old and new),
   // remembering a seed for it: an old vertex there, else a new location.
   struct Item {
     ChangeBox box;
@@ -120,20 +78,19 @@ bool VisibilityMesh::patch(const VisibilityMesh& old, const FreeSpace& fs0, cons
       box.add(fs.edge_to(e));
     }
   };
-  for (std::uint32_t i = 0; i < L0.size(); ++i) {
-    const std::uint32_t j = new_of_old[i];
-    if (j != kNoIndex && same_incident_edges(fs0, i, fs1, j)) continue;
+  for (std::uint32_t j : change.changed) {
+    if (!exact_as_double(L1[j].p)) return false;
+    const IPoint p = L1[j].p;
+    const std::uint32_t i = change.old_of_new[j];
+    Item item{{p.x, p.y, p.x, p.y}, i == SpaceChange::kNoLocation ? kNoIndex : i, j};
+    item_of(fs1, j, item.box);
+    if (i != SpaceChange::kNoLocation) item_of(fs0, i, item.box);
+    items.push_back(item);
+  }
+  for (std::uint32_t i : change.removed) {
     const IPoint p = L0[i].p;
     Item item{{p.x, p.y, p.x, p.y}, i, kNoIndex};
     item_of(fs0, i, item.box);
-    if (j != kNoIndex) item_of(fs1, j, item.box);
-    items.push_back(item);
-  }
-  for (std::uint32_t j = 0; j < L1.size(); ++j) {
-    if (matched_new[j]) continue;
-    const IPoint p = L1[j].p;
-    Item item{{p.x, p.y, p.x, p.y}, kNoIndex, j};
-    item_of(fs1, j, item.box);
     items.push_back(item);
   }
   const Triangulation& t0 = old.tri_;
@@ -160,7 +117,7 @@ bool VisibilityMesh::patch(const VisibilityMesh& old, const FreeSpace& fs0, cons
   std::vector<std::uint32_t> cavity;
   for (const ChangeBox& box : padded) {
     const auto it = std::find_if(items.begin(), items.end(), [&](const Item& item) {
-      return box.contains(item.old_vertex != kNoIndex ? L0[item.old_vertex].p : L1[item.new_vertex].p);
+      return box.contains(item.new_vertex != kNoIndex ? L1[item.new_vertex].p : L0[item.old_vertex].p);
     });
     std::uint32_t seed = kNoIndex;
     if (it->old_vertex != kNoIndex) {
@@ -219,8 +176,8 @@ bool VisibilityMesh::patch(const VisibilityMesh& old, const FreeSpace& fs0, cons
       boundary.push_back({h, local(vn), local(wn)});
     }
   }
-  for (std::uint32_t j = 0; j < L1.size(); ++j) {
-    if (!matched_new[j]) local(j);
+  for (std::uint32_t j : change.changed) {
+    if (change.old_of_new[j] == SpaceChange::kNoLocation) local(j);
   }
   const auto n_local = static_cast<std::uint32_t>(new_of_local.size());
 
@@ -300,78 +257,83 @@ bool VisibilityMesh::patch(const VisibilityMesh& old, const FreeSpace& fs0, cons
     if (std::find(covered.begin(), covered.end(), 0) != covered.end()) return false;
   }
 
-  // 7. Assemble: the old triangles outside the cavity (renumbered), then the kept local ones.
-  std::vector<std::uint32_t> new_triangle_of_old(T0, kNoIndex);
-  std::uint32_t T1 = 0;
-  for (std::uint32_t t = 0; t < T0; ++t) {
-    if (!in_cavity[t]) new_triangle_of_old[t] = T1++;
-  }
-  const std::uint32_t first_local = T1;
-  std::vector<std::uint32_t> new_triangle_of_local(LT, kNoIndex);
+  // 7. Assemble in place: the old arrays copied with their vertices
+  // renumbered, the kept local triangles written into the cavity's slots
+  // (past the end when there are more of them). Slots left over are filled
+  // below by moving the last triangles into them.
+  std::vector<std::uint32_t> kept_local;
   for (std::uint32_t t = 0; t < LT; ++t) {
-    if (kept[t]) new_triangle_of_local[t] = T1++;
+    if (kept[t]) kept_local.push_back(t);
   }
-  auto new_half_edge_of_local = [&](std::uint32_t h) { return 3 * new_triangle_of_local[h / 3] + h % 3; };
-  tri_.points.resize(L1.size());
-  for (std::size_t j = 0; j < L1.size(); ++j) tri_.points[j] = to_world(L1[j].p);
-  tri_.triangles.resize(3 * static_cast<std::size_t>(T1));
-  tri_.twins.resize(3 * static_cast<std::size_t>(T1));
-  tri_.constrained.resize(3 * static_cast<std::size_t>(T1));
-  tri_.inside.assign(T1, 0);
-  free_.resize(T1);
-  // Old boundary half-edge (in the cavity) -> the kept local half-edge replacing it.
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> replacement(boundary.size());
-  for (std::size_t k = 0; k < boundary.size(); ++k)
-    replacement[k] = {boundary[k].old_half_edge, new_half_edge_of_local(boundary_local[k])};
-  std::sort(replacement.begin(), replacement.end());
-  for (std::uint32_t t = 0; t < T0; ++t) {
-    const std::uint32_t nt = new_triangle_of_old[t];
-    if (nt == kNoIndex) continue;
-    free_[nt] = old.free_[t];
-    for (std::uint32_t s = 0; s < 3; ++s) {
-      const std::uint32_t h = 3 * t + s, nh = 3 * nt + s;
-      tri_.triangles[nh] = new_of_old[t0.triangles[h]];
-      tri_.constrained[nh] = t0.constrained[h];
-      const std::uint32_t g = t0.twins[h];
-      if (g == kNoIndex) {
-        tri_.twins[nh] = kNoIndex;
-      } else if (!in_cavity[g / 3]) {
-        tri_.twins[nh] = 3 * new_triangle_of_old[g / 3] + g % 3;
-      } else {
-        const auto it = std::lower_bound(replacement.begin(), replacement.end(),
-                                         std::pair<std::uint32_t, std::uint32_t>{g, 0});
-        tri_.twins[nh] = it->second;
-        tri_.twins[it->second] = nh;
-      }
-    }
+  std::sort(cavity.begin(), cavity.end());
+  const std::size_t K = kept_local.size(), Cn = cavity.size();
+  std::vector<std::uint32_t> slot_of_local(LT, kNoIndex);
+  for (std::size_t i = 0; i < K; ++i)
+    slot_of_local[kept_local[i]] = i < Cn ? cavity[i] : T0 + static_cast<std::uint32_t>(i - Cn);
+  auto new_half_edge_of_local = [&](std::uint32_t h) { return 3 * slot_of_local[h / 3] + h % 3; };
+  const std::uint32_t T_grown =
+      std::max(T0, T0 + static_cast<std::uint32_t>(K) - static_cast<std::uint32_t>(std::min(K, Cn)));
+  tri_.triangles = t0.triangles;
+  tri_.twins = t0.twins;
+  tri_.constrained = t0.constrained;
+  free_ = old.free_;
+  tri_.triangles.resize(3 * static_cast<std::size_t>(T_grown));
+  tri_.twins.resize(3 * static_cast<std::size_t>(T_grown));
+  tri_.constrained.resize(3 * static_cast<std::size_t>(T_grown));
+  free_.resize(T_grown);
+  if (L1.size() != L0.size() || !change.removed.empty()) {
+    // Removed vertices belong to cavity triangles only, which are overwritten.
+    for (std::uint32_t& v : tri_.triangles) v = new_of_old[v];
   }
-  for (std::uint32_t t = 0; t < LT; ++t) {
-    if (!kept[t]) continue;
-    const std::uint32_t nt = new_triangle_of_local[t];
+  std::vector<std::uint32_t> new_slots;
+  for (std::uint32_t t : kept_local) {
+    const std::uint32_t nt = slot_of_local[t];
+    new_slots.push_back(nt);
     for (std::uint32_t s = 0; s < 3; ++s) {
       const std::uint32_t h = 3 * t + s, nh = 3 * nt + s;
       const std::uint32_t u = new_of_local[lt.triangles[h]],
                           w = new_of_local[lt.triangles[next_half_edge(h)]];
       tri_.triangles[nh] = u;
       tri_.constrained[nh] = fs1.edge_direction(u, w) != 0 ? 1 : 0;
-      if (is_cavity_boundary(lt.triangles[h], lt.triangles[next_half_edge(h)])) {
-        continue;  // twinned with the outside triangle above; on the hull, none (below)
-      }
-      tri_.twins[nh] = new_half_edge_of_local(lt.twins[h]);
+      if (!is_cavity_boundary(lt.triangles[h], lt.triangles[next_half_edge(h)]))
+        tri_.twins[nh] = new_half_edge_of_local(lt.twins[h]);
     }
   }
-  // Boundary half-edges on the hull keep no twin.
-  for (const BoundaryHalfEdge& b : boundary) {
-    if (t0.twins[b.old_half_edge] == kNoIndex) {
-      const auto it = std::lower_bound(replacement.begin(), replacement.end(),
-                                       std::pair<std::uint32_t, std::uint32_t>{b.old_half_edge, 0});
-      tri_.twins[it->second] = kNoIndex;
-    }
+  // Across the cavity's boundary: the kept half-edge and the outside one.
+  for (std::size_t k = 0; k < boundary.size(); ++k) {
+    const std::uint32_t nh = new_half_edge_of_local(boundary_local[k]);
+    const std::uint32_t outside = t0.twins[boundary[k].old_half_edge];
+    tri_.twins[nh] = outside;
+    if (outside != kNoIndex) tri_.twins[outside] = nh;
   }
 
   // 8. Free labels of the new triangles, as build() gives them, the old
   // triangles' labels coming in across the cavity's boundary.
-  label_free(fs1, first_local);
+  label_free(fs1, new_slots);
+
+  // 9. Slots left over (fewer new triangles than the cavity had), highest
+  // first: the last triangle moves in, its neighbours follow.
+  std::uint32_t T1 = T_grown;
+  for (std::size_t i = Cn; i-- > K;) {
+    const std::uint32_t hole = cavity[i];
+    const std::uint32_t last = --T1;
+    if (hole == last) continue;
+    for (std::uint32_t s = 0; s < 3; ++s) {
+      const std::uint32_t from = 3 * last + s, to = 3 * hole + s;
+      tri_.triangles[to] = tri_.triangles[from];
+      tri_.constrained[to] = tri_.constrained[from];
+      tri_.twins[to] = tri_.twins[from];
+      if (tri_.twins[to] != kNoIndex) tri_.twins[tri_.twins[to]] = to;
+    }
+    free_[hole] = free_[last];
+  }
+  tri_.triangles.resize(3 * static_cast<std::size_t>(T1));
+  tri_.twins.resize(3 * static_cast<std::size_t>(T1));
+  tri_.constrained.resize(3 * static_cast<std::size_t>(T1));
+  free_.resize(T1);
+  tri_.inside.assign(T1, 0);
+  tri_.points.resize(L1.size());
+  for (std::size_t j = 0; j < L1.size(); ++j) tri_.points[j] = to_world(L1[j].p);
 
   tri_.hull.clear();
   for (std::uint32_t v : t0.hull) {

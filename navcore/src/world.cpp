@@ -176,6 +176,7 @@ std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radiu
     if (e.radius == radius) previous = e.space.get();
   }
   auto fs = std::make_shared<detail::FreeSpace>();
+  detail::SpaceChange change;
   bool any_obstacle = false;
   for (const auto& s : slots) any_obstacle = any_obstacle || s.alive;
   const i64 unit = grid ? detail::to_fixed(grid->cell_size) : 0;
@@ -183,7 +184,7 @@ std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radiu
   if (grid && radius == 0.0 && !any_obstacle && !boundary) {
     // The grid alone: its traced rings (outside the rectangle counts as
     // blocked) already are the free region's boundary.
-    fs->build(detail::trace_grid_rings(*grid, true, unit, grid_origin), true, previous);
+    fs->build(detail::trace_grid_rings(*grid, true, unit, grid_origin), true, previous, &change);
   } else if (grid && radius == 0.0 && !boundary) {
     // Grid and polygons: the grid's union is kept, only the groups of rings
     // and obstacles that changed are unioned again (grid_union.h).
@@ -196,7 +197,7 @@ std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radiu
     for (const auto& s : slots) {
       if (s.alive) obstacles.push_back(obstacle_paths(s.def, def.circle_tolerance));
     }
-    fs->build(grid_union->rings_with(obstacles), true, previous);
+    fs->build(grid_union->rings_with(obstacles), true, previous, &change);
   } else if (!grid) {
     // Polygons only: the same union, inflation and difference as below,
     // computed group by group and kept per radius, so that an edit unions
@@ -220,7 +221,7 @@ std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radiu
       make_positive(*outline);
     }
     fs->build(unions->rings(obstacles, delta, chord_tolerance, outline ? &*outline : nullptr),
-              outline.has_value(), previous);
+              outline.has_value(), previous, &change);
   } else {
     // Union of every obstacle interior, in fixed point (Clipper, exact integer
     // topology, intersections rounded to the grid), then inflation by the
@@ -283,7 +284,7 @@ std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radiu
       merged.erase(std::remove_if(merged.begin(), merged.end(),
                                   [&](const ClipperLib::Path& ring) { return !inside_grid(ring); }),
                    merged.end());
-      fs->build(to_rings(merged, false), true, previous);
+      fs->build(to_rings(merged, false), true, previous, &change);
     } else if (boundary) {
       outline = to_path(*boundary);
     }
@@ -299,14 +300,15 @@ std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radiu
       c.Execute(ClipperLib::ctDifference, free_region, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
       // Free-region rings have the free side on the left: reverse them so the
       // blocked side is on the left. An empty result: nothing is walkable.
-      fs->build(to_rings(free_region, true), true, previous);
+      fs->build(to_rings(free_region, true), true, previous, &change);
     } else if (!framed_grid) {
-      fs->build(to_rings(merged, false), false, previous);
+      fs->build(to_rings(merged, false), false, previous, &change);
     }
   }
   {
     auto mesh = std::make_shared<detail::VisibilityMesh>();
-    if (!previous || !previous->mesh() || !mesh->patch(*previous->mesh(), *previous, *fs)) mesh->build(*fs);
+    if (!previous || !previous->mesh() || !mesh->patch(*previous->mesh(), *previous, *fs, change))
+      mesh->build(*fs);
     if (mesh->usable()) fs->set_mesh(std::move(mesh));
   }
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
