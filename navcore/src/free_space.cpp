@@ -26,6 +26,14 @@ bool gap_exactly_half_turn(IPoint u, IPoint v) {
 
 // Removes repeated points, straight-through vertices and zero-width spikes.
 void simplify_ring(std::vector<IPoint>& ring) {
+  // Most rings (a union's output) have nothing to drop: check before copying.
+  const std::size_t size = ring.size();
+  bool clean = size >= 3;
+  for (std::size_t i = 0; clean && i < size; ++i) {
+    const IPoint prev = ring[(i + size - 1) % size], cur = ring[i], next = ring[(i + 1) % size];
+    clean = !(cur == prev || cur == next || orient(prev, cur, next) == 0);
+  }
+  if (clean) return;
   bool changed = true;
   while (changed && ring.size() >= 3) {
     changed = false;
