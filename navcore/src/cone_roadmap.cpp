@@ -78,7 +78,9 @@ void offer_node_competitors(const FreeSpace& fs, std::span<const std::uint32_t> 
   }
   const VisibilityMesh* mesh = method == BuildMethod::expansion ? fs.mesh() : nullptr;
   ExpansionVisitor visitor(chooser);
-  if (mesh == nullptr || !mesh->visible_nodes_best_first(fs, fs.locations()[apex].p, mesh_scratch, visitor)) {
+  if (mesh != nullptr) {
+    mesh->visible_nodes_best_first_from_vertex(fs, apex, mesh_scratch, visitor);
+  } else {
     // The sweep reports every node with a clear open segment; offer()
     // applies the hull conditions.
     sweep_visible_nodes(fs, fs.locations()[apex].p, sweep_scratch, seen);

@@ -286,12 +286,17 @@ void VisibilityMesh::visible_nodes_from_vertex(const FreeSpace& fs, std::uint32_
                                                Scratch& scratch, std::vector<std::uint32_t>& out) const {
   const auto locs = fs.locations();
   CollectNodes collect{locs, out};
-  expand<false>(fs, locs[v].p, scratch, collect, cone);
+  expand<false>(fs, locs[v].p, scratch, collect, cone, v);
+}
+
+void VisibilityMesh::visible_nodes_best_first_from_vertex(const FreeSpace& fs, std::uint32_t v,
+                                                          Scratch& scratch, WindowVisitor& visitor) const {
+  expand<true>(fs, fs.locations()[v].p, scratch, visitor, nullptr, v);
 }
 
 template <bool kBestFirst, class Visitor>
 void VisibilityMesh::expand(const FreeSpace& fs, IPoint q, Scratch& scratch, Visitor& visitor,
-                            const Cone* cone) const {
+                            const Cone* cone, std::uint32_t at_vertex) const {
   const auto locs = fs.locations();
   if (scratch.stamp.size() < locs.size()) scratch.stamp.assign(locs.size(), 0);
   if (++scratch.current == 0) {
@@ -358,7 +363,15 @@ void VisibilityMesh::expand(const FreeSpace& fs, IPoint q, Scratch& scratch, Vis
     push({twin, sub(locs[vertex(h)].p, q), sub(locs[vertex(next_half_edge(h))].p, q)});
   };
 
-  const TriangleLocation where = locate_point(tri_, to_world(q), hint_for(q));
+  // The mesh's vertices are the locations, in order: a location's point is
+  // its own vertex, which point location would walk to.
+  TriangleLocation where;
+  if (at_vertex != kNoIndex && vertex_offsets_[at_vertex] < vertex_offsets_[at_vertex + 1]) {
+    where.kind = TriangleLocation::Kind::on_vertex;
+    where.vertex = at_vertex;
+  } else {
+    where = locate_point(tri_, to_world(q), hint_for(q));
+  }
   switch (where.kind) {
     case TriangleLocation::Kind::inside: {
       const std::uint32_t t = where.triangle;

@@ -71,6 +71,9 @@ class VisibilityMesh {
   /// beyond its lower bound. False (nothing done) when q is beyond 2^53.
   bool visible_nodes_best_first(const FreeSpace& fs, IPoint q, Scratch& scratch,
                                 WindowVisitor& visitor) const;
+  /// The same from location `v` (a vertex of the mesh: no point location).
+  void visible_nodes_best_first_from_vertex(const FreeSpace& fs, std::uint32_t v, Scratch& scratch,
+                                            WindowVisitor& visitor) const;
 
   /// Whether q, a point on no location and no boundary edge, lies in the
   /// blocked region (1) or not (0), read off the triangle containing it (exact
@@ -113,9 +116,11 @@ class VisibilityMesh {
   // it while each one lets the ray pass and no boundary edge is crossed.
   // With `cone`, every window is cut down to it and only vertices strictly
   // inside it are reported directly (depth-first expansion only).
+  // `at_vertex`: q is that location's point (a mesh vertex), so the walk
+  // that locates q is skipped; kNoIndex: q is located.
   template <bool kBestFirst, class Visitor>
-  void expand(const FreeSpace& fs, IPoint q, Scratch& scratch, Visitor& visitor,
-              const Cone* cone = nullptr) const;
+  void expand(const FreeSpace& fs, IPoint q, Scratch& scratch, Visitor& visitor, const Cone* cone = nullptr,
+              std::uint32_t at_vertex = kNoIndex) const;
 
   template <class Report>
   void walk_ray(const FreeSpace& fs, IPoint q, std::uint32_t v, Report&& report) const;

@@ -258,9 +258,7 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
   threads = std::min<unsigned>(threads, static_cast<unsigned>(std::max<std::size_t>(1, n / 256)));
   auto work = [&](unsigned t) {
     VisibilityMesh::Scratch scratch;
-    std::vector<std::uint32_t> seen;
-    std::vector<std::uint32_t> in_row(locs1.size(), 0);  // stamps: location already in the row
-    std::uint32_t stamp = 0;
+    std::vector<std::uint32_t> seen, found;
     for (std::size_t u = t; u < n; u += threads) {
       const std::uint32_t loc = impl->node_location[u];
       const IPoint p = locs1[loc].p;
@@ -275,18 +273,21 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
         row_changed[u] = 1;
         continue;
       }
-      ++stamp;
-      bool changed = false;
-      for (std::uint32_t k = old.offsets[static_cast<std::size_t>(u0)];
-           k < old.offsets[static_cast<std::size_t>(u0) + 1]; ++k) {
+      const std::uint32_t old_begin = old.offsets[static_cast<std::size_t>(u0)];
+      const std::uint32_t old_end = old.offsets[static_cast<std::size_t>(u0) + 1];
+      // An old edge stays when its other end is unchanged and its segment
+      // misses every box; the others are decided afresh (an edge to a
+      // changed node by that node's own row, the rest below).
+      auto stays = [&](std::uint32_t k) {
         const std::int32_t v1 = new_node_of_old[old.targets[k]];
-        if (v1 < 0 || touches_a_box(p, impl->node_point[static_cast<std::size_t>(v1)])) {
-          changed = true;  // decided afresh below (a changed end: by that node's own row)
-          continue;
-        }
-        row.push_back(static_cast<std::uint32_t>(v1));
-        in_row[impl->node_location[static_cast<std::size_t>(v1)]] = stamp;
-      }
+        return v1 >= 0 && !touches_a_box(p, impl->node_point[static_cast<std::size_t>(v1)]);
+      };
+      bool changed = false;
+      for (std::uint32_t k = old_begin; k < old_end && !changed; ++k) changed = !stays(k);
+      // The edges to unchanged nodes whose segments touch a box, found by
+      // looking towards the boxes. A tangent unchanged node seen along a
+      // segment that misses every box was an old edge, and stays above.
+      found.clear();
       for (const ChangeBox& box : boxes) {
         const ChangeBox around = box.padded(1);
         const bool inside = around.contains(p);
@@ -295,15 +296,19 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
         seen.clear();
         mesh.visible_nodes_from_vertex(fs1, loc, inside ? nullptr : &cone, scratch, seen);
         for (std::uint32_t w : seen) {
-          if (in_row[w] == stamp || !loc1_unchanged[w] || !tangent(loc, w)) continue;
-          in_row[w] = stamp;
-          row.push_back(static_cast<std::uint32_t>(impl->location_node[w]));
-          changed = true;
+          if (!loc1_unchanged[w] || !touches_a_box(p, locs1[w].p) || !tangent(loc, w)) continue;
+          found.push_back(static_cast<std::uint32_t>(impl->location_node[w]));
         }
         if (inside) break;  // a full expansion saw every box
       }
-      row_changed[u] = changed ? 1 : 0;
-      if (!changed) std::vector<std::uint32_t>().swap(row);
+      if (found.empty() && !changed) continue;
+      row_changed[u] = 1;
+      for (std::uint32_t k = old_begin; k < old_end; ++k) {
+        if (stays(k)) row.push_back(static_cast<std::uint32_t>(new_node_of_old[old.targets[k]]));
+      }
+      // Seen towards two boxes: once in the row.
+      std::sort(found.begin(), found.end());
+      row.insert(row.end(), found.begin(), std::unique(found.begin(), found.end()));
     }
   };
   if (threads == 1) {
@@ -365,6 +370,7 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
       continue;
     }
     ++rep.rebuilt_rows;
+    impl->rebuilt_rows.push_back(static_cast<std::uint32_t>(u));
     const Location& L = locs1[impl->node_location[u]];
     auto& row = rows[u];
     order_adjacency_row(L, impl->node_point, row);
