@@ -370,6 +370,7 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
     std::size_t len;
     if (dirty[u]) {
       ++rep.rebuilt_rows;
+      impl->rebuilt_rows.push_back(static_cast<std::uint32_t>(u));
       auto& row = rows[u];
       for (std::size_t c = 0; c < m; ++c) {
         if (choice[u * m + c] != kNoConeNeighbor) row.push_back(choice[u * m + c]);

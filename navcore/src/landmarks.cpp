@@ -162,23 +162,31 @@ double repair_landmarks(const Roadmap::Impl& old, Roadmap::Impl& rm) {
     }
   }
   // Lower every potential to min(P(w), P(u) + |uw|) until no edge is
-  // violated: one pass over the edges finds the violated ones for all
-  // landmarks at once (a node's potentials share a cache line), then a
+  // violated. Only an edge the old roadmap did not have can be violated (the
+  // old potentials were 1-Lipschitz on the old edges, whose ends kept their
+  // points and values), and each such edge lies in a rebuilt row (a row not
+  // rebuilt holds old edges only, and the roadmap is symmetric). One pass
+  // over those rows, both ways along each edge, finds the violated edges for
+  // all landmarks at once (a node's potentials share a cache line); then a
   // Dijkstra per landmark spreads the lowering from their far ends
   // (everything else keeps its value, so that work is local to the change).
   using Item = std::pair<double, std::uint32_t>;
   std::vector<std::vector<Item>> seeds(m);
   double* P = table->distance.data();
-  for (std::uint32_t u = 0; u < n; ++u) {
-    const double* pu = P + static_cast<std::size_t>(u) * m;
-    for (std::uint32_t e = rm.offsets[u]; e < rm.offsets[u + 1]; ++e) {
-      double* pw = P + static_cast<std::size_t>(rm.targets[e]) * m;
-      for (unsigned k = 0; k < m; ++k) {
-        if (pu[k] + rm.lengths[e] < pw[k]) {
-          pw[k] = pu[k] + rm.lengths[e];
-          seeds[k].push_back({pw[k], rm.targets[e]});
-        }
+  auto relax = [&](std::uint32_t from, std::uint32_t to, double length) {
+    const double* pf = P + static_cast<std::size_t>(from) * m;
+    double* pt = P + static_cast<std::size_t>(to) * m;
+    for (unsigned k = 0; k < m; ++k) {
+      if (pf[k] + length < pt[k]) {
+        pt[k] = pf[k] + length;
+        seeds[k].push_back({pt[k], to});
       }
+    }
+  };
+  for (std::uint32_t u : rm.rebuilt_rows) {
+    for (std::uint32_t e = rm.offsets[u]; e < rm.offsets[u + 1]; ++e) {
+      relax(u, rm.targets[e], rm.lengths[e]);
+      relax(rm.targets[e], u, rm.lengths[e]);
     }
   }
   for (unsigned k = 0; k < m; ++k) {

@@ -51,6 +51,11 @@ struct Roadmap::Impl {
   // Graph distances from a few landmark nodes, for A*'s lower bounds
   // (landmarks.h); null when the world's WorldDef::landmarks is 0.
   std::shared_ptr<const detail::LandmarkTable> landmarks;
+  // After an incremental update (stats.incremental): the nodes whose rows it
+  // rebuilt, increasing. Every other row holds the same edges as the previous
+  // roadmap's row of the node at the same point (renumbered), so only these
+  // rows can hold an edge the previous roadmap did not have.
+  std::vector<std::uint32_t> rebuilt_rows;
 };
 
 namespace detail {

@@ -3,8 +3,11 @@
 // expansions than Dijkstra).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <numeric>
 #include <random>
 #include <string>
 
@@ -219,6 +222,87 @@ TEST(Landmarks, RepairedPotentialsStayValidThroughEdits) {
     }
   }
   EXPECT_GT(repaired, 40);  // the edits went through the incremental path
+}
+
+// The repair after an update looks for violated edges only in the rows the
+// update rebuilt. Checked here: every other row holds the same edges as the
+// previous roadmap's row of the node at the same point (the invariant the
+// repair relies on), and the repaired table equals, bit for bit, a repair
+// that looks at every row.
+TEST(Landmarks, LocalRepairEqualsARepairOverEveryRow) {
+  std::mt19937 rng(29);
+  auto obstacle = [&]() {
+    const double x = static_cast<double>(rng() % 30), y = static_cast<double>(rng() % 30);
+    const double w = 0.5 + 0.5 * static_cast<double>(rng() % 4),
+                 h = 0.5 + 0.5 * static_cast<double>(rng() % 4);
+    return ObstacleDef::make_polygon("box", {{x, y}, {x + w, y}, {x + w, y + h}, {x, y + h}});
+  };
+  int compared = 0, local = 0;
+  for (int which = 0; which < 2; ++which) {
+    RoadmapOptions options;
+    options.graph = graph_of(which);
+    for (int scene = 0; scene < 3; ++scene) {
+      NavWorld world(WorldDef{.landmarks = 6});
+      world.set_boundary({{0, 0}, {36, 0}, {36, 36}, {0, 36}});
+      std::vector<ObstacleId> live;
+      for (int i = 0; i < 24; ++i) {
+        ObstacleId id;
+        ASSERT_TRUE(world.add_obstacle(obstacle(), &id));
+        live.push_back(id);
+      }
+      std::shared_ptr<const Roadmap> previous;
+      ASSERT_TRUE(world.roadmap(options, &previous));
+      for (int step = 0; step < 10; ++step) {
+        const std::size_t i = rng() % live.size();
+        if (rng() % 2 == 0) {
+          ASSERT_TRUE(world.move_obstacle(live[i], obstacle()));
+        } else {
+          ASSERT_TRUE(world.remove_obstacle(live[i]));
+          ObstacleId id;
+          ASSERT_TRUE(world.add_obstacle(obstacle(), &id));
+          live[i] = id;
+        }
+        std::shared_ptr<const Roadmap> rm;
+        ASSERT_TRUE(world.roadmap(options, &rm));
+        const auto& now = rm->impl();
+        const auto& before = previous->impl();
+        if (rm->stats().incremental) {
+          ASSERT_TRUE(now.landmarks);
+          std::vector<std::uint8_t> rebuilt(now.node_point.size(), 0);
+          for (std::uint32_t u : now.rebuilt_rows) rebuilt[u] = 1;
+          std::map<std::pair<std::int64_t, std::int64_t>, std::uint32_t> old_node;
+          for (std::uint32_t v = 0; v < before.node_point.size(); ++v)
+            old_node[{before.node_point[v].x, before.node_point[v].y}] = v;
+          auto row_points = [](const Roadmap::Impl& r, std::uint32_t u) {
+            std::vector<std::pair<std::int64_t, std::int64_t>> pts;
+            for (std::uint32_t e = r.offsets[u]; e < r.offsets[u + 1]; ++e)
+              pts.push_back({r.node_point[r.targets[e]].x, r.node_point[r.targets[e]].y});
+            std::sort(pts.begin(), pts.end());
+            return pts;
+          };
+          for (std::uint32_t u = 0; u < now.node_point.size(); ++u) {
+            if (rebuilt[u]) continue;
+            const auto it = old_node.find({now.node_point[u].x, now.node_point[u].y});
+            ASSERT_NE(it, old_node.end()) << "a new node's row was not rebuilt";
+            EXPECT_EQ(row_points(now, u), row_points(before, it->second))
+                << "graph " << which << " scene " << scene << " step " << step << " node " << u;
+          }
+          Roadmap::Impl everywhere = now;
+          everywhere.rebuilt_rows.resize(now.node_point.size());
+          std::iota(everywhere.rebuilt_rows.begin(), everywhere.rebuilt_rows.end(), 0u);
+          detail::repair_landmarks(before, everywhere);
+          ASSERT_TRUE(everywhere.landmarks);
+          EXPECT_EQ(everywhere.landmarks->distance, now.landmarks->distance)
+              << "graph " << which << " scene " << scene << " step " << step;
+          ++compared;
+          if (now.rebuilt_rows.size() < now.node_point.size()) ++local;
+        }
+        previous = rm;
+      }
+    }
+  }
+  EXPECT_GT(compared, 40);
+  EXPECT_GT(local, compared * 3 / 4);  // most updates kept rows: the local path was exercised
 }
 
 }  // namespace
