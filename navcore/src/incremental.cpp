@@ -3,6 +3,7 @@
 #include "incremental.h"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <thread>
 
@@ -115,6 +116,20 @@ bool segment_touches_box(IPoint a, IPoint b, const ChangeBox& box) {
   const int s1 = orient(a, b, {box.x0, box.y0}), s2 = orient(a, b, {box.x1, box.y0});
   const int s3 = orient(a, b, {box.x1, box.y1}), s4 = orient(a, b, {box.x0, box.y1});
   return !((s1 > 0 && s2 > 0 && s3 > 0 && s4 > 0) || (s1 < 0 && s2 < 0 && s3 < 0 && s4 < 0));
+}
+
+void size_adjacency(Roadmap::Impl* impl, std::size_t entries, bool sides) {
+  const std::size_t granule = std::max<std::size_t>(4096, std::bit_floor(entries / 64 + 1));
+  const std::size_t capacity = (entries + granule - 1) / granule * granule;
+  impl->targets.reserve(capacity);
+  impl->targets.resize(entries);
+  impl->lengths.reserve(capacity);
+  impl->lengths.resize(entries);
+  if (!sides) return;
+  impl->depart_side.reserve(capacity);
+  impl->depart_side.resize(entries);
+  impl->arrive_side.reserve(capacity);
+  impl->arrive_side.resize(entries);
 }
 
 std::size_t roadmap_memory_bytes(const Roadmap::Impl& impl) {
@@ -352,10 +367,7 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
     impl->offsets[u + 1] = impl->offsets[u] + static_cast<std::uint32_t>(len);
   }
   const std::size_t entries = impl->offsets[n];
-  impl->targets.resize(entries);
-  impl->lengths.resize(entries);
-  impl->depart_side.resize(entries);
-  impl->arrive_side.resize(entries);
+  size_adjacency(impl.get(), entries, true);
   for (std::size_t u = 0; u < n; ++u) {
     const std::uint32_t b = impl->offsets[u];
     if (!row_changed[u]) {

@@ -68,6 +68,13 @@ void carry_nodes(const Roadmap::Impl& old, const FreeSpace& fs1, const FreeSpace
                  std::uint64_t world_version, Roadmap::Impl* impl, std::vector<std::int32_t>* new_node_of_old,
                  std::vector<std::int32_t>* old_node_of_new);
 
+/// Sizes the carried roadmap's adjacency arrays (targets, lengths, and the
+/// side arrays when `sides`) to `entries`, with their capacity rounded up to
+/// a granule of about 1/64 of it: successive updates of one roadmap then ask
+/// for the same block sizes, and the allocator can hand back the blocks of
+/// the roadmap replaced before, instead of fresh pages to fault in.
+void size_adjacency(Roadmap::Impl* impl, std::size_t entries, bool sides);
+
 /// The bytes a roadmap holds (as build_roadmap counts them).
 std::size_t roadmap_memory_bytes(const Roadmap::Impl& impl);
 

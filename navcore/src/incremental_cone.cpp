@@ -387,8 +387,7 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
     impl->offsets[u + 1] = impl->offsets[u] + static_cast<std::uint32_t>(len);
   }
   const std::size_t entries = impl->offsets[n];
-  impl->targets.resize(entries);
-  impl->lengths.resize(entries);
+  size_adjacency(impl.get(), entries, false);
   for (std::size_t u = 0; u < n; ++u) {
     const std::uint32_t b = impl->offsets[u];
     if (dirty[u]) {
