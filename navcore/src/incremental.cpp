@@ -96,6 +96,24 @@ std::vector<ChangeBox> merge_boxes(std::vector<ChangeBox> boxes) {
     }
     boxes.swap(out);
   }
+  // Two clusters close together (an obstacle's old and new place after a
+  // move): one box around both costs one look per node instead of two, and
+  // is not much bigger (its half-perimeter at most twice theirs together).
+  // Any boxes covering the changed items are correct; this only trades.
+  auto half_perimeter = [](const ChangeBox& b) { return (b.x1 - b.x0) + (b.y1 - b.y0); };
+  for (bool joined = true; joined && boxes.size() > 1;) {
+    joined = false;
+    for (std::size_t i = 0; i < boxes.size() && !joined; ++i) {
+      for (std::size_t j = i + 1; j < boxes.size() && !joined; ++j) {
+        ChangeBox both = boxes[i];
+        both.add(boxes[j]);
+        if (half_perimeter(both) / 2 > half_perimeter(boxes[i]) + half_perimeter(boxes[j])) continue;
+        boxes[i] = both;
+        boxes.erase(boxes.begin() + static_cast<std::ptrdiff_t>(j));
+        joined = true;
+      }
+    }
+  }
   // Many far-apart clusters: one box is cheaper than many cones.
   if (boxes.size() > 16) {
     ChangeBox all = boxes[0];
