@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_map>
 
 #include "visibility.h"
 
@@ -292,6 +293,195 @@ void VisibilityMesh::visible_nodes_from_vertex(const FreeSpace& fs, std::uint32_
 void VisibilityMesh::visible_nodes_best_first_from_vertex(const FreeSpace& fs, std::uint32_t v,
                                                           Scratch& scratch, WindowVisitor& visitor) const {
   expand<true>(fs, fs.locations()[v].p, scratch, visitor, nullptr, v);
+}
+
+namespace {
+
+// A closed arc of directions, counter-clockwise from `right` to `left`,
+// under 180 degrees (right == left: one direction), or every direction.
+struct Arc {
+  bool full = true;
+  IPoint right, left;
+};
+
+// d in the closed arc from r counter-clockwise to l (under 180 degrees).
+bool in_closed_arc(IPoint d, IPoint r, IPoint l) {
+  const int sr = cross_sign(r, d), sl = cross_sign(d, l);
+  return (sr > 0 || (sr == 0 && dot(r.x, r.y, d.x, d.y) > 0)) &&
+         (sl > 0 || (sl == 0 && dot(d.x, d.y, l.x, l.y) > 0));
+}
+
+bool arc_contains(const Arc& outer, const Arc& inner) {
+  if (outer.full) return true;
+  if (inner.full) return false;
+  return in_closed_arc(inner.right, outer.right, outer.left) &&
+         in_closed_arc(inner.left, outer.right, outer.left);
+}
+
+// The intersection of two arcs (one piece: each is under 180 degrees, or
+// full); false when empty. Closed arcs meet iff one starts inside the other.
+bool intersect_arcs(const Arc& a, const Arc& b, Arc* out) {
+  if (a.full || b.full) {
+    *out = a.full ? b : a;
+    return true;
+  }
+  const bool b_starts_in_a = in_closed_arc(b.right, a.right, a.left);
+  if (!b_starts_in_a && !in_closed_arc(a.right, b.right, b.left)) return false;
+  out->full = false;
+  out->right = b_starts_in_a ? b.right : a.right;
+  out->left = in_closed_arc(a.left, b.right, b.left) ? a.left : b.left;
+  return true;
+}
+
+// The directions of the vectors from points of the closed box [lo, hi] to
+// points of the triangle abc: the arc spanned by the twelve corner
+// differences when they lie in an open half-plane (their convex hull, the
+// Minkowski difference, then misses the origin), else every direction.
+Arc directions_from_box(IPoint lo, IPoint hi, IPoint a, IPoint b, IPoint c) {
+  const IPoint corners[4] = {lo, {hi.x, lo.y}, hi, {lo.x, hi.y}};
+  IPoint v[12];
+  int k = 0;
+  for (const IPoint& t : {a, b, c}) {
+    for (const IPoint& q : corners) v[k++] = sub(t, q);
+  }
+  Arc arc;
+  arc.right = arc.left = v[0];
+  for (const IPoint& d : v) {
+    if (d.x == 0 && d.y == 0) return Arc{};
+    if (cross_sign(arc.right, d) < 0) arc.right = d;
+    if (cross_sign(d, arc.left) < 0) arc.left = d;
+  }
+  // The running extremes are right only when everything lies strictly
+  // within half a turn of them: check, and give up to the full circle.
+  if (cross_sign(arc.right, arc.left) <= 0) return Arc{};
+  for (const IPoint& d : v) {
+    if (cross_sign(arc.right, d) < 0 || cross_sign(d, arc.left) < 0) return Arc{};
+  }
+  arc.full = false;
+  return arc;
+}
+
+// The closed triangle abc (counter-clockwise) meets the closed box [lo, hi]:
+// no separating axis among the box's and the triangle's edge normals.
+bool triangle_meets_box(IPoint a, IPoint b, IPoint c, IPoint lo, IPoint hi) {
+  if (std::max({a.x, b.x, c.x}) < lo.x || std::min({a.x, b.x, c.x}) > hi.x ||
+      std::max({a.y, b.y, c.y}) < lo.y || std::min({a.y, b.y, c.y}) > hi.y)
+    return false;
+  const IPoint corners[4] = {lo, {hi.x, lo.y}, hi, {lo.x, hi.y}};
+  const IPoint t[3] = {a, b, c};
+  for (int e = 0; e < 3; ++e) {
+    bool all_outside = true;
+    for (const IPoint& q : corners) all_outside = all_outside && orient(t[e], t[(e + 1) % 3], q) < 0;
+    if (all_outside) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+// Why this is a superset. Let the open segment from x (in the box) to a
+// location u be clear, with direction d. Each of its points lies in a closed
+// free triangle (it crosses no boundary edge), and walking along it from x
+// to u, consecutive triangles share a vertex (the point where it passes from
+// one to the next lies on a common edge or is a common vertex); the first
+// meets the box, the last has u as a vertex, and d is a direction from a
+// point of the box to a point of each. The search below spreads over free
+// triangles from those that meet the box to those sharing a vertex, keeping
+// per triangle an arc that holds, for every such walk reaching it, the
+// walk's direction (the arc it came with, cut down to the directions from
+// the box to the triangle; arcs reaching a triangle twice are joined into
+// the least arc holding both, inside that triangle's own arc). So every
+// triangle of the walk is reached with d in its arc, and u is marked. A
+// walk can also leave the triangulated hull; that is ruled out up front.
+bool VisibilityMesh::mark_locations_seeing_box(const FreeSpace& fs, IPoint lo, IPoint hi,
+                                               std::vector<std::uint8_t>& out) const {
+  const auto locs = fs.locations();
+  auto point = [&](std::uint32_t h) { return locs[tri_.triangles[h]].p; };
+  // The outside of the hull is one region without boundary edges: free or
+  // not as seen across any hull edge.
+  if (hull_half_edges_.empty()) return false;
+  {
+    const std::uint32_t h = hull_half_edges_[0];
+    const bool outside_free = tri_.constrained[h] ? !free_[h / 3] : free_[h / 3] != 0;
+    if (outside_free) return false;
+  }
+  if (!exact_as_double(lo) || !exact_as_double(hi)) return false;
+  // The triangles meeting the box: spread from one holding a box corner
+  // across every edge (the box is convex, so they are edge-connected).
+  const TriangleLocation where = locate_point(tri_, to_world(lo), hint_for(lo));
+  if (where.kind == TriangleLocation::Kind::outside) return false;
+  struct Slot {
+    Arc own;               // directions from the box to the triangle
+    Arc reach;             // holds the directions of the walks that reached it
+    bool reached = false;  // reach is set
+    bool queued = false;
+  };
+  std::unordered_map<std::uint32_t, Slot> slots;
+  std::vector<std::uint32_t> queue, meeting{where.triangle};
+  slots[where.triangle];
+  const IPoint corners[4] = {lo, {hi.x, lo.y}, hi, {lo.x, hi.y}};
+  for (std::size_t i = 0; i < meeting.size(); ++i) {
+    const std::uint32_t t = meeting[i];
+    for (std::uint32_t k = 0; k < 3; ++k) {
+      const std::uint32_t twin = tri_.twins[3 * t + k];
+      if (twin == kNoIndex) {
+        // A box corner beyond this hull edge: the box reaches outside the hull.
+        for (const IPoint& q : corners) {
+          if (orient(point(3 * t + k), point(next_half_edge(3 * t + k)), q) < 0) return false;
+        }
+        continue;
+      }
+      const std::uint32_t n = twin / 3;
+      if (slots.count(n) || !triangle_meets_box(point(3 * n), point(3 * n + 1), point(3 * n + 2), lo, hi))
+        continue;
+      slots[n];
+      meeting.push_back(n);
+    }
+  }
+  for (std::uint32_t t : meeting) {
+    Slot& s = slots[t];
+    s.reached = true;  // own and reach: every direction
+    if (!free_[t]) continue;
+    s.queued = true;
+    queue.push_back(t);
+  }
+  while (!queue.empty()) {
+    const std::uint32_t t = queue.back();
+    queue.pop_back();
+    Slot& from = slots[t];  // (references into an unordered_map survive its growth)
+    from.queued = false;
+    const Arc reach = from.reach;
+    for (std::uint32_t k = 0; k < 3; ++k) {
+      const std::uint32_t v = tri_.triangles[3 * t + k];
+      out[v] = 1;
+      for (std::uint32_t j = vertex_offsets_[v]; j < vertex_offsets_[v + 1]; ++j) {
+        const std::uint32_t n = vertex_triangles_[j] / 3;
+        if (n == t || !free_[n]) continue;
+        auto [it, fresh] = slots.try_emplace(n);
+        Slot& to = it->second;
+        if (fresh) to.own = directions_from_box(lo, hi, point(3 * n), point(3 * n + 1), point(3 * n + 2));
+        Arc cut;
+        if (!intersect_arcs(reach, to.own, &cut)) continue;
+        if (to.reached && arc_contains(to.reach, cut)) continue;
+        if (!to.reached) {
+          to.reach = cut;
+        } else if (to.own.full || to.reach.full || cut.full) {
+          to.reach = Arc{};
+        } else {
+          // The least arc inside `own` (under half a turn) holding both:
+          // from the earlier start to the later end.
+          if (cross_sign(cut.right, to.reach.right) > 0) to.reach.right = cut.right;
+          if (cross_sign(to.reach.left, cut.left) > 0) to.reach.left = cut.left;
+        }
+        to.reached = true;
+        if (!to.queued) {
+          to.queued = true;
+          queue.push_back(n);
+        }
+      }
+    }
+  }
+  return true;
 }
 
 template <bool kBestFirst, class Visitor>

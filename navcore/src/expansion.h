@@ -75,6 +75,16 @@ class VisibilityMesh {
   void visible_nodes_best_first_from_vertex(const FreeSpace& fs, std::uint32_t v, Scratch& scratch,
                                             WindowVisitor& visitor) const;
 
+  /// A superset of the locations that see a point of the closed box [lo, hi]
+  /// along a clear open segment (the box's own corners count too): sets
+  /// out[v] = 1 for them (out holds one entry per location; the others are
+  /// left as they are). False, marking nothing, when it cannot tell (the box
+  /// reaches outside the triangulated hull, or the outside of the hull is
+  /// free): the caller then treats every location as marked. Costs the
+  /// triangles near the sight lines through the box, not the whole mesh.
+  bool mark_locations_seeing_box(const FreeSpace& fs, IPoint lo, IPoint hi,
+                                 std::vector<std::uint8_t>& out) const;
+
   /// Whether q, a point on no location and no boundary edge, lies in the
   /// blocked region (1) or not (0), read off the triangle containing it (exact
   /// point location); -1 when the mesh cannot tell (outside its hull, beyond

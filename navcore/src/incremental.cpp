@@ -287,6 +287,41 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
     }
     return false;
   };
+  // Per box, the locations that may see it, in the new space and in the old
+  // one (all when a mesh cannot tell): a node that sees no point of a box
+  // has no edge touching it there.
+  auto seeing = [&](const FreeSpace& fs, const ChangeBox& box) {
+    std::vector<std::uint8_t> sees(fs.locations().size(), 0);
+    if (!fs.mesh()->mark_locations_seeing_box(fs, {box.x0, box.y0}, {box.x1, box.y1}, sees))
+      sees.assign(sees.size(), 1);
+    return sees;
+  };
+  std::vector<std::vector<std::uint8_t>> sees_box, saw_box;
+  for (const ChangeBox& box : boxes) {
+    sees_box.push_back(seeing(fs1, box));
+    saw_box.push_back(seeing(fs0, box));
+  }
+  // The rows that may change: of the nodes that may see a box now (an edge
+  // touching it may appear) or before (an old edge touching it may go), of
+  // those in a padded box (looked at in full), and of the old neighbours of
+  // removed nodes. Every other row is the old one.
+  std::vector<std::uint8_t> may_change(n, 0);
+  for (std::size_t u = 0; u < n; ++u) {
+    const std::int32_t u0 = old_node_of_new[u];
+    if (u0 < 0) continue;  // a new node: its row is built in full anyway
+    const std::uint32_t loc = impl->node_location[u];
+    const std::uint32_t old_loc = old.node_location[static_cast<std::size_t>(u0)];
+    for (std::size_t b = 0; b < boxes.size() && !may_change[u]; ++b) {
+      may_change[u] = sees_box[b][loc] || saw_box[b][old_loc] || boxes[b].padded(1).contains(locs1[loc].p);
+    }
+  }
+  for (std::size_t v0 = 0; v0 < new_node_of_old.size(); ++v0) {
+    if (new_node_of_old[v0] >= 0) continue;
+    for (std::uint32_t k = old.offsets[v0]; k < old.offsets[v0 + 1]; ++k) {
+      const std::int32_t w = new_node_of_old[old.targets[k]];
+      if (w >= 0) may_change[static_cast<std::size_t>(w)] = 1;
+    }
+  }
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
   threads = std::min<unsigned>(threads, static_cast<unsigned>(std::max<std::size_t>(1, n / 256)));
   auto work = [&](unsigned t) {
@@ -306,6 +341,7 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
         row_changed[u] = 1;
         continue;
       }
+      if (!may_change[u]) continue;
       const std::uint32_t old_begin = old.offsets[static_cast<std::size_t>(u0)];
       const std::uint32_t old_end = old.offsets[static_cast<std::size_t>(u0) + 1];
       // An old edge stays when its other end is unchanged and its segment
@@ -321,9 +357,10 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
       // looking towards the boxes. A tangent unchanged node seen along a
       // segment that misses every box was an old edge, and stays above.
       found.clear();
-      for (const ChangeBox& box : boxes) {
-        const ChangeBox around = box.padded(1);
+      for (std::size_t b = 0; b < boxes.size(); ++b) {
+        const ChangeBox around = boxes[b].padded(1);
         const bool inside = around.contains(p);
+        if (!inside && !sees_box[b][loc]) continue;
         const VisibilityMesh::Cone cone = inside ? VisibilityMesh::Cone{} : cone_towards(p, around);
         if (!inside && !cone_meets_tangent_ranges(fs1, loc, cone)) continue;
         seen.clear();

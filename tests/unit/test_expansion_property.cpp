@@ -107,4 +107,91 @@ TEST(ExpansionProperty, PolygonScenesMatchTheSweep) {
   }
 }
 
+// mark_locations_seeing_box marks a superset of the locations seen from the
+// box: for sample points of random boxes (corners, points on its sides,
+// lattice and random points inside), every location with a sight line to a
+// free sample point (leaving it in a free direction, its open segment
+// clear) is marked. It must also leave locations
+// out (else the incremental update gains nothing).
+void check_box_sight(NavWorld& world, std::mt19937& rng, double lo, double hi, const std::string& what,
+                     int* told, int* selective) {
+  std::shared_ptr<const Roadmap> rm;
+  ASSERT_TRUE(world.roadmap({}, &rm).is_ok());
+  const FreeSpace& fs = *rm->impl().space;
+  ASSERT_NE(fs.mesh(), nullptr) << what;
+  const auto locs = fs.locations();
+  std::uniform_real_distribution<double> coord(lo, hi), extent(0.0, 3.0);
+  for (int k = 0; k < 6; ++k) {
+    // Lattice-aligned boxes (through corners and along walls), degenerate
+    // ones (a segment, a point) and random ones.
+    Vec2 a{coord(rng), coord(rng)};
+    Vec2 b{a.x + extent(rng), a.y + extent(rng)};
+    if (k % 3 == 0) a = {std::floor(a.x), std::floor(a.y)}, b = {std::floor(b.x), std::floor(b.y)};
+    if (k % 3 == 1) b.x = a.x;
+    const IPoint box_lo = to_fixed(a), box_hi = to_fixed(b);
+    std::vector<std::uint8_t> marked(locs.size(), 0);
+    if (!fs.mesh()->mark_locations_seeing_box(fs, box_lo, box_hi, marked)) continue;
+    ++*told;
+    if (std::count(marked.begin(), marked.end(), 1) < static_cast<std::ptrdiff_t>(locs.size())) ++*selective;
+    std::vector<IPoint> samples = {box_lo, box_hi, {box_lo.x, box_hi.y}, {box_hi.x, box_lo.y}};
+    std::uniform_real_distribution<double> tx(a.x, b.x), ty(a.y, b.y);
+    for (int i = 0; i < 6; ++i) {
+      samples.push_back(to_fixed(Vec2{tx(rng), a.y}));
+      samples.push_back(to_fixed(Vec2{b.x, ty(rng)}));
+      samples.push_back(to_fixed(Vec2{tx(rng), ty(rng)}));
+    }
+    for (double x = std::ceil(a.x); x <= b.x; x += 1.0) {
+      for (double y = std::ceil(a.y); y <= b.y; y += 1.0) samples.push_back(to_fixed(Vec2{x, y}));
+    }
+    for (const IPoint& q : samples) {
+      const PointContext at = fs.classify(q);
+      if (at.kind == PointContext::Kind::blocked) continue;
+      for (std::uint32_t v = 0; v < locs.size(); ++v) {
+        // A sight line: leaving q into free space, crossing no boundary edge.
+        if (marked[v] || locs[v].p == q || !fs.direction_free(at, sub(locs[v].p, q)) ||
+            !fs.segment_interior_clear(q, locs[v].p))
+          continue;
+        ADD_FAILURE() << what << ": location " << v << " at (" << to_world(locs[v].p).x << ", "
+                      << to_world(locs[v].p).y << ") sees (" << to_world(q).x << ", " << to_world(q).y
+                      << ") in the box but is not marked";
+        return;
+      }
+    }
+  }
+}
+
+TEST(ExpansionProperty, BoxSightMarksEveryLocationSeeingTheBox) {
+  std::mt19937 rng(4711);
+  int told = 0, selective = 0;
+  for (int iter = 0; iter < 150; ++iter) {
+    NavWorld world;
+    if (iter % 2 == 0) {
+      GridMap g;
+      g.width = 6 + static_cast<int>(rng() % 12);
+      g.height = 6 + static_cast<int>(rng() % 12);
+      g.blocked.resize(static_cast<std::size_t>(g.width * g.height));
+      const auto density = 10 + rng() % 40;
+      for (auto& c : g.blocked) c = (rng() % 100) < density ? 1 : 0;
+      ASSERT_TRUE(world.set_grid(g).is_ok());
+      check_box_sight(world, rng, 0, std::max(g.width, g.height), "grid scene " + std::to_string(iter), &told,
+                      &selective);
+    } else {
+      std::uniform_real_distribution<double> coord(0.0, 40.0), size(0.5, 5.0);
+      for (int k = 0; k < 12; ++k) {
+        const double x = std::floor(coord(rng)), y = std::floor(coord(rng));
+        const double w = std::floor(size(rng)) + 0.5, h = std::floor(size(rng)) + 0.5;
+        ASSERT_TRUE(world
+                        .add_obstacle(
+                            ObstacleDef::make_polygon("r", {{x, y}, {x + w, y}, {x + w, y + h}, {x, y + h}}))
+                        .is_ok());
+      }
+      ASSERT_TRUE(world.set_boundary({{-2, -2}, {46, -2}, {46, 46}, {-2, 46}}).is_ok());
+      check_box_sight(world, rng, -1.0, 43.0, "polygon scene " + std::to_string(iter), &told, &selective);
+    }
+    if (HasFatalFailure()) return;
+  }
+  EXPECT_GT(told, 500);            // the mesh could tell for most boxes
+  EXPECT_GT(selective, told / 8);  // and often left locations out
+}
+
 }  // namespace
