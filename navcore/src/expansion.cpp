@@ -445,9 +445,10 @@ bool VisibilityMesh::mark_locations_seeing_box(const FreeSpace& fs, IPoint lo, I
     s.queued = true;
     queue.push_back(t);
   }
-  while (!queue.empty()) {
-    const std::uint32_t t = queue.back();
-    queue.pop_back();
+  // First in, first out: outwards from the box, so that a triangle's arc
+  // has mostly grown to its final size before it is passed on.
+  for (std::size_t next = 0; next < queue.size(); ++next) {
+    const std::uint32_t t = queue[next];
     Slot& from = slots[t];  // (references into an unordered_map survive its growth)
     from.queued = false;
     const Arc reach = from.reach;
@@ -459,6 +460,7 @@ bool VisibilityMesh::mark_locations_seeing_box(const FreeSpace& fs, IPoint lo, I
         if (n == t || !free_[n]) continue;
         auto [it, fresh] = slots.try_emplace(n);
         Slot& to = it->second;
+        if (to.reached && to.reach.full) continue;
         if (fresh) to.own = directions_from_box(lo, hi, point(3 * n), point(3 * n + 1), point(3 * n + 2));
         Arc cut;
         if (!intersect_arcs(reach, to.own, &cut)) continue;

@@ -157,6 +157,20 @@ std::size_t roadmap_memory_bytes(const Roadmap::Impl& impl) {
          impl.depart_side.capacity() + impl.arrive_side.capacity() + impl.cone_choice.capacity() * 4;
 }
 
+BoxSight::BoxSight(const FreeSpace& fs0, const FreeSpace& fs1, const std::vector<ChangeBox>& boxes) {
+  auto seeing = [](const FreeSpace& fs, const ChangeBox& box) {
+    std::vector<std::uint8_t> sees(fs.locations().size(), 0);
+    if (fs.mesh() == nullptr ||
+        !fs.mesh()->mark_locations_seeing_box(fs, {box.x0, box.y0}, {box.x1, box.y1}, sees))
+      sees.assign(sees.size(), 1);
+    return sees;
+  };
+  for (const ChangeBox& box : boxes) {
+    now_.push_back(seeing(fs1, box));
+    if (boxes.size() > 1) before_.push_back(seeing(fs0, box));
+  }
+}
+
 FreeSpaceDiff diff_free_spaces(const FreeSpace& fs0, const FreeSpace& fs1) {
   const auto locs0 = fs0.locations();
   const auto locs1 = fs1.locations();
@@ -287,20 +301,8 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
     }
     return false;
   };
-  // Per box, the locations that may see it, in the new space and in the old
-  // one (all when a mesh cannot tell): a node that sees no point of a box
-  // has no edge touching it there.
-  auto seeing = [&](const FreeSpace& fs, const ChangeBox& box) {
-    std::vector<std::uint8_t> sees(fs.locations().size(), 0);
-    if (!fs.mesh()->mark_locations_seeing_box(fs, {box.x0, box.y0}, {box.x1, box.y1}, sees))
-      sees.assign(sees.size(), 1);
-    return sees;
-  };
-  std::vector<std::vector<std::uint8_t>> sees_box, saw_box;
-  for (const ChangeBox& box : boxes) {
-    sees_box.push_back(seeing(fs1, box));
-    saw_box.push_back(seeing(fs0, box));
-  }
+  // A node that sees no point of a box, now or before, has no edge touching it.
+  const BoxSight sight(fs0, fs1, boxes);
   // The rows that may change: of the nodes that may see a box now (an edge
   // touching it may appear) or before (an old edge touching it may go), of
   // those in a padded box (looked at in full), and of the old neighbours of
@@ -312,7 +314,7 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
     const std::uint32_t loc = impl->node_location[u];
     const std::uint32_t old_loc = old.node_location[static_cast<std::size_t>(u0)];
     for (std::size_t b = 0; b < boxes.size() && !may_change[u]; ++b) {
-      may_change[u] = sees_box[b][loc] || saw_box[b][old_loc] || boxes[b].padded(1).contains(locs1[loc].p);
+      may_change[u] = sight.may_see(b, loc, old_loc) || boxes[b].padded(1).contains(locs1[loc].p);
     }
   }
   for (std::size_t v0 = 0; v0 < new_node_of_old.size(); ++v0) {
@@ -360,7 +362,7 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
       for (std::size_t b = 0; b < boxes.size(); ++b) {
         const ChangeBox around = boxes[b].padded(1);
         const bool inside = around.contains(p);
-        if (!inside && !sees_box[b][loc]) continue;
+        if (!inside && !sight.may_see(b, loc, kNoIndex)) continue;
         const VisibilityMesh::Cone cone = inside ? VisibilityMesh::Cone{} : cone_towards(p, around);
         if (!inside && !cone_meets_tangent_ranges(fs1, loc, cone)) continue;
         seen.clear();

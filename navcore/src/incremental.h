@@ -25,6 +25,7 @@
 #include <memory>
 #include <vector>
 
+#include "navcore/delaunay.h"
 #include "roadmap_impl.h"
 
 namespace navcore::detail {
@@ -49,6 +50,27 @@ struct ChangeBox {
 
 /// Exact: the closed segment ab meets the closed box.
 bool segment_touches_box(IPoint a, IPoint b, const ChangeBox& box);
+
+/// Per change box, which nodes may see a point of it along a sight line, in
+/// the new space or in the old one (a superset, by
+/// VisibilityMesh::mark_locations_seeing_box; every location where a mesh
+/// cannot tell). A node seeing a box in neither space has no edge, and no
+/// cone competitor, whose segment touches it. With a single box the old
+/// space need not be searched: the open segment from a node to the first
+/// point of the box on a sight line touches no changed item (they all lie
+/// in the box), so it is a sight line in both spaces or in neither.
+class BoxSight {
+ public:
+  BoxSight(const FreeSpace& fs0, const FreeSpace& fs1, const std::vector<ChangeBox>& boxes);
+  /// May the location loc1 of the new space, which was location loc0 of the
+  /// old one (kNoIndex for a new location), see box b in either space?
+  bool may_see(std::size_t b, std::uint32_t loc1, std::uint32_t loc0) const {
+    return now_[b][loc1] || (loc0 != kNoIndex && !before_.empty() && before_[b][loc0]);
+  }
+
+ private:
+  std::vector<std::vector<std::uint8_t>> now_, before_;
+};
 
 /// What differs between an old and a new free space: the locations matched
 /// (same point, same wedges), and the changed items (the other locations,

@@ -215,6 +215,9 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
   choice.assign(n * m, kNoConeNeighbor);
   std::vector<std::uint8_t> how(n, kCarried);
   const RegionTest region(frame, kind);
+  // A node seeing a box in neither space has no competitor, old or new,
+  // whose segment touches it: the box changes none of its choices.
+  const BoxSight sight(*old.space, fs1, boxes);
   auto work = [&](unsigned t, unsigned stride) {
     ConeChooser chooser(fs1, impl->location_node, frame, kind);
     VisibilityMesh::Scratch mesh_scratch;
@@ -245,13 +248,16 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
         mode[c] = gone ? kSearch : kUntouched;
         any = any || gone;
       }
-      for (const ChangeBox& box : boxes) {
+      const std::uint32_t old_loc = old.node_location[static_cast<std::size_t>(u0)];
+      for (std::size_t b = 0; b < boxes.size(); ++b) {
+        const ChangeBox& box = boxes[b];
         const ApexView view = view_from(L.p, box);
         if (view.holds_apex) {
           std::fill(mode.begin(), mode.end(), kSearch);
           any = true;
           break;
         }
+        if (!sight.may_see(b, loc, old_loc)) continue;
         if (RegionTest::behind_hull(L, view)) continue;
         // The cones the box's closed arc of directions may meet: from the
         // one before its right ray's (which it may touch on the boundary) to
