@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <bit>
 #include <chrono>
+#include <mutex>
 #include <thread>
 
 #include "expansion.h"
@@ -136,18 +137,69 @@ bool segment_touches_box(IPoint a, IPoint b, const ChangeBox& box) {
   return !((s1 > 0 && s2 > 0 && s3 > 0 && s4 > 0) || (s1 < 0 && s2 < 0 && s3 < 0 && s4 < 0));
 }
 
+namespace {
+
+// Arrays of one element type kept for reuse (recycle_adjacency).
+template <class T>
+class ArrayPool {
+ public:
+  static ArrayPool& instance() {
+    static ArrayPool* pool = new ArrayPool;  // never destroyed: roadmaps may outlive static destructors
+    return *pool;
+  }
+  void give(std::vector<T>&& v) {
+    if (v.capacity() < kWorthKeeping) return;
+    v.clear();
+    const std::lock_guard<std::mutex> lock(mutex_);
+    kept_.push_back(std::move(v));
+    if (kept_.size() > 2) {
+      auto smallest = std::min_element(kept_.begin(), kept_.end(), [](const auto& a, const auto& b) {
+        return a.capacity() < b.capacity();
+      });
+      kept_.erase(smallest);
+    }
+  }
+  // A kept array with room for `entries` and not much more, if any.
+  bool take(std::size_t entries, std::vector<T>* out) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    for (auto it = kept_.begin(); it != kept_.end(); ++it) {
+      if (it->capacity() < entries || it->capacity() > entries + entries / 4 + kWorthKeeping) continue;
+      *out = std::move(*it);
+      kept_.erase(it);
+      return true;
+    }
+    return false;
+  }
+
+ private:
+  static constexpr std::size_t kWorthKeeping = 1 << 16;  // elements: smaller arrays are cheap to allocate
+  std::mutex mutex_;
+  std::vector<std::vector<T>> kept_;
+};
+
+template <class T>
+void size_array(std::vector<T>& v, std::size_t entries, std::size_t capacity) {
+  if (!ArrayPool<T>::instance().take(entries, &v)) v.reserve(capacity);
+  v.resize(entries);
+}
+
+}  // namespace
+
 void size_adjacency(Roadmap::Impl* impl, std::size_t entries, bool sides) {
   const std::size_t granule = std::max<std::size_t>(4096, std::bit_floor(entries / 64 + 1));
   const std::size_t capacity = (entries + granule - 1) / granule * granule;
-  impl->targets.reserve(capacity);
-  impl->targets.resize(entries);
-  impl->lengths.reserve(capacity);
-  impl->lengths.resize(entries);
+  size_array(impl->targets, entries, capacity);
+  size_array(impl->lengths, entries, capacity);
   if (!sides) return;
-  impl->depart_side.reserve(capacity);
-  impl->depart_side.resize(entries);
-  impl->arrive_side.reserve(capacity);
-  impl->arrive_side.resize(entries);
+  size_array(impl->depart_side, entries, capacity);
+  size_array(impl->arrive_side, entries, capacity);
+}
+
+void recycle_adjacency(Roadmap::Impl& impl) {
+  ArrayPool<std::uint32_t>::instance().give(std::move(impl.targets));
+  ArrayPool<double>::instance().give(std::move(impl.lengths));
+  ArrayPool<std::int8_t>::instance().give(std::move(impl.depart_side));
+  ArrayPool<std::int8_t>::instance().give(std::move(impl.arrive_side));
 }
 
 std::size_t roadmap_memory_bytes(const Roadmap::Impl& impl) {

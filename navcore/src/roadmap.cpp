@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "cone_roadmap.h"
+#include "incremental.h"
 #include "navcore/cone_spanner.h"
 #include "roadmap_impl.h"
 #include "visibility.h"
@@ -10,7 +11,10 @@
 namespace navcore {
 
 Roadmap::Roadmap(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
-Roadmap::~Roadmap() = default;
+Roadmap::~Roadmap() {
+  // Its adjacency memory serves the next incremental update (incremental.h).
+  if (impl_) detail::recycle_adjacency(*impl_);
+}
 
 const RoadmapOptions& Roadmap::options() const { return impl_->options; }
 const Roadmap::Stats& Roadmap::stats() const { return impl_->stats; }
