@@ -152,27 +152,23 @@ class ArrayPool {
     v.clear();
     const std::lock_guard<std::mutex> lock(mutex_);
     kept_.push_back(std::move(v));
-    if (kept_.size() > 2) {
-      auto smallest = std::min_element(kept_.begin(), kept_.end(), [](const auto& a, const auto& b) {
-        return a.capacity() < b.capacity();
-      });
-      kept_.erase(smallest);
-    }
+    if (kept_.size() > 2) kept_.erase(kept_.begin());  // the oldest goes
   }
-  // A kept array with room for `entries` and not much more, if any.
+  // The latest kept array with room for `entries` and not much more, if any.
   bool take(std::size_t entries, std::vector<T>* out) {
     const std::lock_guard<std::mutex> lock(mutex_);
-    for (auto it = kept_.begin(); it != kept_.end(); ++it) {
-      if (it->capacity() < entries || it->capacity() > entries + entries / 4 + kWorthKeeping) continue;
-      *out = std::move(*it);
-      kept_.erase(it);
+    for (std::size_t i = kept_.size(); i-- > 0;) {
+      const std::size_t capacity = kept_[i].capacity();
+      if (capacity < entries || capacity > entries + entries / 4 + kWorthKeeping) continue;
+      *out = std::move(kept_[i]);
+      kept_.erase(kept_.begin() + static_cast<std::ptrdiff_t>(i));
       return true;
     }
     return false;
   }
 
  private:
-  static constexpr std::size_t kWorthKeeping = 1 << 16;  // elements: smaller arrays are cheap to allocate
+  static constexpr std::size_t kWorthKeeping = 1 << 12;  // elements: smaller arrays are cheap to allocate
   std::mutex mutex_;
   std::vector<std::vector<T>> kept_;
 };

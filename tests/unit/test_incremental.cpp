@@ -222,6 +222,51 @@ TEST(Incremental, GridLayerEditsEqualRebuilds) { run_sequences(14, 80, 10, {0.0,
 TEST(Incremental, DenseGridLayerEditsEqualRebuilds) { run_sequences(16, 40, 10, {0.0, false, true, 45}); }
 TEST(Incremental, InflatedGridLayerEditsEqualRebuilds) { run_sequences(15, 60, 10, {0.3, false, true}); }
 
+// A dropped roadmap's adjacency arrays serve the next update
+// (recycle_adjacency): removing an obstacle and adding it back gives the
+// first roadmap's size again, and the update takes the first roadmap's
+// arrays, dropped when the second replaced it. The randomized runs above
+// hold updates equal to rebuilds with arrays taken from the pool.
+TEST(Incremental, DroppedRoadmapsArraysServeTheNextUpdate) {
+  for (const char* graph : {"visibility", "theta:8"}) {
+    ::Setup setup;
+    setup.graph = graph;
+    const RoadmapOptions options = options_of(setup);
+    std::mt19937 rng(77);
+    NavWorld world;
+    GridMap grid;
+    grid.width = grid.height = 40;
+    grid.blocked.resize(40 * 40);
+    for (auto& c : grid.blocked) c = rng() % 100 < 15 ? 1 : 0;
+    grid.blocked[7 * 40 + 7] = 0;  // the crate's cell
+    ASSERT_TRUE(world.set_grid(grid).is_ok());
+    const ObstacleDef crate =
+        ObstacleDef::make_polygon("crate", {{7.1, 7.1}, {7.9, 7.1}, {7.9, 7.9}, {7.1, 7.9}});
+    ObstacleId id;
+    ASSERT_TRUE(world.add_obstacle(crate, &id).is_ok());
+    const void* first_targets = nullptr;
+    std::size_t first_entries = 0;
+    {
+      std::shared_ptr<const Roadmap> rm;
+      ASSERT_TRUE(world.roadmap(options, &rm).is_ok());
+      first_targets = rm->impl().targets.data();
+      first_entries = rm->impl().targets.size();
+      ASSERT_GT(first_entries, 4096u) << graph;  // big enough to be kept
+    }
+    ASSERT_TRUE(world.remove_obstacle(id).is_ok());
+    std::shared_ptr<const Roadmap> rm;
+    ASSERT_TRUE(world.roadmap(options, &rm).is_ok());  // drops the first roadmap
+    ASSERT_TRUE(world.add_obstacle(crate, &id).is_ok());
+    ASSERT_TRUE(world.roadmap(options, &rm).is_ok());
+    ASSERT_TRUE(rm->stats().incremental) << graph;
+    EXPECT_EQ(rm->impl().targets.size(), first_entries) << graph;
+    EXPECT_EQ(static_cast<const void*>(rm->impl().targets.data()), first_targets) << graph;
+    std::unique_ptr<Roadmap::Impl> rebuilt;
+    ASSERT_TRUE(build_roadmap(rm->impl().space, options, world.version(), 1, &rebuilt).is_ok());
+    expect_equal_arrays(rm->impl(), *rebuilt, graph);
+  }
+}
+
 // Θ / Yao roadmaps carried over (incremental_cone.cpp): the cone choices,
 // node for node and cone for cone, and the rows equal a rebuild's after
 // every edit, for few cones (wide, up to 72 degrees: regions reach far
