@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <unordered_map>
 
 #include "visibility.h"
@@ -334,19 +335,21 @@ bool intersect_arcs(const Arc& a, const Arc& b, Arc* out) {
 }
 
 // The directions of the vectors from points of the closed box [lo, hi] to
-// points of the triangle abc: the arc spanned by the twelve corner
-// differences when they lie in an open half-plane (their convex hull, the
-// Minkowski difference, then misses the origin), else every direction.
-Arc directions_from_box(IPoint lo, IPoint hi, IPoint a, IPoint b, IPoint c) {
+// points of the convex hull of `pts` (a point, a segment, a triangle): the
+// arc spanned by the corner differences when they lie in an open half-plane
+// (their convex hull, the Minkowski difference, then misses the origin),
+// else every direction.
+Arc directions_from_box(IPoint lo, IPoint hi, std::initializer_list<IPoint> pts) {
   const IPoint corners[4] = {lo, {hi.x, lo.y}, hi, {lo.x, hi.y}};
   IPoint v[12];
-  int k = 0;
-  for (const IPoint& t : {a, b, c}) {
-    for (const IPoint& q : corners) v[k++] = sub(t, q);
+  int count = 0;
+  for (const IPoint& t : pts) {
+    for (const IPoint& q : corners) v[count++] = sub(t, q);
   }
   Arc arc;
   arc.right = arc.left = v[0];
-  for (const IPoint& d : v) {
+  for (int k = 0; k < count; ++k) {
+    const IPoint d = v[k];
     if (d.x == 0 && d.y == 0) return Arc{};
     if (cross_sign(arc.right, d) < 0) arc.right = d;
     if (cross_sign(d, arc.left) < 0) arc.left = d;
@@ -354,8 +357,8 @@ Arc directions_from_box(IPoint lo, IPoint hi, IPoint a, IPoint b, IPoint c) {
   // The running extremes are right only when everything lies strictly
   // within half a turn of them: check, and give up to the full circle.
   if (cross_sign(arc.right, arc.left) <= 0) return Arc{};
-  for (const IPoint& d : v) {
-    if (cross_sign(arc.right, d) < 0 || cross_sign(d, arc.left) < 0) return Arc{};
+  for (int k = 0; k < count; ++k) {
+    if (cross_sign(arc.right, v[k]) < 0 || cross_sign(v[k], arc.left) < 0) return Arc{};
   }
   arc.full = false;
   return arc;
@@ -380,19 +383,25 @@ bool triangle_meets_box(IPoint a, IPoint b, IPoint c, IPoint lo, IPoint hi) {
 }  // namespace
 
 // Why this is a superset. Let the open segment from x (in the box) to a
-// location u be clear, with direction d. Each of its points lies in a closed
-// free triangle (it crosses no boundary edge), and walking along it from x
-// to u, consecutive triangles share a vertex (the point where it passes from
-// one to the next lies on a common edge or is a common vertex); the first
-// meets the box, the last has u as a vertex, and d is a direction from a
-// point of the box to a point of each. The search below spreads over free
-// triangles from those that meet the box to those sharing a vertex, keeping
-// per triangle an arc that holds, for every such walk reaching it, the
-// walk's direction (the arc it came with, cut down to the directions from
-// the box to the triangle; arcs reaching a triangle twice are joined into
-// the least arc holding both, inside that triangle's own arc). So every
-// triangle of the walk is reached with d in its arc, and u is marked. A
-// walk can also leave the triangulated hull; that is ruled out up front.
+// location u be clear and leave x in a free direction d. Each of its points
+// lies in a closed free triangle, and walking along it from x to u it passes
+// from one triangle to the next either across the interior of an edge, which
+// is then no boundary edge (it is crossed), or at a vertex v. At a vertex
+// whose location has one wedge, the free triangles around v form one fan
+// joined by non-boundary edges, all through v: the walk can be taken as
+// crossing those edges (at v). Only at a vertex with several wedges (a pinch)
+// does it jump between triangles sharing just v. The first triangle meets
+// the box, the last has u as a vertex, and d is a direction from a point of
+// the box to every edge crossed and every vertex jumped through. The search
+// below spreads over free triangles from those meeting the box, across
+// non-boundary edges and through pinch vertices, keeping per triangle an arc
+// that holds, for every such walk reaching it, the walk's direction (the arc
+// it came with, cut down to the directions from the box to the edge or the
+// vertex passed; arcs reaching a triangle twice are joined into the least
+// arc holding both inside the triangle's own arc of directions from the
+// box). So every triangle of the walk is reached with d in its arc, and u is
+// marked. A walk could also leave the triangulated hull; that is ruled out
+// up front.
 bool VisibilityMesh::mark_locations_seeing_box(const FreeSpace& fs, IPoint lo, IPoint hi,
                                                std::vector<std::uint8_t>& out) const {
   const auto locs = fs.locations();
@@ -411,7 +420,6 @@ bool VisibilityMesh::mark_locations_seeing_box(const FreeSpace& fs, IPoint lo, I
   const TriangleLocation where = locate_point(tri_, to_world(lo), hint_for(lo));
   if (where.kind == TriangleLocation::Kind::outside) return false;
   struct Slot {
-    Arc own;               // directions from the box to the triangle
     Arc reach;             // holds the directions of the walks that reached it
     bool reached = false;  // reach is set
     bool queued = false;
@@ -440,46 +448,61 @@ bool VisibilityMesh::mark_locations_seeing_box(const FreeSpace& fs, IPoint lo, I
   }
   for (std::uint32_t t : meeting) {
     Slot& s = slots[t];
-    s.reached = true;  // own and reach: every direction
+    s.reached = true;  // reach: every direction
     if (!free_[t]) continue;
     s.queued = true;
     queue.push_back(t);
   }
+  // A walk with directions `cut` enters free triangle n.
+  auto arrive = [&](std::uint32_t n, const Arc& cut) {
+    Slot& to = slots[n];  // (references into an unordered_map survive its growth)
+    if (to.reached && arc_contains(to.reach, cut)) return;
+    if (!to.reached) {
+      to.reach = cut;
+    } else if (to.reach.full || cut.full) {
+      to.reach = Arc{};
+    } else {
+      // Both arcs lie in the triangle's own arc: when it is under half a
+      // turn, the least arc holding both runs from the earlier start to the
+      // later end.
+      const Arc own = directions_from_box(lo, hi, {point(3 * n), point(3 * n + 1), point(3 * n + 2)});
+      if (own.full) {
+        to.reach = Arc{};
+      } else {
+        if (cross_sign(cut.right, to.reach.right) > 0) to.reach.right = cut.right;
+        if (cross_sign(to.reach.left, cut.left) > 0) to.reach.left = cut.left;
+      }
+    }
+    to.reached = true;
+    if (!to.queued) {
+      to.queued = true;
+      queue.push_back(n);
+    }
+  };
   // First in, first out: outwards from the box, so that a triangle's arc
   // has mostly grown to its final size before it is passed on.
   for (std::size_t next = 0; next < queue.size(); ++next) {
     const std::uint32_t t = queue[next];
-    Slot& from = slots[t];  // (references into an unordered_map survive its growth)
+    Slot& from = slots[t];
     from.queued = false;
     const Arc reach = from.reach;
     for (std::uint32_t k = 0; k < 3; ++k) {
+      const std::uint32_t h = 3 * t + k;
+      out[tri_.triangles[h]] = 1;
+      const std::uint32_t twin = tri_.twins[h];
+      if (twin == kNoIndex || tri_.constrained[h] || !free_[twin / 3]) continue;
+      Arc cut;
+      if (intersect_arcs(reach, directions_from_box(lo, hi, {point(h), point(next_half_edge(h))}), &cut))
+        arrive(twin / 3, cut);
+    }
+    for (std::uint32_t k = 0; k < 3; ++k) {
       const std::uint32_t v = tri_.triangles[3 * t + k];
-      out[v] = 1;
+      if (locs[v].wedge_count == 1) continue;  // not a pinch: its fan is crossed edge by edge
+      Arc cut;
+      if (!intersect_arcs(reach, directions_from_box(lo, hi, {locs[v].p}), &cut)) continue;
       for (std::uint32_t j = vertex_offsets_[v]; j < vertex_offsets_[v + 1]; ++j) {
         const std::uint32_t n = vertex_triangles_[j] / 3;
-        if (n == t || !free_[n]) continue;
-        auto [it, fresh] = slots.try_emplace(n);
-        Slot& to = it->second;
-        if (to.reached && to.reach.full) continue;
-        if (fresh) to.own = directions_from_box(lo, hi, point(3 * n), point(3 * n + 1), point(3 * n + 2));
-        Arc cut;
-        if (!intersect_arcs(reach, to.own, &cut)) continue;
-        if (to.reached && arc_contains(to.reach, cut)) continue;
-        if (!to.reached) {
-          to.reach = cut;
-        } else if (to.own.full || to.reach.full || cut.full) {
-          to.reach = Arc{};
-        } else {
-          // The least arc inside `own` (under half a turn) holding both:
-          // from the earlier start to the later end.
-          if (cross_sign(cut.right, to.reach.right) > 0) to.reach.right = cut.right;
-          if (cross_sign(to.reach.left, cut.left) > 0) to.reach.left = cut.left;
-        }
-        to.reached = true;
-        if (!to.queued) {
-          to.queued = true;
-          queue.push_back(n);
-        }
+        if (n != t && free_[n]) arrive(n, cut);
       }
     }
   }
