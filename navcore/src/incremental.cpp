@@ -3,11 +3,10 @@
 #include "incremental.h"
 
 #include <algorithm>
-#include <bit>
 #include <chrono>
-#include <mutex>
 #include <thread>
 
+#include "array_pool.h"
 #include "expansion.h"
 #include "visibility.h"
 
@@ -137,65 +136,19 @@ bool segment_touches_box(IPoint a, IPoint b, const ChangeBox& box) {
   return !((s1 > 0 && s2 > 0 && s3 > 0 && s4 > 0) || (s1 < 0 && s2 < 0 && s3 < 0 && s4 < 0));
 }
 
-namespace {
-
-// Arrays of one element type kept for reuse (recycle_adjacency).
-template <class T>
-class ArrayPool {
- public:
-  static ArrayPool& instance() {
-    static ArrayPool* pool = new ArrayPool;  // never destroyed: roadmaps may outlive static destructors
-    return *pool;
-  }
-  void give(std::vector<T>&& v) {
-    if (v.capacity() < kWorthKeeping) return;
-    v.clear();
-    const std::lock_guard<std::mutex> lock(mutex_);
-    kept_.push_back(std::move(v));
-    if (kept_.size() > 2) kept_.erase(kept_.begin());  // the oldest goes
-  }
-  // The latest kept array with room for `entries` and not much more, if any.
-  bool take(std::size_t entries, std::vector<T>* out) {
-    const std::lock_guard<std::mutex> lock(mutex_);
-    for (std::size_t i = kept_.size(); i-- > 0;) {
-      const std::size_t capacity = kept_[i].capacity();
-      if (capacity < entries || capacity > entries + entries / 4 + kWorthKeeping) continue;
-      *out = std::move(kept_[i]);
-      kept_.erase(kept_.begin() + static_cast<std::ptrdiff_t>(i));
-      return true;
-    }
-    return false;
-  }
-
- private:
-  static constexpr std::size_t kWorthKeeping = 1 << 12;  // elements: smaller arrays are cheap to allocate
-  std::mutex mutex_;
-  std::vector<std::vector<T>> kept_;
-};
-
-template <class T>
-void size_array(std::vector<T>& v, std::size_t entries, std::size_t capacity) {
-  if (!ArrayPool<T>::instance().take(entries, &v)) v.reserve(capacity);
-  v.resize(entries);
-}
-
-}  // namespace
-
 void size_adjacency(Roadmap::Impl* impl, std::size_t entries, bool sides) {
-  const std::size_t granule = std::max<std::size_t>(4096, std::bit_floor(entries / 64 + 1));
-  const std::size_t capacity = (entries + granule - 1) / granule * granule;
-  size_array(impl->targets, entries, capacity);
-  size_array(impl->lengths, entries, capacity);
+  resize_from_pool(impl->targets, entries);
+  resize_from_pool(impl->lengths, entries);
   if (!sides) return;
-  size_array(impl->depart_side, entries, capacity);
-  size_array(impl->arrive_side, entries, capacity);
+  resize_from_pool(impl->depart_side, entries);
+  resize_from_pool(impl->arrive_side, entries);
 }
 
 void recycle_adjacency(Roadmap::Impl& impl) {
-  ArrayPool<std::uint32_t>::instance().give(std::move(impl.targets));
-  ArrayPool<double>::instance().give(std::move(impl.lengths));
-  ArrayPool<std::int8_t>::instance().give(std::move(impl.depart_side));
-  ArrayPool<std::int8_t>::instance().give(std::move(impl.arrive_side));
+  give_to_pool(std::move(impl.targets));
+  give_to_pool(std::move(impl.lengths));
+  give_to_pool(std::move(impl.depart_side));
+  give_to_pool(std::move(impl.arrive_side));
 }
 
 std::size_t roadmap_memory_bytes(const Roadmap::Impl& impl) {

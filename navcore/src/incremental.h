@@ -91,17 +91,12 @@ void carry_nodes(const Roadmap::Impl& old, const FreeSpace& fs1, const FreeSpace
                  std::vector<std::int32_t>* old_node_of_new);
 
 /// Sizes the carried roadmap's adjacency arrays (targets, lengths, and the
-/// side arrays when `sides`) to `entries`. Their memory is, when there is
-/// some of the right size, that of a roadmap dropped before (see
-/// recycle_adjacency), else new, with the capacity rounded up to a granule
-/// of about 1/64 of it so that later updates of similar size fit in it.
+/// side arrays when `sides`) to `entries`, in memory of a roadmap dropped
+/// before when some fits (array_pool.h).
 void size_adjacency(Roadmap::Impl* impl, std::size_t entries, bool sides);
 
-/// Keeps the adjacency arrays of a roadmap being dropped (Roadmap's
-/// destructor) for the next size_adjacency: an update's roadmap is about as
-/// big as the one it replaces, and reusing that memory saves faulting in
-/// fresh pages (tens of milliseconds for the ~10 MB of a large visibility
-/// roadmap). At most two arrays of each type are kept, process-wide.
+/// Gives the adjacency arrays of a roadmap being dropped (Roadmap's
+/// destructor) to the array pool, for the next size_adjacency.
 void recycle_adjacency(Roadmap::Impl& impl);
 
 /// The bytes a roadmap holds (as build_roadmap counts them).

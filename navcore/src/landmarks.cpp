@@ -9,10 +9,13 @@
 #include <numbers>
 #include <thread>
 
+#include "array_pool.h"
 #include "parallel.h"
 #include "search.h"
 
 namespace navcore::detail {
+
+LandmarkTable::~LandmarkTable() { give_to_pool(std::move(distance)); }
 
 void roadmap_distances(const Roadmap::Impl& rm, std::uint32_t source, std::vector<double>& dist) {
   const std::size_t n = rm.node_point.size();
@@ -148,7 +151,8 @@ double repair_landmarks(const Roadmap::Impl& old, Roadmap::Impl& rm) {
   table->count = m;
   table->nodes = before.nodes;
   table->repairs = before.repairs + 1;
-  table->distance.assign(n * m, inf);
+  resize_from_pool(table->distance, n * m);
+  std::fill(table->distance.begin(), table->distance.end(), inf);
   // Nodes are in location order, which is point order: match by merging.
   for (std::size_t i = 0, j = 0; i < old.node_point.size() && j < n;) {
     if (old.node_point[i] < rm.node_point[j]) {

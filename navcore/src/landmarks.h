@@ -48,6 +48,7 @@ struct LandmarkTable {
   /// Incremental updates repaired since the table was computed (0: exact distances).
   std::uint32_t repairs = 0;
   std::size_t memory_bytes() const { return nodes.capacity() * 4 + distance.capacity() * 8; }
+  ~LandmarkTable();  // gives the distances to the array pool (array_pool.h) for the next repair
 };
 
 /// Chooses up to `count` landmarks on the periphery of the roadmap's largest
