@@ -144,6 +144,33 @@ void size_adjacency(Roadmap::Impl* impl, std::size_t entries, bool sides) {
   resize_from_pool(impl->arrive_side, entries);
 }
 
+void copy_kept_rows(const Roadmap::Impl& old, const std::vector<std::int32_t>& new_node_of_old,
+                    const std::vector<std::int32_t>& old_node_of_new,
+                    const std::vector<std::uint8_t>& rebuilt, bool sides, Roadmap::Impl* impl) {
+  const std::size_t n = old_node_of_new.size();
+  for (std::size_t u = 0; u < n;) {
+    if (rebuilt[u]) {
+      ++u;
+      continue;
+    }
+    // A run of kept rows whose old rows are consecutive too: one block.
+    const auto first0 = static_cast<std::size_t>(old_node_of_new[u]);
+    std::size_t end = u + 1;
+    while (end < n && !rebuilt[end] && static_cast<std::size_t>(old_node_of_new[end]) == first0 + (end - u))
+      ++end;
+    const std::uint32_t ob = old.offsets[first0], oe = old.offsets[first0 + (end - u)];
+    const std::uint32_t b = impl->offsets[u];
+    for (std::uint32_t k = ob; k < oe; ++k)
+      impl->targets[b + (k - ob)] = static_cast<std::uint32_t>(new_node_of_old[old.targets[k]]);
+    std::copy(old.lengths.begin() + ob, old.lengths.begin() + oe, impl->lengths.begin() + b);
+    if (sides) {
+      std::copy(old.depart_side.begin() + ob, old.depart_side.begin() + oe, impl->depart_side.begin() + b);
+      std::copy(old.arrive_side.begin() + ob, old.arrive_side.begin() + oe, impl->arrive_side.begin() + b);
+    }
+    u = end;
+  }
+}
+
 void recycle_adjacency(Roadmap::Impl& impl) {
   give_to_pool(std::move(impl.targets));
   give_to_pool(std::move(impl.lengths));
@@ -426,19 +453,10 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
   }
   const std::size_t entries = impl->offsets[n];
   size_adjacency(impl.get(), entries, true);
+  copy_kept_rows(old, new_node_of_old, old_node_of_new, row_changed, true, impl.get());
   for (std::size_t u = 0; u < n; ++u) {
+    if (!row_changed[u]) continue;
     const std::uint32_t b = impl->offsets[u];
-    if (!row_changed[u]) {
-      const std::uint32_t ob = old.offsets[static_cast<std::size_t>(old_node_of_new[u])];
-      const std::uint32_t len = impl->offsets[u + 1] - b;
-      for (std::uint32_t k = 0; k < len; ++k) {
-        impl->targets[b + k] = static_cast<std::uint32_t>(new_node_of_old[old.targets[ob + k]]);
-        impl->lengths[b + k] = old.lengths[ob + k];
-        impl->depart_side[b + k] = old.depart_side[ob + k];
-        impl->arrive_side[b + k] = old.arrive_side[ob + k];
-      }
-      continue;
-    }
     ++rep.rebuilt_rows;
     impl->rebuilt_rows.push_back(static_cast<std::uint32_t>(u));
     const Location& L = locs1[impl->node_location[u]];

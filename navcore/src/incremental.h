@@ -95,6 +95,13 @@ void carry_nodes(const Roadmap::Impl& old, const FreeSpace& fs1, const FreeSpace
 /// before when some fits (array_pool.h).
 void size_adjacency(Roadmap::Impl* impl, std::size_t entries, bool sides);
 
+/// Copies the rows that did not change (rebuilt[u] == 0) from `old` into the
+/// sized arrays of `impl` (targets renumbered; lengths, and the sides when
+/// `sides`, as they were), a run of consecutive nodes at a time.
+void copy_kept_rows(const Roadmap::Impl& old, const std::vector<std::int32_t>& new_node_of_old,
+                    const std::vector<std::int32_t>& old_node_of_new,
+                    const std::vector<std::uint8_t>& rebuilt, bool sides, Roadmap::Impl* impl);
+
 /// Gives the adjacency arrays of a roadmap being dropped (Roadmap's
 /// destructor) to the array pool, for the next size_adjacency.
 void recycle_adjacency(Roadmap::Impl& impl);

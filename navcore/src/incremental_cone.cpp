@@ -394,20 +394,14 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
   }
   const std::size_t entries = impl->offsets[n];
   size_adjacency(impl.get(), entries, false);
+  copy_kept_rows(old, new_node_of_old, old_node_of_new, dirty, false, impl.get());
   for (std::size_t u = 0; u < n; ++u) {
+    if (!dirty[u]) continue;
     const std::uint32_t b = impl->offsets[u];
-    if (dirty[u]) {
-      const auto& row = rows[u];
-      for (std::size_t k = 0; k < row.size(); ++k) {
-        impl->targets[b + k] = row[k];
-        impl->lengths[b + k] = world_distance(impl->node_point[u], impl->node_point[row[k]]);
-      }
-      continue;
-    }
-    const std::uint32_t ob = old.offsets[static_cast<std::size_t>(old_node_of_new[u])];
-    for (std::uint32_t k = 0; k < impl->offsets[u + 1] - b; ++k) {
-      impl->targets[b + k] = static_cast<std::uint32_t>(new_node_of_old[old.targets[ob + k]]);
-      impl->lengths[b + k] = old.lengths[ob + k];
+    const auto& row = rows[u];
+    for (std::size_t k = 0; k < row.size(); ++k) {
+      impl->targets[b + k] = row[k];
+      impl->lengths[b + k] = world_distance(impl->node_point[u], impl->node_point[row[k]]);
     }
   }
   finish_carried_roadmap(std::move(impl), std::move(space), t0, t_rows, rep, report, out);
