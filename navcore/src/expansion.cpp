@@ -403,7 +403,7 @@ bool triangle_meets_box(IPoint a, IPoint b, IPoint c, IPoint lo, IPoint hi) {
 // marked. A walk could also leave the triangulated hull; that is ruled out
 // up front.
 bool VisibilityMesh::mark_locations_seeing_box(const FreeSpace& fs, IPoint lo, IPoint hi,
-                                               std::vector<std::uint8_t>& out) const {
+                                               std::vector<std::uint8_t>& out, std::size_t max_steps) const {
   const auto locs = fs.locations();
   auto point = [&](std::uint32_t h) { return locs[tri_.triangles[h]].p; };
   // The outside of the hull is one region without boundary edges: free or
@@ -481,14 +481,22 @@ bool VisibilityMesh::mark_locations_seeing_box(const FreeSpace& fs, IPoint lo, I
   };
   // First in, first out: outwards from the box, so that a triangle's arc
   // has mostly grown to its final size before it is passed on.
+  std::vector<std::uint32_t> marked;  // undone when the search runs out of steps
   for (std::size_t next = 0; next < queue.size(); ++next) {
+    if (next == max_steps) {
+      for (std::uint32_t v : marked) out[v] = 0;
+      return false;
+    }
     const std::uint32_t t = queue[next];
     Slot& from = slots[t];
     from.queued = false;
     const Arc reach = from.reach;
     for (std::uint32_t k = 0; k < 3; ++k) {
       const std::uint32_t h = 3 * t + k;
-      out[tri_.triangles[h]] = 1;
+      if (!out[tri_.triangles[h]]) {
+        out[tri_.triangles[h]] = 1;
+        marked.push_back(tri_.triangles[h]);
+      }
       const std::uint32_t twin = tri_.twins[h];
       if (twin == kNoIndex || tri_.constrained[h] || !free_[twin / 3]) continue;
       Arc cut;

@@ -80,10 +80,11 @@ class VisibilityMesh {
   /// out[v] = 1 for them (out holds one entry per location; the others are
   /// left as they are). False, marking nothing, when it cannot tell (the box
   /// reaches outside the triangulated hull, or the outside of the hull is
-  /// free): the caller then treats every location as marked. Costs the
-  /// triangles near the sight lines through the box, not the whole mesh.
-  bool mark_locations_seeing_box(const FreeSpace& fs, IPoint lo, IPoint hi,
-                                 std::vector<std::uint8_t>& out) const;
+  /// free, or the search would take more than `max_steps` triangle steps):
+  /// the caller then treats every location as marked. Costs the triangles
+  /// near the sight lines through the box, not the whole mesh.
+  bool mark_locations_seeing_box(const FreeSpace& fs, IPoint lo, IPoint hi, std::vector<std::uint8_t>& out,
+                                 std::size_t max_steps = SIZE_MAX) const;
 
   /// Whether q, a point on no location and no boundary edge, lies in the
   /// blocked region (1) or not (0), read off the triangle containing it (exact

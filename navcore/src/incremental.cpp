@@ -185,11 +185,12 @@ std::size_t roadmap_memory_bytes(const Roadmap::Impl& impl) {
          impl.depart_side.capacity() + impl.arrive_side.capacity() + impl.cone_choice.capacity() * 4;
 }
 
-BoxSight::BoxSight(const FreeSpace& fs0, const FreeSpace& fs1, const std::vector<ChangeBox>& boxes) {
-  auto seeing = [](const FreeSpace& fs, const ChangeBox& box) {
+BoxSight::BoxSight(const FreeSpace& fs0, const FreeSpace& fs1, const std::vector<ChangeBox>& boxes,
+                   std::size_t max_steps) {
+  auto seeing = [&](const FreeSpace& fs, const ChangeBox& box) {
     std::vector<std::uint8_t> sees(fs.locations().size(), 0);
     if (fs.mesh() == nullptr ||
-        !fs.mesh()->mark_locations_seeing_box(fs, {box.x0, box.y0}, {box.x1, box.y1}, sees))
+        !fs.mesh()->mark_locations_seeing_box(fs, {box.x0, box.y0}, {box.x1, box.y1}, sees, max_steps))
       sees.assign(sees.size(), 1);
     return sees;
   };
@@ -329,8 +330,10 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
     }
     return false;
   };
-  // A node that sees no point of a box, now or before, has no edge touching it.
-  const BoxSight sight(fs0, fs1, boxes);
+  // A node that sees no point of a box, now or before, has no edge touching
+  // it. On open maps, where the search would reach far, looking from every
+  // node is cheaper: it is cut short there.
+  const BoxSight sight(fs0, fs1, boxes, std::max<std::size_t>(4096, n / 4));
   // The rows that may change: of the nodes that may see a box now (an edge
   // touching it may appear) or before (an old edge touching it may go), of
   // those in a padded box (looked at in full), and of the old neighbours of

@@ -61,7 +61,10 @@ bool segment_touches_box(IPoint a, IPoint b, const ChangeBox& box);
 /// in the box), so it is a sight line in both spaces or in neither.
 class BoxSight {
  public:
-  BoxSight(const FreeSpace& fs0, const FreeSpace& fs1, const std::vector<ChangeBox>& boxes);
+  /// `max_steps`: per box, give up (every location may see it) beyond that
+  /// many triangle steps of the search, where looking at every node is cheaper.
+  BoxSight(const FreeSpace& fs0, const FreeSpace& fs1, const std::vector<ChangeBox>& boxes,
+           std::size_t max_steps = SIZE_MAX);
   /// May the location loc1 of the new space, which was location loc0 of the
   /// old one (kNoIndex for a new location), see box b in either space?
   bool may_see(std::size_t b, std::uint32_t loc1, std::uint32_t loc0) const {

@@ -216,8 +216,10 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
   std::vector<std::uint8_t> how(n, kCarried);
   const RegionTest region(frame, kind);
   // A node seeing a box in neither space has no competitor, old or new,
-  // whose segment touches it: the box changes none of its choices.
-  const BoxSight sight(*old.space, fs1, boxes);
+  // whose segment touches it: the box changes none of its choices. The
+  // search is cut short where it would reach far (open maps, where the
+  // region tests below are cheaper).
+  const BoxSight sight(*old.space, fs1, boxes, std::max<std::size_t>(4096, n / 4));
   auto work = [&](unsigned t, unsigned stride) {
     ConeChooser chooser(fs1, impl->location_node, frame, kind);
     VisibilityMesh::Scratch mesh_scratch;

@@ -132,6 +132,13 @@ void check_box_sight(NavWorld& world, std::mt19937& rng, double lo, double hi, c
     std::vector<std::uint8_t> marked(locs.size(), 0);
     if (!fs.mesh()->mark_locations_seeing_box(fs, box_lo, box_hi, marked)) continue;
     ++*told;
+    // Cut short, the search marks nothing (or finished within the steps).
+    std::vector<std::uint8_t> short_marked(locs.size(), 0);
+    if (fs.mesh()->mark_locations_seeing_box(fs, box_lo, box_hi, short_marked, 3)) {
+      EXPECT_EQ(short_marked, marked) << what;
+    } else {
+      EXPECT_EQ(std::count(short_marked.begin(), short_marked.end(), 1), 0) << what;
+    }
     if (std::count(marked.begin(), marked.end(), 1) < static_cast<std::ptrdiff_t>(locs.size())) ++*selective;
     std::vector<IPoint> samples = {box_lo, box_hi, {box_lo.x, box_hi.y}, {box_hi.x, box_lo.y}};
     std::uniform_real_distribution<double> tx(a.x, b.x), ty(a.y, b.y);
