@@ -252,6 +252,8 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
       }
       const std::uint32_t old_loc = old.node_location[static_cast<std::size_t>(u0)];
       for (std::size_t b = 0; b < boxes.size(); ++b) {
+        // (A node in the box sees it: its free triangles meet the box.)
+        if (!sight.may_see(b, loc, old_loc)) continue;
         const ChangeBox& box = boxes[b];
         const ApexView view = view_from(L.p, box);
         if (view.holds_apex) {
@@ -259,7 +261,6 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
           any = true;
           break;
         }
-        if (!sight.may_see(b, loc, old_loc)) continue;
         if (RegionTest::behind_hull(L, view)) continue;
         // The cones the box's closed arc of directions may meet: from the
         // one before its right ray's (which it may touch on the boundary) to
