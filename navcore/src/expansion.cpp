@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
+#include <unordered_map>
 
 #include "visibility.h"
 
@@ -297,12 +299,238 @@ void VisibilityMesh::visible_nodes_from_vertex(const FreeSpace& fs, std::uint32_
                                                Scratch& scratch, std::vector<std::uint32_t>& out) const {
   const auto locs = fs.locations();
   CollectNodes collect{locs, out};
-  expand<false>(fs, locs[v].p, scratch, collect, cone);
+  expand<false>(fs, locs[v].p, scratch, collect, cone, v);
+}
+
+void VisibilityMesh::visible_nodes_best_first_from_vertex(const FreeSpace& fs, std::uint32_t v,
+                                                          Scratch& scratch, WindowVisitor& visitor) const {
+  expand<true>(fs, fs.locations()[v].p, scratch, visitor, nullptr, v);
+}
+
+namespace {
+
+// A closed arc of directions, counter-clockwise from `right` to `left`,
+// under 180 degrees (right == left: one direction), or every direction.
+struct Arc {
+  bool full = true;
+  IPoint right, left;
+};
+
+// d in the closed arc from r counter-clockwise to l (under 180 degrees).
+bool in_closed_arc(IPoint d, IPoint r, IPoint l) {
+  const int sr = cross_sign(r, d), sl = cross_sign(d, l);
+  return (sr > 0 || (sr == 0 && dot(r.x, r.y, d.x, d.y) > 0)) &&
+         (sl > 0 || (sl == 0 && dot(d.x, d.y, l.x, l.y) > 0));
+}
+
+bool arc_contains(const Arc& outer, const Arc& inner) {
+  if (outer.full) return true;
+  if (inner.full) return false;
+  return in_closed_arc(inner.right, outer.right, outer.left) &&
+         in_closed_arc(inner.left, outer.right, outer.left);
+}
+
+// The intersection of two arcs (one piece: each is under 180 degrees, or
+// full); false when empty. Closed arcs meet iff one starts inside the other.
+bool intersect_arcs(const Arc& a, const Arc& b, Arc* out) {
+  if (a.full || b.full) {
+    *out = a.full ? b : a;
+    return true;
+  }
+  const bool b_starts_in_a = in_closed_arc(b.right, a.right, a.left);
+  if (!b_starts_in_a && !in_closed_arc(a.right, b.right, b.left)) return false;
+  out->full = false;
+  out->right = b_starts_in_a ? b.right : a.right;
+  out->left = in_closed_arc(a.left, b.right, b.left) ? a.left : b.left;
+  return true;
+}
+
+// The directions of the vectors from points of the closed box [lo, hi] to
+// points of the convex hull of `pts` (a point, a segment, a triangle): the
+// arc spanned by the corner differences when they lie in an open half-plane
+// (their convex hull, the Minkowski difference, then misses the origin),
+// else every direction.
+Arc directions_from_box(IPoint lo, IPoint hi, std::initializer_list<IPoint> pts) {
+  const IPoint corners[4] = {lo, {hi.x, lo.y}, hi, {lo.x, hi.y}};
+  IPoint v[12];
+  int count = 0;
+  for (const IPoint& t : pts) {
+    for (const IPoint& q : corners) v[count++] = sub(t, q);
+  }
+  Arc arc;
+  arc.right = arc.left = v[0];
+  for (int k = 0; k < count; ++k) {
+    const IPoint d = v[k];
+    if (d.x == 0 && d.y == 0) return Arc{};
+    if (cross_sign(arc.right, d) < 0) arc.right = d;
+    if (cross_sign(d, arc.left) < 0) arc.left = d;
+  }
+  // The running extremes are right only when everything lies strictly
+  // within half a turn of them: check, and give up to the full circle.
+  if (cross_sign(arc.right, arc.left) <= 0) return Arc{};
+  for (int k = 0; k < count; ++k) {
+    if (cross_sign(arc.right, v[k]) < 0 || cross_sign(v[k], arc.left) < 0) return Arc{};
+  }
+  arc.full = false;
+  return arc;
+}
+
+// The closed triangle abc (counter-clockwise) meets the closed box [lo, hi]:
+// no separating axis among the box's and the triangle's edge normals.
+bool triangle_meets_box(IPoint a, IPoint b, IPoint c, IPoint lo, IPoint hi) {
+  if (std::max({a.x, b.x, c.x}) < lo.x || std::min({a.x, b.x, c.x}) > hi.x ||
+      std::max({a.y, b.y, c.y}) < lo.y || std::min({a.y, b.y, c.y}) > hi.y)
+    return false;
+  const IPoint corners[4] = {lo, {hi.x, lo.y}, hi, {lo.x, hi.y}};
+  const IPoint t[3] = {a, b, c};
+  for (int e = 0; e < 3; ++e) {
+    bool all_outside = true;
+    for (const IPoint& q : corners) all_outside = all_outside && orient(t[e], t[(e + 1) % 3], q) < 0;
+    if (all_outside) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+// Why this is a superset. Let the open segment from x (in the box) to a
+// location u be clear and leave x in a free direction d. Each of its points
+// lies in a closed free triangle, and walking along it from x to u it passes
+// from one triangle to the next either across the interior of an edge, which
+// is then no boundary edge (it is crossed), or at a vertex v. At a vertex
+// whose location has one wedge, the free triangles around v form one fan
+// joined by non-boundary edges, all through v: the walk can be taken as
+// crossing those edges (at v). Only at a vertex with several wedges (a pinch)
+// does it jump between triangles sharing just v. The first triangle meets
+// the box, the last has u as a vertex, and d is a direction from a point of
+// the box to every edge crossed and every vertex jumped through. The search
+// below spreads over free triangles from those meeting the box, across
+// non-boundary edges and through pinch vertices, keeping per triangle an arc
+// that holds, for every such walk reaching it, the walk's direction (the arc
+// it came with, cut down to the directions from the box to the edge or the
+// vertex passed; arcs reaching a triangle twice are joined into the least
+// arc holding both inside the triangle's own arc of directions from the
+// box). So every triangle of the walk is reached with d in its arc, and u is
+// marked. A walk could also leave the triangulated hull; that is ruled out
+// up front.
+bool VisibilityMesh::mark_locations_seeing_box(const FreeSpace& fs, IPoint lo, IPoint hi,
+                                               std::vector<std::uint8_t>& out, std::size_t max_steps) const {
+  const auto locs = fs.locations();
+  auto point = [&](std::uint32_t h) { return locs[tri_.triangles[h]].p; };
+  // The outside of the hull is one region without boundary edges: free or
+  // not as seen across any hull edge.
+  if (hull_half_edges_.empty()) return false;
+  {
+    const std::uint32_t h = hull_half_edges_[0];
+    const bool outside_free = tri_.constrained[h] ? !free_[h / 3] : free_[h / 3] != 0;
+    if (outside_free) return false;
+  }
+  if (!exact_as_double(lo) || !exact_as_double(hi)) return false;
+  // The triangles meeting the box: spread from one holding a box corner
+  // across every edge (the box is convex, so they are edge-connected).
+  const TriangleLocation where = locate_point(tri_, to_world(lo), hint_for(lo));
+  if (where.kind == TriangleLocation::Kind::outside) return false;
+  struct Slot {
+    Arc reach;             // holds the directions of the walks that reached it
+    bool reached = false;  // reach is set
+    bool queued = false;
+  };
+  std::unordered_map<std::uint32_t, Slot> slots;
+  std::vector<std::uint32_t> queue, meeting{where.triangle};
+  slots[where.triangle];
+  const IPoint corners[4] = {lo, {hi.x, lo.y}, hi, {lo.x, hi.y}};
+  for (std::size_t i = 0; i < meeting.size(); ++i) {
+    const std::uint32_t t = meeting[i];
+    for (std::uint32_t k = 0; k < 3; ++k) {
+      const std::uint32_t twin = tri_.twins[3 * t + k];
+      if (twin == kNoIndex) {
+        // A box corner beyond this hull edge: the box reaches outside the hull.
+        for (const IPoint& q : corners) {
+          if (orient(point(3 * t + k), point(next_half_edge(3 * t + k)), q) < 0) return false;
+        }
+        continue;
+      }
+      const std::uint32_t n = twin / 3;
+      if (slots.count(n) || !triangle_meets_box(point(3 * n), point(3 * n + 1), point(3 * n + 2), lo, hi))
+        continue;
+      slots[n];
+      meeting.push_back(n);
+    }
+  }
+  for (std::uint32_t t : meeting) {
+    Slot& s = slots[t];
+    s.reached = true;  // reach: every direction
+    if (!free_[t]) continue;
+    s.queued = true;
+    queue.push_back(t);
+  }
+  // A walk with directions `cut` enters free triangle n.
+  auto arrive = [&](std::uint32_t n, const Arc& cut) {
+    Slot& to = slots[n];  // (references into an unordered_map survive its growth)
+    if (to.reached && arc_contains(to.reach, cut)) return;
+    if (!to.reached) {
+      to.reach = cut;
+    } else if (to.reach.full || cut.full) {
+      to.reach = Arc{};
+    } else {
+      // Both arcs lie in the triangle's own arc: when it is under half a
+      // turn, the least arc holding both runs from the earlier start to the
+      // later end.
+      const Arc own = directions_from_box(lo, hi, {point(3 * n), point(3 * n + 1), point(3 * n + 2)});
+      if (own.full) {
+        to.reach = Arc{};
+      } else {
+        if (cross_sign(cut.right, to.reach.right) > 0) to.reach.right = cut.right;
+        if (cross_sign(to.reach.left, cut.left) > 0) to.reach.left = cut.left;
+      }
+    }
+    to.reached = true;
+    if (!to.queued) {
+      to.queued = true;
+      queue.push_back(n);
+    }
+  };
+  // First in, first out: outwards from the box, so that a triangle's arc
+  // has mostly grown to its final size before it is passed on.
+  std::vector<std::uint32_t> marked;  // undone when the search runs out of steps
+  for (std::size_t next = 0; next < queue.size(); ++next) {
+    if (next == max_steps) {
+      for (std::uint32_t v : marked) out[v] = 0;
+      return false;
+    }
+    const std::uint32_t t = queue[next];
+    Slot& from = slots[t];
+    from.queued = false;
+    const Arc reach = from.reach;
+    for (std::uint32_t k = 0; k < 3; ++k) {
+      const std::uint32_t h = 3 * t + k;
+      if (!out[tri_.triangles[h]]) {
+        out[tri_.triangles[h]] = 1;
+        marked.push_back(tri_.triangles[h]);
+      }
+      const std::uint32_t twin = tri_.twins[h];
+      if (twin == kNoIndex || tri_.constrained[h] || !free_[twin / 3]) continue;
+      Arc cut;
+      if (intersect_arcs(reach, directions_from_box(lo, hi, {point(h), point(next_half_edge(h))}), &cut))
+        arrive(twin / 3, cut);
+    }
+    for (std::uint32_t k = 0; k < 3; ++k) {
+      const std::uint32_t v = tri_.triangles[3 * t + k];
+      if (locs[v].wedge_count == 1) continue;  // not a pinch: its fan is crossed edge by edge
+      Arc cut;
+      if (!intersect_arcs(reach, directions_from_box(lo, hi, {locs[v].p}), &cut)) continue;
+      for (std::uint32_t j = vertex_offsets_[v]; j < vertex_offsets_[v + 1]; ++j) {
+        const std::uint32_t n = vertex_triangles_[j] / 3;
+        if (n != t && free_[n]) arrive(n, cut);
+      }
+    }
+  }
+  return true;
 }
 
 template <bool kBestFirst, class Visitor>
 void VisibilityMesh::expand(const FreeSpace& fs, IPoint q, Scratch& scratch, Visitor& visitor,
-                            const Cone* cone) const {
+                            const Cone* cone, std::uint32_t at_vertex) const {
   const auto locs = fs.locations();
   if (scratch.stamp.size() < locs.size()) scratch.stamp.assign(locs.size(), 0);
   if (++scratch.current == 0) {
@@ -369,7 +597,15 @@ void VisibilityMesh::expand(const FreeSpace& fs, IPoint q, Scratch& scratch, Vis
     push({twin, sub(locs[vertex(h)].p, q), sub(locs[vertex(next_half_edge(h))].p, q)});
   };
 
-  const TriangleLocation where = locate_point(tri_, to_world(q), hint_for(q));
+  // The mesh's vertices are the locations, in order: a location's point is
+  // its own vertex, which point location would walk to.
+  TriangleLocation where;
+  if (at_vertex != kNoIndex && vertex_offsets_[at_vertex] < vertex_offsets_[at_vertex + 1]) {
+    where.kind = TriangleLocation::Kind::on_vertex;
+    where.vertex = at_vertex;
+  } else {
+    where = locate_point(tri_, to_world(q), hint_for(q));
+  }
   switch (where.kind) {
     case TriangleLocation::Kind::inside: {
       const std::uint32_t t = where.triangle;

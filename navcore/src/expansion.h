@@ -84,6 +84,20 @@ class VisibilityMesh {
   /// beyond its lower bound. False (nothing done) when q is beyond 2^53.
   bool visible_nodes_best_first(const FreeSpace& fs, IPoint q, Scratch& scratch,
                                 WindowVisitor& visitor) const;
+  /// The same from location `v` (a vertex of the mesh: no point location).
+  void visible_nodes_best_first_from_vertex(const FreeSpace& fs, std::uint32_t v, Scratch& scratch,
+                                            WindowVisitor& visitor) const;
+
+  /// A superset of the locations that see a point of the closed box [lo, hi]
+  /// along a clear open segment (the box's own corners count too): sets
+  /// out[v] = 1 for them (out holds one entry per location; the others are
+  /// left as they are). False, marking nothing, when it cannot tell (the box
+  /// reaches outside the triangulated hull, or the outside of the hull is
+  /// free, or the search would take more than `max_steps` triangle steps):
+  /// the caller then treats every location as marked. Costs the triangles
+  /// near the sight lines through the box, not the whole mesh.
+  bool mark_locations_seeing_box(const FreeSpace& fs, IPoint lo, IPoint hi, std::vector<std::uint8_t>& out,
+                                 std::size_t max_steps = SIZE_MAX) const;
 
   /// Whether q, a point on no location and no boundary edge, lies in the
   /// blocked region (1) or not (0), read off the triangle containing it (exact
@@ -126,9 +140,11 @@ class VisibilityMesh {
   // it while each one lets the ray pass and no boundary edge is crossed.
   // With `cone`, every window is cut down to it and only vertices strictly
   // inside it are reported directly (depth-first expansion only).
+  // `at_vertex`: q is that location's point (a mesh vertex), so the walk
+  // that locates q is skipped; kNoIndex: q is located.
   template <bool kBestFirst, class Visitor>
-  void expand(const FreeSpace& fs, IPoint q, Scratch& scratch, Visitor& visitor,
-              const Cone* cone = nullptr) const;
+  void expand(const FreeSpace& fs, IPoint q, Scratch& scratch, Visitor& visitor, const Cone* cone = nullptr,
+              std::uint32_t at_vertex = kNoIndex) const;
 
   template <class Report>
   void walk_ray(const FreeSpace& fs, IPoint q, std::uint32_t v, Report&& report) const;

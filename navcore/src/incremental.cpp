@@ -6,6 +6,7 @@
 #include <chrono>
 #include <thread>
 
+#include "array_pool.h"
 #include "expansion.h"
 #include "visibility.h"
 
@@ -95,6 +96,24 @@ std::vector<ChangeBox> merge_boxes(std::vector<ChangeBox> boxes) {
     }
     boxes.swap(out);
   }
+  // Two clusters close together (an obstacle's old and new place after a
+  // move): one box around both costs one look per node instead of two, and
+  // is not much bigger (its half-perimeter at most twice theirs together).
+  // Any boxes covering the changed items are correct; this only trades.
+  auto half_perimeter = [](const ChangeBox& b) { return (b.x1 - b.x0) + (b.y1 - b.y0); };
+  for (bool joined = true; joined && boxes.size() > 1;) {
+    joined = false;
+    for (std::size_t i = 0; i < boxes.size() && !joined; ++i) {
+      for (std::size_t j = i + 1; j < boxes.size() && !joined; ++j) {
+        ChangeBox both = boxes[i];
+        both.add(boxes[j]);
+        if (half_perimeter(both) / 2 > half_perimeter(boxes[i]) + half_perimeter(boxes[j])) continue;
+        boxes[i] = both;
+        boxes.erase(boxes.begin() + static_cast<std::ptrdiff_t>(j));
+        joined = true;
+      }
+    }
+  }
   // Many far-apart clusters: one box is cheaper than many cones.
   if (boxes.size() > 16) {
     ChangeBox all = boxes[0];
@@ -117,11 +136,68 @@ bool segment_touches_box(IPoint a, IPoint b, const ChangeBox& box) {
   return !((s1 > 0 && s2 > 0 && s3 > 0 && s4 > 0) || (s1 < 0 && s2 < 0 && s3 < 0 && s4 < 0));
 }
 
+void size_adjacency(Roadmap::Impl* impl, std::size_t entries, bool sides) {
+  resize_from_pool(impl->targets, entries);
+  resize_from_pool(impl->lengths, entries);
+  if (!sides) return;
+  resize_from_pool(impl->depart_side, entries);
+  resize_from_pool(impl->arrive_side, entries);
+}
+
+void copy_kept_rows(const Roadmap::Impl& old, const std::vector<std::int32_t>& new_node_of_old,
+                    const std::vector<std::int32_t>& old_node_of_new,
+                    const std::vector<std::uint8_t>& rebuilt, bool sides, Roadmap::Impl* impl) {
+  const std::size_t n = old_node_of_new.size();
+  for (std::size_t u = 0; u < n;) {
+    if (rebuilt[u]) {
+      ++u;
+      continue;
+    }
+    // A run of kept rows whose old rows are consecutive too: one block.
+    const auto first0 = static_cast<std::size_t>(old_node_of_new[u]);
+    std::size_t end = u + 1;
+    while (end < n && !rebuilt[end] && static_cast<std::size_t>(old_node_of_new[end]) == first0 + (end - u))
+      ++end;
+    const std::uint32_t ob = old.offsets[first0], oe = old.offsets[first0 + (end - u)];
+    const std::uint32_t b = impl->offsets[u];
+    for (std::uint32_t k = ob; k < oe; ++k)
+      impl->targets[b + (k - ob)] = static_cast<std::uint32_t>(new_node_of_old[old.targets[k]]);
+    std::copy(old.lengths.begin() + ob, old.lengths.begin() + oe, impl->lengths.begin() + b);
+    if (sides) {
+      std::copy(old.depart_side.begin() + ob, old.depart_side.begin() + oe, impl->depart_side.begin() + b);
+      std::copy(old.arrive_side.begin() + ob, old.arrive_side.begin() + oe, impl->arrive_side.begin() + b);
+    }
+    u = end;
+  }
+}
+
+void recycle_adjacency(Roadmap::Impl& impl) {
+  give_to_pool(std::move(impl.targets));
+  give_to_pool(std::move(impl.lengths));
+  give_to_pool(std::move(impl.depart_side));
+  give_to_pool(std::move(impl.arrive_side));
+}
+
 std::size_t roadmap_memory_bytes(const Roadmap::Impl& impl) {
   return impl.space->memory_bytes() + impl.offsets.capacity() * 4 + impl.targets.capacity() * 4 +
          impl.lengths.capacity() * 8 + impl.node_location.capacity() * 4 + impl.location_node.capacity() * 4 +
          impl.node_point.capacity() * sizeof(IPoint) + impl.node_world.capacity() * sizeof(Vec2) +
          impl.depart_side.capacity() + impl.arrive_side.capacity() + impl.cone_choice.capacity() * 4;
+}
+
+BoxSight::BoxSight(const FreeSpace& fs0, const FreeSpace& fs1, const std::vector<ChangeBox>& boxes,
+                   std::size_t max_steps) {
+  auto seeing = [&](const FreeSpace& fs, const ChangeBox& box) {
+    std::vector<std::uint8_t> sees(fs.locations().size(), 0);
+    if (fs.mesh() == nullptr ||
+        !fs.mesh()->mark_locations_seeing_box(fs, {box.x0, box.y0}, {box.x1, box.y1}, sees, max_steps))
+      sees.assign(sees.size(), 1);
+    return sees;
+  };
+  for (const ChangeBox& box : boxes) {
+    now_.push_back(seeing(fs1, box));
+    if (boxes.size() > 1) before_.push_back(seeing(fs0, box));
+  }
 }
 
 FreeSpaceDiff diff_free_spaces(const FreeSpace& fs0, const FreeSpace& fs1) {
@@ -254,13 +330,36 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
     }
     return false;
   };
+  // A node that sees no point of a box, now or before, has no edge touching
+  // it. On open maps, where the search would reach far, looking from every
+  // node is cheaper: it is cut short there.
+  const BoxSight sight(fs0, fs1, boxes, std::max<std::size_t>(4096, n / 4));
+  // The rows that may change: of the nodes that may see a box now (an edge
+  // touching it may appear) or before (an old edge touching it may go), of
+  // those in a padded box (looked at in full), and of the old neighbours of
+  // removed nodes. Every other row is the old one.
+  std::vector<std::uint8_t> may_change(n, 0);
+  for (std::size_t u = 0; u < n; ++u) {
+    const std::int32_t u0 = old_node_of_new[u];
+    if (u0 < 0) continue;  // a new node: its row is built in full anyway
+    const std::uint32_t loc = impl->node_location[u];
+    const std::uint32_t old_loc = old.node_location[static_cast<std::size_t>(u0)];
+    for (std::size_t b = 0; b < boxes.size() && !may_change[u]; ++b) {
+      may_change[u] = sight.may_see(b, loc, old_loc) || boxes[b].padded(1).contains(locs1[loc].p);
+    }
+  }
+  for (std::size_t v0 = 0; v0 < new_node_of_old.size(); ++v0) {
+    if (new_node_of_old[v0] >= 0) continue;
+    for (std::uint32_t k = old.offsets[v0]; k < old.offsets[v0 + 1]; ++k) {
+      const std::int32_t w = new_node_of_old[old.targets[k]];
+      if (w >= 0) may_change[static_cast<std::size_t>(w)] = 1;
+    }
+  }
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
   threads = std::min<unsigned>(threads, static_cast<unsigned>(std::max<std::size_t>(1, n / 256)));
   auto work = [&](unsigned t) {
     VisibilityMesh::Scratch scratch;
-    std::vector<std::uint32_t> seen;
-    std::vector<std::uint32_t> in_row(locs1.size(), 0);  // stamps: location already in the row
-    std::uint32_t stamp = 0;
+    std::vector<std::uint32_t> seen, found;
     for (std::size_t u = t; u < n; u += threads) {
       const std::uint32_t loc = impl->node_location[u];
       const IPoint p = locs1[loc].p;
@@ -275,35 +374,44 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
         row_changed[u] = 1;
         continue;
       }
-      ++stamp;
-      bool changed = false;
-      for (std::uint32_t k = old.offsets[static_cast<std::size_t>(u0)];
-           k < old.offsets[static_cast<std::size_t>(u0) + 1]; ++k) {
+      if (!may_change[u]) continue;
+      const std::uint32_t old_begin = old.offsets[static_cast<std::size_t>(u0)];
+      const std::uint32_t old_end = old.offsets[static_cast<std::size_t>(u0) + 1];
+      // An old edge stays when its other end is unchanged and its segment
+      // misses every box; the others are decided afresh (an edge to a
+      // changed node by that node's own row, the rest below).
+      auto stays = [&](std::uint32_t k) {
         const std::int32_t v1 = new_node_of_old[old.targets[k]];
-        if (v1 < 0 || touches_a_box(p, impl->node_point[static_cast<std::size_t>(v1)])) {
-          changed = true;  // decided afresh below (a changed end: by that node's own row)
-          continue;
-        }
-        row.push_back(static_cast<std::uint32_t>(v1));
-        in_row[impl->node_location[static_cast<std::size_t>(v1)]] = stamp;
-      }
-      for (const ChangeBox& box : boxes) {
-        const ChangeBox around = box.padded(1);
+        return v1 >= 0 && !touches_a_box(p, impl->node_point[static_cast<std::size_t>(v1)]);
+      };
+      bool changed = false;
+      for (std::uint32_t k = old_begin; k < old_end && !changed; ++k) changed = !stays(k);
+      // The edges to unchanged nodes whose segments touch a box, found by
+      // looking towards the boxes. A tangent unchanged node seen along a
+      // segment that misses every box was an old edge, and stays above.
+      found.clear();
+      for (std::size_t b = 0; b < boxes.size(); ++b) {
+        const ChangeBox around = boxes[b].padded(1);
         const bool inside = around.contains(p);
+        if (!inside && !sight.may_see(b, loc, kNoIndex)) continue;
         const VisibilityMesh::Cone cone = inside ? VisibilityMesh::Cone{} : cone_towards(p, around);
         if (!inside && !cone_meets_tangent_ranges(fs1, loc, cone)) continue;
         seen.clear();
         mesh.visible_nodes_from_vertex(fs1, loc, inside ? nullptr : &cone, scratch, seen);
         for (std::uint32_t w : seen) {
-          if (in_row[w] == stamp || !loc1_unchanged[w] || !tangent(loc, w)) continue;
-          in_row[w] = stamp;
-          row.push_back(static_cast<std::uint32_t>(impl->location_node[w]));
-          changed = true;
+          if (!loc1_unchanged[w] || !touches_a_box(p, locs1[w].p) || !tangent(loc, w)) continue;
+          found.push_back(static_cast<std::uint32_t>(impl->location_node[w]));
         }
         if (inside) break;  // a full expansion saw every box
       }
-      row_changed[u] = changed ? 1 : 0;
-      if (!changed) std::vector<std::uint32_t>().swap(row);
+      if (found.empty() && !changed) continue;
+      row_changed[u] = 1;
+      for (std::uint32_t k = old_begin; k < old_end; ++k) {
+        if (stays(k)) row.push_back(static_cast<std::uint32_t>(new_node_of_old[old.targets[k]]));
+      }
+      // Seen towards two boxes: once in the row.
+      std::sort(found.begin(), found.end());
+      row.insert(row.end(), found.begin(), std::unique(found.begin(), found.end()));
     }
   };
   if (threads == 1) {
@@ -347,24 +455,13 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
     impl->offsets[u + 1] = impl->offsets[u] + static_cast<std::uint32_t>(len);
   }
   const std::size_t entries = impl->offsets[n];
-  impl->targets.resize(entries);
-  impl->lengths.resize(entries);
-  impl->depart_side.resize(entries);
-  impl->arrive_side.resize(entries);
+  size_adjacency(impl.get(), entries, true);
+  copy_kept_rows(old, new_node_of_old, old_node_of_new, row_changed, true, impl.get());
   for (std::size_t u = 0; u < n; ++u) {
+    if (!row_changed[u]) continue;
     const std::uint32_t b = impl->offsets[u];
-    if (!row_changed[u]) {
-      const std::uint32_t ob = old.offsets[static_cast<std::size_t>(old_node_of_new[u])];
-      const std::uint32_t len = impl->offsets[u + 1] - b;
-      for (std::uint32_t k = 0; k < len; ++k) {
-        impl->targets[b + k] = static_cast<std::uint32_t>(new_node_of_old[old.targets[ob + k]]);
-        impl->lengths[b + k] = old.lengths[ob + k];
-        impl->depart_side[b + k] = old.depart_side[ob + k];
-        impl->arrive_side[b + k] = old.arrive_side[ob + k];
-      }
-      continue;
-    }
     ++rep.rebuilt_rows;
+    impl->rebuilt_rows.push_back(static_cast<std::uint32_t>(u));
     const Location& L = locs1[impl->node_location[u]];
     auto& row = rows[u];
     order_adjacency_row(L, impl->node_point, row);

@@ -25,6 +25,7 @@
 #include <memory>
 #include <vector>
 
+#include "navcore/delaunay.h"
 #include "roadmap_impl.h"
 
 namespace navcore::detail {
@@ -54,6 +55,30 @@ bool segment_touches_box(IPoint a, IPoint b, const ChangeBox& box);
 /// their one bounding box (free_space_patch.cpp).
 std::vector<ChangeBox> merge_overlapping_boxes(std::vector<ChangeBox> boxes);
 
+/// Per change box, which nodes may see a point of it along a sight line, in
+/// the new space or in the old one (a superset, by
+/// VisibilityMesh::mark_locations_seeing_box; every location where a mesh
+/// cannot tell). A node seeing a box in neither space has no edge, and no
+/// cone competitor, whose segment touches it. With a single box the old
+/// space need not be searched: the open segment from a node to the first
+/// point of the box on a sight line touches no changed item (they all lie
+/// in the box), so it is a sight line in both spaces or in neither.
+class BoxSight {
+ public:
+  /// `max_steps`: per box, give up (every location may see it) beyond that
+  /// many triangle steps of the search, where looking at every node is cheaper.
+  BoxSight(const FreeSpace& fs0, const FreeSpace& fs1, const std::vector<ChangeBox>& boxes,
+           std::size_t max_steps = SIZE_MAX);
+  /// May the location loc1 of the new space, which was location loc0 of the
+  /// old one (kNoIndex for a new location), see box b in either space?
+  bool may_see(std::size_t b, std::uint32_t loc1, std::uint32_t loc0) const {
+    return now_[b][loc1] || (loc0 != kNoIndex && !before_.empty() && before_[b][loc0]);
+  }
+
+ private:
+  std::vector<std::vector<std::uint8_t>> now_, before_;
+};
+
 /// What differs between an old and a new free space: the locations matched
 /// (same point, same wedges), and the changed items (the other locations,
 /// with their incident boundary edges) grouped into disjoint closed boxes.
@@ -71,6 +96,22 @@ FreeSpaceDiff diff_free_spaces(const FreeSpace& fs0, const FreeSpace& fs1);
 void carry_nodes(const Roadmap::Impl& old, const FreeSpace& fs1, const FreeSpaceDiff& diff,
                  std::uint64_t world_version, Roadmap::Impl* impl, std::vector<std::int32_t>* new_node_of_old,
                  std::vector<std::int32_t>* old_node_of_new);
+
+/// Sizes the carried roadmap's adjacency arrays (targets, lengths, and the
+/// side arrays when `sides`) to `entries`, in memory of a roadmap dropped
+/// before when some fits (array_pool.h).
+void size_adjacency(Roadmap::Impl* impl, std::size_t entries, bool sides);
+
+/// Copies the rows that did not change (rebuilt[u] == 0) from `old` into the
+/// sized arrays of `impl` (targets renumbered; lengths, and the sides when
+/// `sides`, as they were), a run of consecutive nodes at a time.
+void copy_kept_rows(const Roadmap::Impl& old, const std::vector<std::int32_t>& new_node_of_old,
+                    const std::vector<std::int32_t>& old_node_of_new,
+                    const std::vector<std::uint8_t>& rebuilt, bool sides, Roadmap::Impl* impl);
+
+/// Gives the adjacency arrays of a roadmap being dropped (Roadmap's
+/// destructor) to the array pool, for the next size_adjacency.
+void recycle_adjacency(Roadmap::Impl& impl);
 
 /// The bytes a roadmap holds (as build_roadmap counts them).
 std::size_t roadmap_memory_bytes(const Roadmap::Impl& impl);

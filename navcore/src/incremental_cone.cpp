@@ -215,6 +215,11 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
   choice.assign(n * m, kNoConeNeighbor);
   std::vector<std::uint8_t> how(n, kCarried);
   const RegionTest region(frame, kind);
+  // A node seeing a box in neither space has no competitor, old or new,
+  // whose segment touches it: the box changes none of its choices. The
+  // search is cut short where it would reach far (open maps, where the
+  // region tests below are cheaper).
+  const BoxSight sight(*old.space, fs1, boxes, std::max<std::size_t>(4096, n / 4));
   auto work = [&](unsigned t, unsigned stride) {
     ConeChooser chooser(fs1, impl->location_node, frame, kind);
     VisibilityMesh::Scratch mesh_scratch;
@@ -245,7 +250,11 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
         mode[c] = gone ? kSearch : kUntouched;
         any = any || gone;
       }
-      for (const ChangeBox& box : boxes) {
+      const std::uint32_t old_loc = old.node_location[static_cast<std::size_t>(u0)];
+      for (std::size_t b = 0; b < boxes.size(); ++b) {
+        // (A node in the box sees it: its free triangles meet the box.)
+        if (!sight.may_see(b, loc, old_loc)) continue;
+        const ChangeBox& box = boxes[b];
         const ApexView view = view_from(L.p, box);
         if (view.holds_apex) {
           std::fill(mode.begin(), mode.end(), kSearch);
@@ -370,6 +379,7 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
     std::size_t len;
     if (dirty[u]) {
       ++rep.rebuilt_rows;
+      impl->rebuilt_rows.push_back(static_cast<std::uint32_t>(u));
       auto& row = rows[u];
       for (std::size_t c = 0; c < m; ++c) {
         if (choice[u * m + c] != kNoConeNeighbor) row.push_back(choice[u * m + c]);
@@ -386,22 +396,15 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
     impl->offsets[u + 1] = impl->offsets[u] + static_cast<std::uint32_t>(len);
   }
   const std::size_t entries = impl->offsets[n];
-  impl->targets.resize(entries);
-  impl->lengths.resize(entries);
+  size_adjacency(impl.get(), entries, false);
+  copy_kept_rows(old, new_node_of_old, old_node_of_new, dirty, false, impl.get());
   for (std::size_t u = 0; u < n; ++u) {
+    if (!dirty[u]) continue;
     const std::uint32_t b = impl->offsets[u];
-    if (dirty[u]) {
-      const auto& row = rows[u];
-      for (std::size_t k = 0; k < row.size(); ++k) {
-        impl->targets[b + k] = row[k];
-        impl->lengths[b + k] = world_distance(impl->node_point[u], impl->node_point[row[k]]);
-      }
-      continue;
-    }
-    const std::uint32_t ob = old.offsets[static_cast<std::size_t>(old_node_of_new[u])];
-    for (std::uint32_t k = 0; k < impl->offsets[u + 1] - b; ++k) {
-      impl->targets[b + k] = static_cast<std::uint32_t>(new_node_of_old[old.targets[ob + k]]);
-      impl->lengths[b + k] = old.lengths[ob + k];
+    const auto& row = rows[u];
+    for (std::size_t k = 0; k < row.size(); ++k) {
+      impl->targets[b + k] = row[k];
+      impl->lengths[b + k] = world_distance(impl->node_point[u], impl->node_point[row[k]]);
     }
   }
   finish_carried_roadmap(std::move(impl), std::move(space), t0, t_rows, rep, report, out);

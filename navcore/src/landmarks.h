@@ -48,6 +48,7 @@ struct LandmarkTable {
   /// Incremental updates repaired since the table was computed (0: exact distances).
   std::uint32_t repairs = 0;
   std::size_t memory_bytes() const { return nodes.capacity() * 4 + distance.capacity() * 8; }
+  ~LandmarkTable();  // gives the distances to the array pool (array_pool.h) for the next repair
 };
 
 /// Chooses up to `count` landmarks on the periphery of the roadmap's largest
@@ -60,7 +61,9 @@ double attach_landmarks(Roadmap::Impl& rm, unsigned count, unsigned threads);
 
 /// After an incremental update from `old` to `rm`: rm.landmarks becomes old's
 /// potentials repaired for rm (see above), or null when old had none. Nodes
-/// are matched by their points. Returns the time taken in milliseconds.
+/// are matched by their points; only the edges of rm.rebuilt_rows are looked
+/// at for violations (the other rows are old's). Returns the time taken in
+/// milliseconds.
 double repair_landmarks(const Roadmap::Impl& old, Roadmap::Impl& rm);
 
 /// One Dijkstra from node `source`'s point, joined to the nodes it sees like
