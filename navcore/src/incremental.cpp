@@ -78,24 +78,8 @@ ChangeBox location_box(const FreeSpace& fs, std::uint32_t loc) {
 
 /// Groups item boxes into disjoint clusters (boxes that overlap are merged).
 std::vector<ChangeBox> merge_boxes(std::vector<ChangeBox> boxes) {
-  bool merged = true;
-  while (merged) {
-    merged = false;
-    std::sort(boxes.begin(), boxes.end(), [](const ChangeBox& a, const ChangeBox& b) { return a.x0 < b.x0; });
-    std::vector<ChangeBox> out;
-    for (const ChangeBox& b : boxes) {
-      bool joined = false;
-      for (auto it = out.rbegin(); it != out.rend(); ++it) {
-        if (it->overlaps(b)) {
-          it->add(b);
-          joined = merged = true;
-          break;
-        }
-      }
-      if (!joined) out.push_back(b);
-    }
-    boxes.swap(out);
-  }
+  // Overlapping boxes merged; many far-apart clusters are one box (cheaper than many cones).
+  boxes = merge_overlapping_boxes(std::move(boxes));
   // Two clusters close together (an obstacle's old and new place after a
   // move): one box around both costs one look per node instead of two, and
   // is not much bigger (its half-perimeter at most twice theirs together).
@@ -113,12 +97,6 @@ std::vector<ChangeBox> merge_boxes(std::vector<ChangeBox> boxes) {
         joined = true;
       }
     }
-  }
-  // Many far-apart clusters: one box is cheaper than many cones.
-  if (boxes.size() > 16) {
-    ChangeBox all = boxes[0];
-    for (const ChangeBox& b : boxes) all.add(b);
-    boxes.assign(1, all);
   }
   return boxes;
 }
@@ -333,7 +311,7 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
   // A node that sees no point of a box, now or before, has no edge touching
   // it. On open maps, where the search would reach far, looking from every
   // node is cheaper: it is cut short there.
-  const BoxSight sight(fs0, fs1, boxes, std::max<std::size_t>(4096, n / 4));
+  const BoxSight sight(fs0, fs1, boxes, std::max<std::size_t>(1024, n / 16));
   // The rows that may change: of the nodes that may see a box now (an edge
   // touching it may appear) or before (an old edge touching it may go), of
   // those in a padded box (looked at in full), and of the old neighbours of

@@ -60,6 +60,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "cone_roadmap.h"
@@ -219,7 +220,26 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
   // whose segment touches it: the box changes none of its choices. The
   // search is cut short where it would reach far (open maps, where the
   // region tests below are cheaper).
-  const BoxSight sight(*old.space, fs1, boxes, std::max<std::size_t>(4096, n / 4));
+  const BoxSight sight(*old.space, fs1, boxes, std::max<std::size_t>(1024, n / 16));
+  // Squared-distance bounds in doubles, widened far past their rounding
+  // (relative 1e-12 on values below 2^126): 1 / cos^2(theta / 2), enlarged.
+  constexpr double kUnbounded = std::numeric_limits<double>::infinity();
+  const double half_cone = std::numbers::pi / static_cast<double>(m);
+  const double reach_factor = (1.0 + 1e-9) / (std::cos(half_cone) * std::cos(half_cone));
+  auto distance2 = [](IPoint a, IPoint b) {
+    const double dx = static_cast<double>(b.x - a.x), dy = static_cast<double>(b.y - a.y);
+    return dx * dx + dy * dy;
+  };
+  // A lower bound on the squared distance from p to the closed box.
+  auto box_distance2 = [](IPoint p, const ChangeBox& box) {
+    const double dx = p.x < box.x0   ? static_cast<double>(box.x0 - p.x)
+                      : p.x > box.x1 ? static_cast<double>(p.x - box.x1)
+                                     : 0.0;
+    const double dy = p.y < box.y0   ? static_cast<double>(box.y0 - p.y)
+                      : p.y > box.y1 ? static_cast<double>(p.y - box.y1)
+                                     : 0.0;
+    return (dx * dx + dy * dy) * (1.0 - 1e-9);
+  };
   auto work = [&](unsigned t, unsigned stride) {
     ConeChooser chooser(fs1, impl->location_node, frame, kind);
     VisibilityMesh::Scratch mesh_scratch;
@@ -251,10 +271,21 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
         any = any || gone;
       }
       const std::uint32_t old_loc = old.node_location[static_cast<std::size_t>(u0)];
+      // Every cone's region truncated at its choice w lies within |uw| /
+      // cos(theta / 2) of u (a Θ region: projection at most w's; a Yao one:
+      // distance at most |uw|); an empty cone's region is unbounded. A box
+      // farther than all of them changes no choice of u.
+      double reach2 = 0.0;
+      for (std::size_t c = 0; c < m && reach2 < kUnbounded; ++c) {
+        reach2 = old_row[c] == kNoConeNeighbor
+                     ? kUnbounded
+                     : std::max(reach2, distance2(L.p, old.node_point[old_row[c]]) * reach_factor);
+      }
       for (std::size_t b = 0; b < boxes.size(); ++b) {
         // (A node in the box sees it: its free triangles meet the box.)
         if (!sight.may_see(b, loc, old_loc)) continue;
         const ChangeBox& box = boxes[b];
+        if (reach2 < kUnbounded && box_distance2(L.p, box) > reach2) continue;
         const ApexView view = view_from(L.p, box);
         if (view.holds_apex) {
           std::fill(mode.begin(), mode.end(), kSearch);
