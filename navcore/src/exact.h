@@ -7,6 +7,7 @@
 // lengths are computed without rounding. No epsilon decides anything.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -56,6 +57,22 @@ inline IPoint sub(IPoint a, IPoint b) { return {a.x - b.x, a.y - b.y}; }
 /// u and v point the same way (parallel, not opposite; exact).
 inline bool same_direction(IPoint u, IPoint v) {
   return cross_sign(u, v) == 0 && dot(u.x, u.y, v.x, v.y) > 0;
+}
+
+/// Exact: the closed counter-clockwise triangle abc meets the closed box
+/// [lo, hi] (no separating axis among the box's and the triangle's edge normals).
+inline bool triangle_meets_box(IPoint a, IPoint b, IPoint c, IPoint lo, IPoint hi) {
+  if (std::max({a.x, b.x, c.x}) < lo.x || std::min({a.x, b.x, c.x}) > hi.x ||
+      std::max({a.y, b.y, c.y}) < lo.y || std::min({a.y, b.y, c.y}) > hi.y)
+    return false;
+  const IPoint corners[4] = {lo, {hi.x, lo.y}, hi, {lo.x, hi.y}};
+  const IPoint t[3] = {a, b, c};
+  for (int e = 0; e < 3; ++e) {
+    bool all_outside = true;
+    for (const IPoint& q : corners) all_outside = all_outside && orient(t[e], t[(e + 1) % 3], q) < 0;
+    if (all_outside) return false;
+  }
+  return true;
 }
 
 /// splitmix64's finaliser: a good 64-bit mix, for content hashes.

@@ -375,22 +375,6 @@ Arc directions_from_box(IPoint lo, IPoint hi, std::initializer_list<IPoint> pts)
   return arc;
 }
 
-// The closed triangle abc (counter-clockwise) meets the closed box [lo, hi]:
-// no separating axis among the box's and the triangle's edge normals.
-bool triangle_meets_box(IPoint a, IPoint b, IPoint c, IPoint lo, IPoint hi) {
-  if (std::max({a.x, b.x, c.x}) < lo.x || std::min({a.x, b.x, c.x}) > hi.x ||
-      std::max({a.y, b.y, c.y}) < lo.y || std::min({a.y, b.y, c.y}) > hi.y)
-    return false;
-  const IPoint corners[4] = {lo, {hi.x, lo.y}, hi, {lo.x, hi.y}};
-  const IPoint t[3] = {a, b, c};
-  for (int e = 0; e < 3; ++e) {
-    bool all_outside = true;
-    for (const IPoint& q : corners) all_outside = all_outside && orient(t[e], t[(e + 1) % 3], q) < 0;
-    if (all_outside) return false;
-  }
-  return true;
-}
-
 }  // namespace
 
 // Why this is a superset. Let the open segment from x (in the box) to a

@@ -33,21 +33,8 @@ namespace navcore::detail {
 
 namespace {
 
-/// Exact: the closed counter-clockwise triangle abc meets the closed box
-/// (separating axes: the box's two and the triangle's three edge normals).
 bool triangle_meets_box(IPoint a, IPoint b, IPoint c, const ChangeBox& box) {
-  if (std::max({a.x, b.x, c.x}) < box.x0 || std::min({a.x, b.x, c.x}) > box.x1 ||
-      std::max({a.y, b.y, c.y}) < box.y0 || std::min({a.y, b.y, c.y}) > box.y1)
-    return false;
-  const IPoint corners[4] = {{box.x0, box.y0}, {box.x1, box.y0}, {box.x1, box.y1}, {box.x0, box.y1}};
-  const IPoint tri[3] = {a, b, c};
-  for (int k = 0; k < 3; ++k) {
-    const IPoint p = tri[k], q = tri[(k + 1) % 3];
-    // The triangle lies left of (or on) pq; every corner strictly right separates.
-    if (std::all_of(std::begin(corners), std::end(corners), [&](IPoint r) { return orient(p, q, r) < 0; }))
-      return false;
-  }
-  return true;
+  return triangle_meets_box(a, b, c, IPoint{box.x0, box.y0}, IPoint{box.x1, box.y1});
 }
 
 std::uint64_t key(std::uint32_t u, std::uint32_t v) { return (static_cast<std::uint64_t>(u) << 32) | v; }
