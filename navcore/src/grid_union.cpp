@@ -54,7 +54,7 @@ struct UnionFind {
 
 }  // namespace
 
-void GridUnion::build(const GridMap& grid, i64 unit, IPoint origin) {
+void GridUnion::build(const GridMap& grid, i64 unit, IPoint origin, double delta, double chord_tolerance) {
   grid_ = grid;
   unit_ = unit;
   origin_ = origin;
@@ -78,6 +78,9 @@ void GridUnion::build(const GridMap& grid, i64 unit, IPoint origin) {
     c.AddPaths(in, ClipperLib::ptSubject, true);
     c.Execute(ClipperLib::ctUnion, rings_, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
   }
+  // An agent radius: the union inflated once; obstacles come inflated too
+  // (rings_with), and (A u B) + disk = (A + disk) u (B + disk).
+  if (delta > 0) rings_ = round_offset(rings_, delta, chord_tolerance);
   find_nesting();
   // Edge buckets over the frame, about one edge per bucket.
   std::size_t edges = 0;

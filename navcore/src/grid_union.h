@@ -49,8 +49,12 @@ struct ClipBox {
 class GridUnion {
  public:
   /// Unions the grid's blocked cells with a frame around its rectangle
-  /// (lattice point (x, y) at origin + unit * (x, y)).
-  void build(const GridMap& grid, i64 unit, IPoint origin);
+  /// (lattice point (x, y) at origin + unit * (x, y)), then inflates that
+  /// union by `delta` fixed-point units (an agent radius, round joins of
+  /// `chord_tolerance`; 0: none). With an inflation, rings_with takes the
+  /// obstacles inflated by the same amount: the inflation of a union is the
+  /// union of the inflations, so the groups stay local.
+  void build(const GridMap& grid, i64 unit, IPoint origin, double delta = 0.0, double chord_tolerance = 0.0);
 
   /// The rings (blocked on the left) of the free region's boundary inside
   /// the grid rectangle, with the obstacles added to the blocked region (one

@@ -128,8 +128,13 @@ struct NavWorld::Impl {
     std::uint64_t layout;
   };
   std::vector<SpaceEntry> spaces;
-  std::unique_ptr<detail::GridUnion> grid_union;  // radius 0, grid without boundary
-  std::uint64_t grid_union_layout = 0;
+  // A grid without a boundary: per agent radius, its kept union (built under `layout`).
+  struct GridUnionEntry {
+    double radius;
+    std::uint64_t layout;
+    std::unique_ptr<detail::GridUnion> unions;
+  };
+  std::vector<GridUnionEntry> grid_unions;
   // Without a grid: per agent radius, the group unions of the last build.
   std::vector<std::pair<double, std::unique_ptr<detail::PolygonUnion>>> polygon_unions;
   std::vector<RoadmapEntry> roadmaps;
@@ -185,19 +190,28 @@ std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radiu
     // The grid alone: its traced rings (outside the rectangle counts as
     // blocked) already are the free region's boundary.
     fs->build(detail::trace_grid_rings(*grid, true, unit, grid_origin), true, previous, &change);
-  } else if (grid && radius == 0.0 && !boundary) {
-    // Grid and polygons: the grid's union is kept, only the groups of rings
-    // and obstacles that changed are unioned again (grid_union.h).
-    if (!grid_union || grid_union_layout != layout) {
-      grid_union = std::make_unique<detail::GridUnion>();
-      grid_union->build(*grid, unit, grid_origin);
-      grid_union_layout = layout;
+  } else if (grid && !boundary) {
+    // Grid and polygons: the grid's union (inflated by the radius) is kept
+    // per radius, only the groups of rings and obstacles that changed are
+    // unioned again (grid_union.h).
+    const double delta = inflation(radius), chord_tolerance = chord_tolerance_units();
+    GridUnionEntry* entry = nullptr;
+    for (auto& e : grid_unions) {
+      if (e.radius == radius) entry = &e;
+    }
+    if (!entry) entry = &grid_unions.emplace_back(GridUnionEntry{radius, 0, nullptr});
+    if (!entry->unions || entry->layout != layout) {
+      entry->unions = std::make_unique<detail::GridUnion>();
+      entry->unions->build(*grid, unit, grid_origin, delta, chord_tolerance);
+      entry->layout = layout;
     }
     std::vector<ClipperLib::Paths> obstacles;
     for (const auto& s : slots) {
-      if (s.alive) obstacles.push_back(obstacle_paths(s.def, def.circle_tolerance));
+      if (!s.alive) continue;
+      ClipperLib::Paths paths = obstacle_paths(s.def, def.circle_tolerance);
+      obstacles.push_back(delta > 0 ? detail::round_offset(paths, delta, chord_tolerance) : std::move(paths));
     }
-    fs->build(grid_union->rings_with(obstacles), true, previous, &change);
+    fs->build(entry->unions->rings_with(obstacles), true, previous, &change);
   } else if (!grid) {
     // Polygons only: the same union, inflation and difference as below,
     // computed group by group and kept per radius, so that an edit unions

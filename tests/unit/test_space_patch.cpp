@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <random>
 #include <set>
@@ -124,14 +125,14 @@ struct EditCounts {
 // again to each fresh twin by `setup`).
 template <class Setup>
 void edit_run(NavWorld& world, const Setup& setup, std::mt19937& rng, double extent, double radius,
-              const std::string& name, EditCounts* run) {
+              const std::string& name, EditCounts* run, int steps = 30) {
   RoadmapOptions options;
   options.radius = radius;
   std::vector<ObstacleId> live;
   std::vector<ObstacleDef> defs;
   std::shared_ptr<const Roadmap> rm;
   ASSERT_TRUE(world.roadmap(options, &rm));
-  for (int step = 0; step < 30; ++step) {
+  for (int step = 0; step < steps; ++step) {
     const int op = live.empty() ? 0 : static_cast<int>(rng() % 3);
     // Lattice positions and sizes: crates touch walls and each other.
     const double x = static_cast<double>(rng() % static_cast<unsigned>(extent - 2));
@@ -188,6 +189,73 @@ TEST(SpacePatch, GridEditRunsEqualFreshWorlds) {
   EXPECT_GT(run.patched_meshes, run.steps / 2) << run.steps;
   std::printf("grid runs: %d steps, %d spaces and %d meshes patched\n", run.steps, run.patched_spaces,
               run.patched_meshes);
+}
+
+TEST(SpacePatch, InflatedGridEditRunsEqualFreshWorlds) {
+  std::mt19937 rng(23);
+  EditCounts run;
+  for (int seed = 0; seed < 3; ++seed) {
+    const GridMap grid = test::random_grid(rng, 24, 20, 0.10);
+    auto setup = [&](NavWorld& w) { ASSERT_TRUE(w.set_grid(grid)); };
+    NavWorld world;
+    setup(world);
+    edit_run(world, setup, rng, 20.0, 0.3, "inflated grid " + std::to_string(seed), &run, 10);
+  }
+  EXPECT_GT(run.patched_spaces, run.steps / 2) << run.steps;
+  EXPECT_GT(run.patched_meshes, run.steps / 2) << run.steps;
+}
+
+// The grid's kept union inflated once and the obstacles inflated on their
+// own are the inflation of everything: a point closer than the radius to a
+// blocked cell, a crate or the outside of the grid is blocked, one farther
+// than the radius plus the arc tolerance (and a margin) is free.
+TEST(SpacePatch, InflatedGridUnionIsTheInflationOfEverything) {
+  std::mt19937 rng(24);
+  const double radius = 0.35, tolerance = WorldDef{}.arc_tolerance;
+  for (int seed = 0; seed < 4; ++seed) {
+    const GridMap grid = test::random_grid(rng, 16, 14, 0.12);
+    NavWorld world;
+    ASSERT_TRUE(world.set_grid(grid));
+    RoadmapOptions options;
+    options.radius = radius;
+    std::shared_ptr<const Roadmap> rm;
+    ASSERT_TRUE(world.roadmap(options, &rm));  // the grid's union, kept
+    std::vector<std::vector<Vec2>> crates;
+    for (int k = 0; k < 4; ++k) {
+      const double x = 1.0 + static_cast<double>(rng() % 13) + 0.25,
+                   y = 1.0 + static_cast<double>(rng() % 11);
+      crates.push_back({{x, y}, {x + 0.7, y}, {x + 0.7, y + 0.6}, {x, y + 0.6}});
+      ASSERT_TRUE(world.add_obstacle(ObstacleDef::make_polygon("crate", crates.back())));
+    }
+    ASSERT_TRUE(world.roadmap(options, &rm));
+    auto box_distance = [](Vec2 p, double x0, double y0, double x1, double y1) {
+      const double dx = std::max({x0 - p.x, 0.0, p.x - x1}), dy = std::max({y0 - p.y, 0.0, p.y - y1});
+      return std::hypot(dx, dy);
+    };
+    std::uniform_real_distribution<double> px(0.0, grid.width), py(0.0, grid.height);
+    int near = 0, far = 0;
+    for (int k = 0; k < 3000; ++k) {
+      const Vec2 p{px(rng), py(rng)};
+      // Outside the grid rectangle counts as blocked.
+      double d = std::min({p.x, p.y, grid.width - p.x, grid.height - p.y});
+      for (int cy = 0; cy < grid.height; ++cy) {
+        for (int cx = 0; cx < grid.width; ++cx) {
+          if (grid.blocked[static_cast<std::size_t>(cy * grid.width + cx)])
+            d = std::min(d, box_distance(p, cx, cy, cx + 1, cy + 1));
+        }
+      }
+      for (const auto& c : crates) d = std::min(d, box_distance(p, c[0].x, c[0].y, c[2].x, c[2].y));
+      if (d < radius - 1e-6) {
+        ++near;
+        EXPECT_TRUE(rm->is_blocked(p)) << "seed " << seed << " (" << p.x << ", " << p.y << ") at " << d;
+      } else if (d > radius + tolerance + 1e-6) {
+        ++far;
+        EXPECT_FALSE(rm->is_blocked(p)) << "seed " << seed << " (" << p.x << ", " << p.y << ") at " << d;
+      }
+    }
+    EXPECT_GT(near, 300);
+    EXPECT_GT(far, 300);
+  }
 }
 
 TEST(SpacePatch, PolygonEditRunsEqualFreshWorlds) {
