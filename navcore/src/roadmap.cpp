@@ -225,13 +225,18 @@ void order_adjacency_row(const Location& node, const std::vector<IPoint>& node_p
   // the right (-1) directions run from hull_end to -hull_start, on the left
   // (+1) from -hull_end to hull_start.
   const IPoint start_right = node.hull_end, start_left{-node.hull_end.x, -node.hull_end.y};
-  std::sort(entries.begin(), entries.end(), [&](const Entry& x, const Entry& y) {
+  auto before = [&](const Entry& x, const Entry& y) {
     if (x.side != y.side) return x.side < y.side;
     const IPoint base = x.side < 0 ? start_right : start_left;
     if (angle_less_from(base, x.d, y.d)) return true;
     if (angle_less_from(base, y.d, x.d)) return false;
     return dot(x.d.x, x.d.y, x.d.x, x.d.y) < dot(y.d.x, y.d.y, y.d.x, y.d.y);
-  });
+  };
+  // An updated row is its kept old entries, already in order, then the few
+  // new ones: sort only what follows the ordered prefix, then merge.
+  auto prefix_end = std::is_sorted_until(entries.begin(), entries.end(), before);
+  std::sort(prefix_end, entries.end(), before);
+  std::inplace_merge(entries.begin(), prefix_end, entries.end(), before);
   for (std::size_t k = 0; k < entries.size(); ++k) row[k] = entries[k].target;
 }
 
