@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "exact.h"
+#include "navcore/delaunay.h"  // kNoIndex
 
 namespace navcore::detail {
 
@@ -75,10 +76,9 @@ class EdgeGrid {
  public:
   void build(std::span<const IPoint> points, std::span<const BoundaryEdge> edges);
   /// The grid of `edges` made from `old` (the grid of an earlier edge list)
-  /// with its cell layout: old edge i is edge new_of_old[i] now (kNoEdge:
+  /// with its cell layout: old edge i is edge new_of_old[i] now (kNoIndex:
   /// gone), and `fresh` lists the edges that are new. False (nothing done)
   /// when a fresh edge leaves the old grid's extent.
-  static constexpr std::uint32_t kNoEdge = 0xffffffffu;
   bool patch(const EdgeGrid& old, std::span<const IPoint> points, std::span<const BoundaryEdge> edges,
              std::span<const std::uint32_t> new_of_old, std::span<const std::uint32_t> fresh);
 
@@ -125,11 +125,10 @@ struct PointContext {
 /// with `previous`): valid only when it did patch.
 struct SpaceChange {
   bool valid = false;
-  std::vector<std::uint32_t> new_of_old;  ///< per old location, its index now (kNoLocation: gone)
-  std::vector<std::uint32_t> old_of_new;  ///< per location now, its old index (kNoLocation: new)
+  std::vector<std::uint32_t> new_of_old;  ///< per old location, its index now (kNoIndex: gone)
+  std::vector<std::uint32_t> old_of_new;  ///< per location now, its old index (kNoIndex: new)
   std::vector<std::uint32_t> changed;     ///< locations now that are new or whose incident edges may differ
   std::vector<std::uint32_t> removed;     ///< old locations that are gone
-  static constexpr std::uint32_t kNoLocation = 0xffffffffu;
 };
 
 class FreeSpace {

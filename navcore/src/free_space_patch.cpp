@@ -57,7 +57,7 @@ bool EdgeGrid::patch(const EdgeGrid& old, std::span<const IPoint> points, std::s
   offsets_.assign(cells + 1, 0);
   for (std::size_t c = 0; c < cells; ++c) {
     for (std::uint32_t k = old.offsets_[c]; k < old.offsets_[c + 1]; ++k)
-      offsets_[c + 1] += new_of_old[old.items_[k]] != kNoEdge ? 1 : 0;
+      offsets_[c + 1] += new_of_old[old.items_[k]] != kNoIndex ? 1 : 0;
   }
   for (std::uint32_t e : fresh) {
     walk(edges[e], [&](std::size_t c) {
@@ -71,7 +71,7 @@ bool EdgeGrid::patch(const EdgeGrid& old, std::span<const IPoint> points, std::s
   for (std::size_t c = 0; c < cells; ++c) {
     for (std::uint32_t k = old.offsets_[c]; k < old.offsets_[c + 1]; ++k) {
       const std::uint32_t e = new_of_old[old.items_[k]];
-      if (e != kNoEdge) items_[fill[c]++] = e;
+      if (e != kNoIndex) items_[fill[c]++] = e;
     }
   }
   for (std::uint32_t e : fresh) {
@@ -122,7 +122,6 @@ void FreeSpace::build(std::vector<std::vector<IPoint>> rings, bool bounded, cons
 }
 
 bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& rings, SpaceChange* change) {
-  constexpr std::uint32_t kNone = 0xffffffffu;
   if (old.grid_.empty() || old.ring_hash_index_.size() != old.rings_.size()) return false;
   for (auto& r : rings) simplify_ring(r);
   rings.erase(std::remove_if(rings.begin(), rings.end(), [](const auto& r) { return r.empty(); }),
@@ -144,7 +143,7 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
     return k == ring.size();
   };
   std::vector<std::uint64_t> hashes(R);
-  std::vector<std::uint32_t> old_ring_of(R, kNone);
+  std::vector<std::uint32_t> old_ring_of(R, kNoIndex);
   std::vector<std::uint8_t> old_ring_kept(R0, 0);
   for (std::uint32_t r = 0; r < R; ++r) {
     hashes[r] = ring_hash(rings[r]);
@@ -175,7 +174,7 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
   }
   for (std::uint32_t r = 0; r < R; ++r) {
     total_vertices += rings[r].size();
-    if (old_ring_of[r] != kNone) continue;
+    if (old_ring_of[r] != kNoIndex) continue;
     ring_boxes.push_back(box_of_ring(rings[r]));
     changed_vertices += rings[r].size();
   }
@@ -207,7 +206,8 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
   // (with the old edge each vertex starts), the others split again.
   std::vector<std::vector<IPoint>> split_rings(R);
   std::vector<std::uint8_t> inserted;
-  std::vector<std::uint32_t> old_edge_of_vertex;  // per new edge (= vertex), the old edge it equals, or kNone
+  std::vector<std::uint32_t>
+      old_edge_of_vertex;  // per new edge (= vertex), the old edge it equals, or kNoIndex
   inserted.reserve(old.edge_starts_inserted_.size() + 64);
   old_edge_of_vertex.reserve(inserted.capacity());
   std::vector<IPoint> hits;
@@ -238,14 +238,14 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
     old_edge_of_vertex.push_back(old_edge);
   };
   auto push_split = [&](std::vector<IPoint>& out, IPoint a, IPoint b) {
-    push(out, a, 0, kNone);
+    push(out, a, 0, kNoIndex);
     split_again(a, b);
-    for (const IPoint& c : hits) push(out, c, 1, kNone);
+    for (const IPoint& c : hits) push(out, c, 1, kNoIndex);
   };
   for (std::uint32_t r = 0; r < R; ++r) {
     auto& out = split_rings[r];
     const std::uint32_t o = old_ring_of[r];
-    if (o == kNone) {
+    if (o == kNoIndex) {
       const auto& ring = rings[r];
       out.reserve(ring.size());
       for (std::size_t i = 0; i < ring.size(); ++i) push_split(out, ring[i], ring[(i + 1) % ring.size()]);
@@ -272,7 +272,7 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
 
   // 4. Locations: the old ones outside the box and the new points inside it.
   const auto L0 = old.locations();
-  std::vector<std::uint32_t> new_loc_of_old(L0.size(), kNone);
+  std::vector<std::uint32_t> new_loc_of_old(L0.size(), kNoIndex);
   std::vector<std::uint32_t> old_loc_of_new;
   old_loc_of_new.reserve(L0.size() + box_points.size());
   locations_.clear();
@@ -298,7 +298,7 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
       }
       ++i;
     } else {
-      old_loc_of_new.push_back(kNone);
+      old_loc_of_new.push_back(kNoIndex);
       push_location(box_points[j]);
       ++j;
     }
@@ -320,28 +320,27 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
     vertex_locs.clear();
     for (std::size_t i = 0; i < ring.size(); ++i) {
       const std::uint32_t old_edge = old_edge_of_vertex[first + i];
-      vertex_locs.push_back(old_edge != kNone ? new_loc_of_old[old.edges_[old_edge].a] : loc_at(ring[i]));
+      vertex_locs.push_back(old_edge != kNoIndex ? new_loc_of_old[old.edges_[old_edge].a] : loc_at(ring[i]));
     }
     for (std::size_t i = 0; i < ring.size(); ++i)
       edges_.push_back({vertex_locs[i], vertex_locs[(i + 1) % ring.size()]});
     ring_edge_offsets_.push_back(static_cast<std::uint32_t>(edges_.size()));
   }
-  std::vector<std::uint32_t> new_edge_of_old(old.edges_.size(), EdgeGrid::kNoEdge);
+  std::vector<std::uint32_t> new_edge_of_old(old.edges_.size(), kNoIndex);
   std::vector<std::uint32_t> fresh;
   std::vector<std::uint8_t> dirty(locations_.size(), 0);
   for (std::uint32_t e = 0; e < edges_.size(); ++e) {
     std::uint32_t old_edge = old_edge_of_vertex[e];
-    if (old_edge == kNone) {
+    if (old_edge == kNoIndex) {
       // Split again the same way (a long edge near the change): still the old edge.
       const std::uint32_t oa = old_loc_of_new[edges_[e].a], ob = old_loc_of_new[edges_[e].b];
-      if (oa != kNone && ob != kNone) {
+      if (oa != kNoIndex && ob != kNoIndex) {
         for (std::uint32_t f : old.incident_edges(oa)) {
-          if (old.edges_[f].a == oa && old.edges_[f].b == ob && new_edge_of_old[f] == EdgeGrid::kNoEdge)
-            old_edge = f;
+          if (old.edges_[f].a == oa && old.edges_[f].b == ob && new_edge_of_old[f] == kNoIndex) old_edge = f;
         }
       }
     }
-    if (old_edge != kNone) {
+    if (old_edge != kNoIndex) {
       new_edge_of_old[old_edge] = e;
     } else {
       fresh.push_back(e);
@@ -349,9 +348,9 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
     }
   }
   for (std::uint32_t e = 0; e < old.edges_.size(); ++e) {
-    if (new_edge_of_old[e] != EdgeGrid::kNoEdge) continue;
+    if (new_edge_of_old[e] != kNoIndex) continue;
     for (std::uint32_t v : {old.edges_[e].a, old.edges_[e].b}) {
-      if (new_loc_of_old[v] != kNone) dirty[new_loc_of_old[v]] = 1;
+      if (new_loc_of_old[v] != kNoIndex) dirty[new_loc_of_old[v]] = 1;
     }
   }
 
@@ -361,7 +360,7 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
   wedges_.reserve(edges_.size());
   for (std::uint32_t l = 0; l < locations_.size(); ++l) {
     const std::uint32_t o = old_loc_of_new[l];
-    if (o == kNone || dirty[l]) {
+    if (o == kNoIndex || dirty[l]) {
       append_wedges(l);
       continue;
     }
@@ -375,10 +374,10 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
   // The new hash index: the old one with the kept rings renumbered (still in
   // hash order), merged with the new rings' entries.
   {
-    std::vector<std::uint32_t> new_ring_of_old(R0, kNone);
+    std::vector<std::uint32_t> new_ring_of_old(R0, kNoIndex);
     std::vector<std::pair<std::uint64_t, std::uint32_t>> added;
     for (std::uint32_t r = 0; r < R; ++r) {
-      if (old_ring_of[r] != kNone) {
+      if (old_ring_of[r] != kNoIndex) {
         new_ring_of_old[old_ring_of[r]] = r;
       } else {
         added.emplace_back(hashes[r], r);
@@ -388,7 +387,7 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
     std::vector<std::pair<std::uint64_t, std::uint32_t>> kept;
     kept.reserve(R);
     for (const auto& [h, o] : old.ring_hash_index_) {
-      if (new_ring_of_old[o] != kNone) kept.emplace_back(h, new_ring_of_old[o]);
+      if (new_ring_of_old[o] != kNoIndex) kept.emplace_back(h, new_ring_of_old[o]);
     }
     ring_hash_index_.clear();
     ring_hash_index_.reserve(R);
@@ -410,10 +409,10 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
     change->changed.clear();
     change->removed.clear();
     for (std::uint32_t l = 0; l < locations_.size(); ++l) {
-      if (dirty[l] || change->old_of_new[l] == kNone) change->changed.push_back(l);
+      if (dirty[l] || change->old_of_new[l] == kNoIndex) change->changed.push_back(l);
     }
     for (std::uint32_t i = 0; i < change->new_of_old.size(); ++i) {
-      if (change->new_of_old[i] == kNone) change->removed.push_back(i);
+      if (change->new_of_old[i] == kNoIndex) change->removed.push_back(i);
     }
   }
   return true;

@@ -69,9 +69,9 @@ bool VisibilityMesh::patch(const VisibilityMesh& old, const FreeSpace& fs0, cons
     if (!exact_as_double(L1[j].p)) return false;
     const IPoint p = L1[j].p;
     const std::uint32_t i = change.old_of_new[j];
-    Item item{{p.x, p.y, p.x, p.y}, i == SpaceChange::kNoLocation ? kNoIndex : i, j};
+    Item item{{p.x, p.y, p.x, p.y}, i, j};
     item_of(fs1, j, item.box);
-    if (i != SpaceChange::kNoLocation) item_of(fs0, i, item.box);
+    if (i != kNoIndex) item_of(fs0, i, item.box);
     items.push_back(item);
   }
   for (std::uint32_t i : change.removed) {
@@ -164,7 +164,7 @@ bool VisibilityMesh::patch(const VisibilityMesh& old, const FreeSpace& fs0, cons
     }
   }
   for (std::uint32_t j : change.changed) {
-    if (change.old_of_new[j] == SpaceChange::kNoLocation) local(j);
+    if (change.old_of_new[j] == kNoIndex) local(j);
   }
   const auto n_local = static_cast<std::uint32_t>(new_of_local.size());
 
