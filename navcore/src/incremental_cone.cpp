@@ -144,6 +144,18 @@ class RegionTest {
     return !(start_in_hull && end_in_hull);
   }
 
+  /// Does the closed cone c lie strictly inside L's open hull (both its
+  /// boundary rays do, and a cone under 180 degrees whose ends are in a
+  /// sector under 180 degrees lies in it)? Then no candidate leaves L in c,
+  /// its region is L alone, and only a box holding L meets it.
+  bool cone_behind_hull(const Location& L, int c) const {
+    const IPoint hs = L.hull_start, he = L.hull_end;
+    auto ray_in_hull = [&](const ConeDirection& b) {
+      return sign_dot(b, -hs.y, hs.x) > 0 && sign_dot(b, he.y, -he.x) > 0;
+    };
+    return ray_in_hull(frame_.boundary(c)) && ray_in_hull(frame_.boundary((c + 1) % frame_.cones()));
+  }
+
   /// Does the box lie behind L's hull (every direction to it strictly
   /// inside the hull), where no cone has a candidate? The same argument as
   /// in meets_cone, for the box's own arc.
@@ -273,13 +285,16 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
       const std::uint32_t old_loc = old.node_location[static_cast<std::size_t>(u0)];
       // Every cone's region truncated at its choice w lies within |uw| /
       // cos(theta / 2) of u (a Θ region: projection at most w's; a Yao one:
-      // distance at most |uw|); an empty cone's region is unbounded. A box
-      // farther than all of them changes no choice of u.
+      // distance at most |uw|); an empty cone's region is unbounded, unless
+      // the cone lies behind u's hull, where it is u alone (a box holding u
+      // passes the bound below whatever it is). A box farther than all of
+      // them changes no choice of u.
       double reach2 = 0.0;
       for (std::size_t c = 0; c < m && reach2 < kUnbounded; ++c) {
-        reach2 = old_row[c] == kNoConeNeighbor
-                     ? kUnbounded
-                     : std::max(reach2, distance2(L.p, old.node_point[old_row[c]]) * reach_factor);
+        if (old_row[c] != kNoConeNeighbor)
+          reach2 = std::max(reach2, distance2(L.p, old.node_point[old_row[c]]) * reach_factor);
+        else if (!region.cone_behind_hull(L, static_cast<int>(c)))
+          reach2 = kUnbounded;
       }
       for (std::size_t b = 0; b < boxes.size(); ++b) {
         // (A node in the box sees it: its free triangles meet the box.)
