@@ -260,15 +260,17 @@ bool can_update_incrementally(const Roadmap::Impl& old, const FreeSpace& space) 
 }
 
 Status update_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeSpace> space,
-                      std::uint64_t world_version, unsigned threads, std::unique_ptr<Roadmap::Impl>* out) {
+                      std::uint64_t world_version, unsigned threads, std::unique_ptr<Roadmap::Impl>* out,
+                      SpaceTrend trend) {
   if (old.options.graph.kind == GraphKind::visibility)
-    return update_visibility_roadmap(old, std::move(space), world_version, threads, out);
+    return update_visibility_roadmap(old, std::move(space), world_version, threads, out, nullptr, trend);
   return update_cone_roadmap(old, std::move(space), world_version, threads, out);
 }
 
 Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeSpace> space,
                                  std::uint64_t world_version, unsigned threads,
-                                 std::unique_ptr<Roadmap::Impl>* out, IncrementalReport* report) {
+                                 std::unique_ptr<Roadmap::Impl>* out, IncrementalReport* report,
+                                 SpaceTrend trend) {
   if (old.options.graph.kind != GraphKind::visibility || !can_update_incrementally(old, *space))
     return Status::invalid("incremental update: needs a visibility roadmap over triangulated free spaces");
   const auto t0 = std::chrono::steady_clock::now();
@@ -364,6 +366,10 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
       };
       bool changed = false;
       for (std::uint32_t k = old_begin; k < old_end && !changed; ++k) changed = !stays(k);
+      // In a space that only shrank, every edge to an unchanged node was an
+      // old edge: with all of those kept, the row is the old one (edges to
+      // new nodes are entered from their side).
+      if (trend == SpaceTrend::shrank && !changed) continue;
       // The edges to unchanged nodes whose segments touch a box, found by
       // looking towards the boxes. A tangent unchanged node seen along a
       // segment that misses every box was an old edge, and stays above.

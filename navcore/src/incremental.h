@@ -139,16 +139,28 @@ void finish_carried_roadmap(std::unique_ptr<Roadmap::Impl> impl, std::shared_ptr
 /// Θ or Yao roadmap, and both spaces have a triangulation.
 bool can_update_incrementally(const Roadmap::Impl& old, const FreeSpace& space);
 
+/// What the caller knows of the new free space against the old one.
+/// `shrank`: the new free region lies within the old (only obstacles were
+/// added, and the blocked region is their exact union: agent radius 0).
+/// Visibility is then only lost: a segment clear in the new space is clear
+/// in the old, and an unchanged node keeps its wedges, so an edge between
+/// two unchanged nodes is new only if it was there before.
+enum class SpaceTrend : std::uint8_t { unknown, shrank };
+
 /// update_visibility_roadmap or update_cone_roadmap, by old.options.graph.kind.
 Status update_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeSpace> space,
-                      std::uint64_t world_version, unsigned threads, std::unique_ptr<Roadmap::Impl>* out);
+                      std::uint64_t world_version, unsigned threads, std::unique_ptr<Roadmap::Impl>* out,
+                      SpaceTrend trend = SpaceTrend::unknown);
 
 /// The roadmap of `old.options` over `space`, equal to build_roadmap(space, ...),
 /// made by changing only what the difference between old.space and `space` touches.
 /// Requires can_update_incrementally(old, *space) and a visibility roadmap.
+/// With SpaceTrend::shrank a node none of whose old edges is touched needs
+/// no look towards the boxes (nothing new can be seen there).
 Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeSpace> space,
                                  std::uint64_t world_version, unsigned threads,
-                                 std::unique_ptr<Roadmap::Impl>* out, IncrementalReport* report = nullptr);
+                                 std::unique_ptr<Roadmap::Impl>* out, IncrementalReport* report = nullptr,
+                                 SpaceTrend trend = SpaceTrend::unknown);
 
 /// The same for a Θ / Yao roadmap (incremental_cone.cpp): only the nodes
 /// whose cone choices a change can reach look again, and only the rows those

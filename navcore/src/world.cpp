@@ -115,6 +115,10 @@ struct NavWorld::Impl {
   // Bumped by changes a roadmap cannot follow incrementally (boundary, grid,
   // a new scene): a roadmap built under another layout is rebuilt.
   std::uint64_t layout = 0;
+  // The last version whose change could have grown the free region (an
+  // obstacle removed or moved, a new layout): a roadmap built after it has
+  // seen only additions since, and its free region can only have shrunk.
+  std::uint64_t last_growth = 0;
 
   struct SpaceEntry {
     double radius;
@@ -155,6 +159,11 @@ struct NavWorld::Impl {
   void layout_changed() {
     ++version;
     ++layout;
+    last_growth = version;
+  }
+  void grew() {
+    ++version;
+    last_growth = version;
   }
   std::shared_ptr<const detail::FreeSpace> free_space(double radius, double* build_ms);
   // The inflation of the blocked region for an agent radius and its chord
@@ -443,7 +452,7 @@ Status not_live(ObstacleId id) {
 Status NavWorld::remove_obstacle(ObstacleId id) {
   if (!impl_->slot_of(id)) return not_live(id);
   impl_->erase(id);
-  impl_->changed();
+  impl_->grew();
   return Status::success();
 }
 
@@ -453,7 +462,7 @@ Status NavWorld::move_obstacle(ObstacleId id, ObstacleDef new_shape) {
   if (new_shape.id.empty()) new_shape.id = s->def.id;
   if (Status st = validate_obstacle(new_shape, id.index()); !st) return st;
   s->def = std::move(new_shape);
-  impl_->changed();
+  impl_->grew();
   return Status::success();
 }
 
@@ -491,7 +500,11 @@ Status NavWorld::apply_changes(std::span<const ObstacleChange> changes, std::vec
       }
     }
   }
-  if (!changes.empty()) impl_->changed();
+  const bool only_additions = std::all_of(changes.begin(), changes.end(), [](const ObstacleChange& c) {
+    return c.kind == ObstacleChange::Kind::add;
+  });
+  if (only_additions && !changes.empty()) impl_->changed();
+  if (!only_additions) impl_->grew();
   if (added) *added = std::move(ids);
   return Status::success();
 }
@@ -569,8 +582,13 @@ Status NavWorld::roadmap(const RoadmapOptions& options, std::shared_ptr<const Ro
       detail::can_update_incrementally(previous->roadmap->impl(), *space)) {
     // Only obstacles changed since the previous roadmap: carry it over. The
     // previous Roadmap is left as it was (queries holding it stay consistent).
+    // At radius 0 the blocked region is the exact union of the obstacles:
+    // with only additions since, the free region only shrank.
+    const auto trend = options.radius == 0.0 && impl_->last_growth <= previous->roadmap->world_version()
+                           ? detail::SpaceTrend::shrank
+                           : detail::SpaceTrend::unknown;
     if (Status st = detail::update_roadmap(previous->roadmap->impl(), space, impl_->version,
-                                           impl_->def.build_threads, &rm);
+                                           impl_->def.build_threads, &rm, trend);
         !st)
       return st;
   } else {

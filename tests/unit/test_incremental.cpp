@@ -136,6 +136,19 @@ void check_step(NavWorld& world, const Setup& setup, const std::optional<GridMap
   ASSERT_EQ(edge_points(rm->impl()), edge_points(ref->impl())) << what << " (fresh world)";
 }
 
+// One random obstacle added to the world (its handle joins `live`), or one
+// of `live` removed.
+void add_random_obstacle(NavWorld& world, std::mt19937& rng, std::vector<ObstacleId>& live) {
+  ObstacleId id;
+  ASSERT_TRUE(world.add_obstacle(random_obstacle(rng), &id).is_ok());
+  live.push_back(id);
+}
+void remove_random_obstacle(NavWorld& world, std::mt19937& rng, std::vector<ObstacleId>& live) {
+  const std::size_t k = rng() % live.size();
+  ASSERT_TRUE(world.remove_obstacle(live[k]).is_ok());
+  live.erase(live.begin() + static_cast<std::ptrdiff_t>(k));
+}
+
 void run_sequences(std::uint32_t seed, int sequences, int steps, const Setup& base) {
   std::mt19937 rng(seed);
   for (int s = 0; s < sequences; ++s) {
@@ -167,13 +180,9 @@ void run_sequences(std::uint32_t seed, int sequences, int steps, const Setup& ba
       const std::string what = name + " sequence " + std::to_string(s) + " step " + std::to_string(step);
       const auto roll = rng() % 10;
       if (roll < 3 || live.empty()) {
-        ObstacleId id;
-        ASSERT_TRUE(world.add_obstacle(random_obstacle(rng), &id).is_ok());
-        live.push_back(id);
+        add_random_obstacle(world, rng, live);
       } else if (roll < 5) {
-        const std::size_t k = rng() % live.size();
-        ASSERT_TRUE(world.remove_obstacle(live[k]).is_ok());
-        live.erase(live.begin() + static_cast<std::ptrdiff_t>(k));
+        remove_random_obstacle(world, rng, live);
       } else if (roll < 8) {
         const std::size_t k = rng() % live.size();
         // A small push (stays merged with its neighbours, or splits off) or a jump.
@@ -227,6 +236,51 @@ TEST(Incremental, InflatedGridLayerEditsEqualRebuilds) { run_sequences(15, 60, 1
 // first roadmap's size again, and the update takes the first roadmap's
 // arrays, dropped when the second replaced it. The randomized runs above
 // hold updates equal to rebuilds with arrays taken from the pool.
+// Several edits between two roadmap requests: after additions only, the
+// update takes the free space as shrunk and skips the looks from nodes whose
+// edges the change does not touch; one remove or move among them (alone, or
+// in a batch of additions) must turn that off. Held to rebuilds as above.
+TEST(Incremental, EditsBetweenRoadmapsEqualRebuilds) {
+  for (const char* graph : {"visibility", "theta:8"}) {
+    std::mt19937 rng(77);
+    for (int s = 0; s < 24; ++s) {
+      ::Setup setup;
+      setup.graph = graph;
+      setup.boundary = s % 3 == 0;
+      NavWorld world;
+      apply_setup(world, setup, std::nullopt);
+      std::vector<ObstacleId> live;
+      for (int k = 0; k < 4; ++k) add_random_obstacle(world, rng, live);
+      const std::string name = std::string(graph) + " sequence " + std::to_string(s);
+      check_step(world, setup, std::nullopt, false, name);
+      if (::testing::Test::HasFatalFailure()) return;
+      for (int step = 0; step < 8; ++step) {
+        const int edits = 1 + static_cast<int>(rng() % 3);
+        for (int e = 0; e < edits; ++e) {
+          const auto roll = rng() % 8;
+          if (roll < 4 || live.size() < 2) {
+            add_random_obstacle(world, rng, live);
+          } else if (roll < 5) {
+            remove_random_obstacle(world, rng, live);
+          } else if (roll < 6) {
+            ASSERT_TRUE(world.move_obstacle(live[rng() % live.size()], random_obstacle(rng)).is_ok());
+          } else {
+            std::vector<ObstacleChange> batch{ObstacleChange::add(random_obstacle(rng))};
+            const std::size_t k = rng() % live.size();
+            if (roll == 7) batch.push_back(ObstacleChange::remove(live[k]));
+            std::vector<ObstacleId> added;
+            ASSERT_TRUE(world.apply_changes(batch, &added).is_ok());
+            if (roll == 7) live.erase(live.begin() + static_cast<std::ptrdiff_t>(k));
+            live.push_back(added[0]);
+          }
+        }
+        check_step(world, setup, std::nullopt, true, name + " step " + std::to_string(step));
+        if (::testing::Test::HasFatalFailure()) return;
+      }
+    }
+  }
+}
+
 TEST(Incremental, DroppedRoadmapsArraysServeTheNextUpdate) {
   for (const char* graph : {"visibility", "theta:8"}) {
     ::Setup setup;
