@@ -273,6 +273,22 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
       }
       const Location& L = locs1[loc];
       const std::uint32_t* old_row = old.cone_choice.data() + static_cast<std::size_t>(u0) * m;
+      const std::uint32_t old_loc = old.node_location[static_cast<std::size_t>(u0)];
+      // A node that sees no box keeps every choice (most nodes: checked
+      // first, before any per-cone work). Its choices are all still nodes (a
+      // gone one was in a box u saw); should one not be, it is searched below.
+      bool sees_a_box = false;
+      for (std::size_t b = 0; b < boxes.size() && !sees_a_box; ++b)
+        sees_a_box = sight.may_see(b, loc, old_loc);
+      if (!sees_a_box) {
+        std::size_t c = 0;
+        for (; c < m; ++c) {
+          const std::uint32_t w0 = old_row[c];
+          if (w0 != kNoConeNeighbor && new_node_of_old[w0] < 0) break;
+          row[c] = w0 == kNoConeNeighbor ? kNoConeNeighbor : static_cast<std::uint32_t>(new_node_of_old[w0]);
+        }
+        if (c == m) continue;
+      }
       arcs.clear();
       bool any = false;
       for (std::size_t c = 0; c < m; ++c) {
@@ -282,7 +298,6 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
         mode[c] = gone ? kSearch : kUntouched;
         any = any || gone;
       }
-      const std::uint32_t old_loc = old.node_location[static_cast<std::size_t>(u0)];
       // Every cone's region truncated at its choice w lies within |uw| /
       // cos(theta / 2) of u (a Θ region: projection at most w's; a Yao one:
       // distance at most |uw|); an empty cone's region is unbounded, unless
@@ -406,19 +421,24 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
 
   // 4. Compressed rows: a dirty row is its node's choices and the nodes that
   // chose it, ordered as build_roadmap orders rows; the others are copied.
-  std::vector<std::uint32_t> in_offsets(n + 1, 0), in_nodes;
-  for (std::size_t k = 0; k < n * m; ++k) {
-    if (choice[k] != kNoConeNeighbor && dirty[choice[k]]) ++in_offsets[choice[k] + 1];
-  }
-  for (std::size_t u = 0; u < n; ++u) in_offsets[u + 1] += in_offsets[u];
-  in_nodes.resize(in_offsets[n]);
-  {
-    std::vector<std::uint32_t> fill(in_offsets.begin(), in_offsets.end() - 1);
-    for (std::size_t k = 0; k < n * m; ++k) {
-      if (choice[k] != kNoConeNeighbor && dirty[choice[k]])
-        in_nodes[fill[choice[k]]++] = static_cast<std::uint32_t>(k / m);
+  // Who chose a dirty row's node u: a carried node keeps its old choices,
+  // so it chose u iff it chose u's old node, and then it is in that node's
+  // old row (rows are the undirected union of the choices; a new u has no
+  // carried chooser). The expanded and new nodes, few, are listed with the
+  // dirty nodes they chose. No pass over every choice.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> looked_choices;  // (chosen u, chooser v)
+  for (std::size_t v = 0; v < n; ++v) {
+    if (how[v] == kCarried) continue;
+    for (std::size_t c = 0; c < m; ++c) {
+      const std::uint32_t w = choice[v * m + c];
+      if (w != kNoConeNeighbor && dirty[w]) looked_choices.emplace_back(w, static_cast<std::uint32_t>(v));
     }
   }
+  std::sort(looked_choices.begin(), looked_choices.end());
+  auto chose = [&](std::uint32_t v, std::uint32_t u) {
+    const std::uint32_t* r = choice.data() + static_cast<std::size_t>(v) * m;
+    return std::find(r, r + m, u) != r + m;
+  };
   std::vector<std::vector<std::uint32_t>> rows(n);
   impl->offsets.assign(n + 1, 0);
   for (std::size_t u = 0; u < n; ++u) {
@@ -430,7 +450,18 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
       for (std::size_t c = 0; c < m; ++c) {
         if (choice[u * m + c] != kNoConeNeighbor) row.push_back(choice[u * m + c]);
       }
-      row.insert(row.end(), in_nodes.begin() + in_offsets[u], in_nodes.begin() + in_offsets[u + 1]);
+      if (const std::int32_t u0 = old_node_of_new[u]; u0 >= 0) {
+        for (std::uint32_t k = old.offsets[static_cast<std::size_t>(u0)];
+             k < old.offsets[static_cast<std::size_t>(u0) + 1]; ++k) {
+          const std::int32_t v = new_node_of_old[old.targets[k]];
+          if (v >= 0 && how[static_cast<std::size_t>(v)] == kCarried &&
+              chose(static_cast<std::uint32_t>(v), static_cast<std::uint32_t>(u)))
+            row.push_back(static_cast<std::uint32_t>(v));
+        }
+      }
+      auto it = std::lower_bound(looked_choices.begin(), looked_choices.end(),
+                                 std::pair<std::uint32_t, std::uint32_t>{static_cast<std::uint32_t>(u), 0});
+      for (; it != looked_choices.end() && it->first == u; ++it) row.push_back(it->second);
       std::sort(row.begin(), row.end());
       row.erase(std::unique(row.begin(), row.end()), row.end());
       order_adjacency_row(locs1[impl->node_location[u]], impl->node_point, row);
