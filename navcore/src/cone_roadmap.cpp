@@ -51,21 +51,6 @@ class ExpansionVisitor final : public VisibilityMesh::WindowVisitor {
 
 }  // namespace
 
-void query_point_cone_choices(const FreeSpace& fs, ConeChooser& chooser, const PointContext& at,
-                              VisibilityMesh::Scratch& mesh_scratch, SweepScratch& sweep_scratch,
-                              std::vector<std::uint32_t>& seen, std::vector<std::uint32_t>& out) {
-  chooser.reset(at);
-  ExpansionVisitor visitor(chooser);
-  const VisibilityMesh* mesh = fs.mesh();
-  if (mesh == nullptr || !mesh->visible_nodes_best_first(fs, at.p, mesh_scratch, visitor)) {
-    sweep_visible_nodes(fs, at.p, sweep_scratch, seen);
-    for (std::uint32_t v : seen) chooser.offer(v);
-  }
-  for (std::uint32_t loc : chooser.chosen_locations()) {
-    if (loc != kNoConeNeighbor) out.push_back(loc);
-  }
-}
-
 void offer_node_competitors(const FreeSpace& fs, std::span<const std::uint32_t> node_location,
                             BuildMethod method, std::uint32_t apex, ConeChooser& chooser,
                             VisibilityMesh::Scratch& mesh_scratch, SweepScratch& sweep_scratch,

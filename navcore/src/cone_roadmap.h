@@ -85,16 +85,6 @@ class ConeChooser {
     std::fill(mode_.begin(), mode_.end(), kSearched);
     arcs_.clear();
   }
-  /// Starts over for a query point (not blocked); competitors must be
-  /// reached from it in a free direction.
-  void reset(const PointContext& at) {
-    apex_ = kNoConeNeighbor;
-    at_ = at;
-    q_ = at.p;
-    std::fill(best_.begin(), best_.end(), kNoConeNeighbor);
-    std::fill(mode_.begin(), mode_.end(), kSearched);
-    arcs_.clear();
-  }
 
   /// Fixes cone i's outcome to location v (kNoConeNeighbor: the cone is
   /// empty), as the incremental update carries it over: known to stand
@@ -118,7 +108,7 @@ class ConeChooser {
     if (v == apex_ || location_node_[v] < 0) return;
     const auto locs = fs_.locations();
     const IPoint d = sub(locs[v].p, q_);
-    const bool leaves = apex_ == kNoConeNeighbor ? fs_.direction_free(at_, d) : outside_hull(locs[apex_], d);
+    const bool leaves = outside_hull(locs[apex_], d);
     if (!leaves || !outside_hull(locs[v], IPoint{-d.x, -d.y})) return;
     const int i = exact_cone(d);
     auto& slot = best_[static_cast<std::size_t>(i)];
@@ -211,8 +201,7 @@ class ConeChooser {
   const ConeFrame& frame_;
   GraphKind kind_;
   double key_per_distance_ = 1.0;
-  std::uint32_t apex_ = 0;  // location, or kNoConeNeighbor for a query point
-  PointContext at_;
+  std::uint32_t apex_ = 0;  // the node's location
   IPoint q_;
   std::vector<double> boundary_angle_;  // pseudo-angle of each cone's clockwise boundary, increasing
   std::vector<std::uint32_t> best_;     // location index per cone
@@ -224,13 +213,6 @@ class ConeChooser {
   std::vector<std::uint8_t> mode_;  // per cone: searched, or kept (keep)
   std::vector<Arc> arcs_;           // where kKeptOpenToArcs cones still look
 };
-
-/// The cone choices of a query point q (not blocked; `at` = fs.classify(q)):
-/// the locations of the nodes chosen in its cones, by the best-first
-/// expansion (or the sweep beyond the triangulation's range). Appends to `out`.
-void query_point_cone_choices(const FreeSpace& fs, ConeChooser& chooser, const PointContext& at,
-                              VisibilityMesh::Scratch& mesh_scratch, SweepScratch& sweep_scratch,
-                              std::vector<std::uint32_t>& seen, std::vector<std::uint32_t>& out);
 
 /// Offers every competitor of the node at location `apex` to `chooser`
 /// (reset to it), searched as `method` says (see build_cone_choices).

@@ -267,13 +267,6 @@ void VisibilityMesh::visible_nodes(const FreeSpace& fs, IPoint q, Scratch& scrat
   expand<false>(fs, q, scratch, collect);
 }
 
-bool VisibilityMesh::visible_nodes_best_first(const FreeSpace& fs, IPoint q, Scratch& scratch,
-                                              WindowVisitor& visitor) const {
-  if (!exact_as_double(q)) return false;
-  expand<true>(fs, q, scratch, visitor);
-  return true;
-}
-
 namespace {
 
 // d strictly inside the open cone (right, left) of less than 180 degrees.

@@ -78,13 +78,11 @@ class VisibilityMesh {
   /// free direction (q itself must not be blocked). Appends nothing twice.
   void visible_nodes(const FreeSpace& fs, IPoint q, Scratch& scratch, std::vector<std::uint32_t>& out) const;
 
-  /// The same expansion, nearest windows first and only through the windows
-  /// the visitor wants; every location seen is reported (not only nodes).
+  /// The same expansion from location `v` (a vertex of the mesh: no point
+  /// location), nearest windows first and only through the windows the
+  /// visitor wants; every location seen is reported (not only nodes).
   /// Windows are skipped, never cut, so a skipped window hides only what lies
-  /// beyond its lower bound. False (nothing done) when q is beyond 2^53.
-  bool visible_nodes_best_first(const FreeSpace& fs, IPoint q, Scratch& scratch,
-                                WindowVisitor& visitor) const;
-  /// The same from location `v` (a vertex of the mesh: no point location).
+  /// beyond its lower bound.
   void visible_nodes_best_first_from_vertex(const FreeSpace& fs, std::uint32_t v, Scratch& scratch,
                                             WindowVisitor& visitor) const;
 

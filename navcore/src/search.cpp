@@ -212,43 +212,22 @@ void SlicedSearch::begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspac
   auto joinable = [&](std::uint32_t loc, IPoint node_to_point) {
     return taut ? fs.passes_through(loc, node_to_point) : outside_hull(locs[loc], node_to_point);
   };
-  if (taut) {
-    // Join the start: nodes it sees, left in a free direction.
-    visible_from(s_);
-    for (std::uint32_t loc : ws.visible) {
-      const IPoint d = sub(locs[loc].p, s_);
-      if (!fs.direction_free(cs, d) || !joinable(loc, IPoint{-d.x, -d.y})) continue;
-      ws.start_edges.emplace_back(static_cast<std::uint32_t>(rm_->location_node[loc]),
-                                  world_distance(s_, locs[loc].p));
-    }
-  } else {
-    // Spanners: the start's own cone choices among the nodes (the goal is
-    // not among its competitors: a visible goal was answered above), found
-    // by the cone-pruned expansion, so only the nearby visible region is
-    // paid for. The goal below is joined to every node that sees it, which
-    // includes every node whose cone choice it would be. Together the
-    // query's graph contains the Θ / Yao graph of nodes + start + goal on
-    // every edge a path towards the goal uses, so the stretch bound holds
-    // for this query's own path (by the induction of cone_roadmap.h).
-    const SearchWorkspace::Impl::ChooserKey key{&fs,
-                                                rm_->location_node.data(),
-                                                rm_->location_node.size(),
-                                                rm_->cone_frame.get(),
-                                                rm_->options.graph.kind,
-                                                rm_->cone_frame->cones()};
-    if (!ws.chooser || !(ws.chooser_key == key)) {
-      ws.chooser =
-          std::make_unique<ConeChooser>(fs, rm_->location_node, *rm_->cone_frame, rm_->options.graph.kind);
-      ws.chooser_key = key;
-    }
-    PointContext at = cs;
-    at.p = s_;
-    ws.visible.clear();
-    query_point_cone_choices(fs, *ws.chooser, at, ws.expansion, ws.sweep, ws.swept, ws.visible);
-    for (std::uint32_t loc : ws.visible) {
-      ws.start_edges.emplace_back(static_cast<std::uint32_t>(rm_->location_node[loc]),
-                                  world_distance(s_, locs[loc].p));
-    }
+  // Join the start: the nodes it sees, left in a free direction, joinable.
+  // For a spanner this is a superset of the start's own cone choices (those
+  // are among these nodes), and the goal below is joined to every node that
+  // sees it, which includes every node whose cone choice it would be. So the
+  // query's graph contains the Θ / Yao graph of nodes + start + goal on every
+  // edge a path towards the goal uses, and the stretch bound holds for this
+  // query's own path (by the induction of cone_roadmap.h). Its first leg is
+  // also the best over every node the start sees, which the smoothing then
+  // has less to mend.
+  visible_from(s_);
+  for (std::uint32_t loc : ws.visible) {
+    const IPoint d = sub(locs[loc].p, s_);
+    if (!fs.direction_free(cs, d) || rm_->location_node[loc] < 0 || !joinable(loc, IPoint{-d.x, -d.y}))
+      continue;
+    ws.start_edges.emplace_back(static_cast<std::uint32_t>(rm_->location_node[loc]),
+                                world_distance(s_, locs[loc].p));
   }
   // Join the goal the same way, as a per-node edge table.
   std::size_t goal_links = 0;

@@ -43,25 +43,7 @@ struct SearchWorkspace::Impl {
   std::vector<std::pair<std::uint32_t, double>> start_edges;
   std::vector<std::pair<std::uint32_t, double>> goal_edges;       // point-node roadmaps' goal joins
   std::vector<std::pair<double, std::uint32_t>> join_candidates;  // scratch of join_point_nodes
-  // Spanner start joins: the cone chooser, kept while it would be built the
-  // same (no allocation per query once warm). It refers to the roadmap's free
-  // space, node table and cone frame, so all of them (and the cone kind and
-  // count, which size its arrays) are its key: a roadmap freed and another
-  // made at the same addresses then still gets a chooser of its own shape,
-  // referring to live objects.
-  struct ChooserKey {
-    const detail::FreeSpace* space = nullptr;
-    const std::int32_t* location_node = nullptr;
-    std::size_t nodes = 0;
-    const detail::ConeFrame* frame = nullptr;
-    GraphKind kind = GraphKind::visibility;
-    int cones = 0;
-    friend bool operator==(const ChooserKey&, const ChooserKey&) = default;
-  };
-  std::unique_ptr<detail::ConeChooser> chooser;
-  ChooserKey chooser_key;
-  std::vector<std::uint32_t> swept;              // beyond the triangulation's range
-  detail::VisibilityMesh::FunnelScratch funnel;  // smoothing
+  detail::VisibilityMesh::FunnelScratch funnel;                   // smoothing
   std::vector<HeapItem> heap;
   std::uint32_t stamp = 0;
   // Off-mesh links, per query: the ends the start sees directly, and the
