@@ -340,23 +340,68 @@ bool intersect_arcs(const Arc& a, const Arc& b, Arc* out) {
 
 // The directions of the vectors from points of the closed box [lo, hi] to
 // points of the convex hull of `pts` (a point, a segment, a triangle): the
-// arc spanned by the corner differences when they lie in an open half-plane
-// (their convex hull, the Minkowski difference, then misses the origin),
-// else every direction.
+// arc spanned by their extremes when they lie in an open half-plane (the
+// Minkowski difference then misses the origin), else every direction.
+//
+// From one point t outside the box, the differences t - x (x in the box)
+// fill the box [t.x - hi.x, t.x - lo.x] x [t.y - hi.y, t.y - lo.y], which
+// misses the origin; its extreme directions are two of its corners, picked
+// by which side of the origin it lies on in x and in y (no orientation test).
+// The hull's differences are the convex hull of those boxes, so its extremes
+// are among the points' extremes, and (each point's arc being under half a
+// turn) the points' arcs lie in an arc under half a turn iff their ends do.
 Arc directions_from_box(IPoint lo, IPoint hi, std::initializer_list<IPoint> pts) {
-  const IPoint corners[4] = {lo, {hi.x, lo.y}, hi, {lo.x, hi.y}};
-  IPoint v[12];
+  IPoint v[6];
   int count = 0;
   for (const IPoint& t : pts) {
-    for (const IPoint& q : corners) v[count++] = sub(t, q);
+    const i64 x0 = t.x - hi.x, x1 = t.x - lo.x, y0 = t.y - hi.y, y1 = t.y - lo.y;
+    const int cx = x0 > 0 ? 1 : x1 < 0 ? -1 : 0;  // the difference box right of, left of, or across x = 0
+    const int cy = y0 > 0 ? 1 : y1 < 0 ? -1 : 0;
+    IPoint right, left;  // clockwise and counter-clockwise extremes
+    switch (3 * (cx + 1) + (cy + 1)) {
+      case 0:
+        right = {x0, y1};
+        left = {x1, y0};
+        break;  // left, below
+      case 1:
+        right = {x1, y1};
+        left = {x1, y0};
+        break;  // left, across
+      case 2:
+        right = {x1, y1};
+        left = {x0, y0};
+        break;  // left, above
+      case 3:
+        right = {x0, y1};
+        left = {x1, y1};
+        break;  // across, below
+      case 4:
+        return Arc{};  // t in the closed box
+      case 5:
+        right = {x1, y0};
+        left = {x0, y0};
+        break;  // across, above
+      case 6:
+        right = {x0, y0};
+        left = {x1, y1};
+        break;  // right, below
+      case 7:
+        right = {x0, y0};
+        left = {x0, y1};
+        break;  // right, across
+      default:
+        right = {x1, y0};
+        left = {x0, y1};
+        break;  // right, above
+    }
+    v[count++] = right;
+    v[count++] = left;
   }
   Arc arc;
   arc.right = arc.left = v[0];
   for (int k = 0; k < count; ++k) {
-    const IPoint d = v[k];
-    if (d.x == 0 && d.y == 0) return Arc{};
-    if (cross_sign(arc.right, d) < 0) arc.right = d;
-    if (cross_sign(d, arc.left) < 0) arc.left = d;
+    if (cross_sign(arc.right, v[k]) < 0) arc.right = v[k];
+    if (cross_sign(v[k], arc.left) < 0) arc.left = v[k];
   }
   // The running extremes are right only when everything lies strictly
   // within half a turn of them: check, and give up to the full circle.
