@@ -357,43 +357,28 @@ Arc directions_from_box(IPoint lo, IPoint hi, std::initializer_list<IPoint> pts)
     const i64 x0 = t.x - hi.x, x1 = t.x - lo.x, y0 = t.y - hi.y, y1 = t.y - lo.y;
     const int cx = x0 > 0 ? 1 : x1 < 0 ? -1 : 0;  // the difference box right of, left of, or across x = 0
     const int cy = y0 > 0 ? 1 : y1 < 0 ? -1 : 0;
-    IPoint right, left;  // clockwise and counter-clockwise extremes
-    switch (3 * (cx + 1) + (cy + 1)) {
-      case 0:
-        right = {x0, y1};
-        left = {x1, y0};
-        break;  // left, below
-      case 1:
-        right = {x1, y1};
-        left = {x1, y0};
-        break;  // left, across
-      case 2:
-        right = {x1, y1};
-        left = {x0, y0};
-        break;  // left, above
-      case 3:
-        right = {x0, y1};
-        left = {x1, y1};
-        break;  // across, below
-      case 4:
-        return Arc{};  // t in the closed box
-      case 5:
-        right = {x1, y0};
-        left = {x0, y0};
-        break;  // across, above
-      case 6:
-        right = {x0, y0};
-        left = {x1, y1};
-        break;  // right, below
-      case 7:
-        right = {x0, y0};
-        left = {x0, y1};
-        break;  // right, across
-      default:
-        right = {x1, y0};
-        left = {x0, y1};
-        break;  // right, above
-    }
+    // Per side pair (3 (cx + 1) + cy + 1): the corners of the difference box
+    // that are its clockwise and counter-clockwise extremes, as "x1 (not
+    // x0)" and "y1 (not y0)" for each.
+    struct Pick {
+      bool right_x1, right_y1, left_x1, left_y1;
+    };
+    static constexpr Pick kPicks[9] = {
+        {false, true, true, false},    // left, below
+        {true, true, true, false},     // left, across
+        {true, true, false, false},    // left, above
+        {false, true, true, true},     // across, below
+        {false, false, false, false},  // across both: t in the closed box
+        {true, false, false, false},   // across, above
+        {false, false, true, true},    // right, below
+        {false, false, false, true},   // right, across
+        {true, false, false, true},    // right, above
+    };
+    const int side = 3 * (cx + 1) + (cy + 1);
+    if (side == 4) return Arc{};
+    const Pick& pick = kPicks[side];
+    const IPoint right{pick.right_x1 ? x1 : x0, pick.right_y1 ? y1 : y0};
+    const IPoint left{pick.left_x1 ? x1 : x0, pick.left_y1 ? y1 : y0};
     v[count++] = right;
     v[count++] = left;
   }
