@@ -259,6 +259,38 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
     std::vector<std::uint32_t> seen;
     std::vector<std::uint8_t> mode(m);
     std::vector<ApexView> arcs;
+    std::vector<double> cone_reach2(m);  // per cone of the node: the squared reach bound above
+    // Only the cones the box's directions may meet count (the exact span
+    // below): found in doubles from the box's centre angle and an upper
+    // bound of its angular half-width (asin x <= x·π/2), widened by a
+    // whole cone on each side, so that rounding cannot drop one. False when
+    // the box is farther than the reach of each of them.
+    auto towards_cones_within_reach = [&](const Location& L, const ChangeBox& box, double box_d2) {
+      const IPoint q = L.p;
+      const double cx =
+          0.5 * (static_cast<double>(box.x0) + static_cast<double>(box.x1)) - static_cast<double>(q.x);
+      const double cy =
+          0.5 * (static_cast<double>(box.y0) + static_cast<double>(box.y1)) - static_cast<double>(q.y);
+      const double wx = static_cast<double>(box.x1 - box.x0), wy = static_cast<double>(box.y1 - box.y0);
+      const double half_diagonal = 0.5 * std::sqrt(wx * wx + wy * wy);
+      const double centre = std::sqrt(cx * cx + cy * cy);
+      if (!(centre > 2.0 * half_diagonal)) return true;  // near or around the box: the exact tests decide
+      const double cone_width = 2.0 * std::numbers::pi / static_cast<double>(m);
+      const double half_width = 0.5 * std::numbers::pi * half_diagonal / centre;
+      double angle = std::atan2(cy, cx);
+      if (angle < 0.0) angle += 2.0 * std::numbers::pi;
+      const auto from = static_cast<long>(std::floor((angle - half_width) / cone_width)) - 1;
+      const auto to = static_cast<long>(std::floor((angle + half_width) / cone_width)) + 1;
+      const long mm = static_cast<long>(m);
+      for (long c = from; c <= to && c - from < mm; ++c) {
+        const auto cone = static_cast<std::size_t>(((c % mm) + mm) % mm);
+        if (box_d2 > cone_reach2[cone]) continue;
+        // An empty cone behind the hull has no region beyond the node.
+        if (cone_reach2[cone] == kUnbounded && region.cone_behind_hull(L, static_cast<int>(cone))) continue;
+        return true;
+      }
+      return false;
+    };
     for (std::size_t u = t; u < n; u += stride) {
       const std::uint32_t loc = impl->node_location[u];
       const std::int32_t u0 = old_node_of_new[u];
@@ -302,20 +334,24 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
       // cos(theta / 2) of u (a Θ region: projection at most w's; a Yao one:
       // distance at most |uw|); an empty cone's region is unbounded, unless
       // the cone lies behind u's hull, where it is u alone (a box holding u
-      // passes the bound below whatever it is). A box farther than all of
-      // them changes no choice of u.
+      // passes the bounds below whatever they are). A box farther than all
+      // of them, or than those of the cones towards it, changes no choice of
+      // u. (Whether an empty cone lies behind the hull is asked only of the
+      // cones towards a box.)
       double reach2 = 0.0;
-      for (std::size_t c = 0; c < m && reach2 < kUnbounded; ++c) {
-        if (old_row[c] != kNoConeNeighbor)
-          reach2 = std::max(reach2, distance2(L.p, old.node_point[old_row[c]]) * reach_factor);
-        else if (!region.cone_behind_hull(L, static_cast<int>(c)))
-          reach2 = kUnbounded;
+      for (std::size_t c = 0; c < m; ++c) {
+        cone_reach2[c] = old_row[c] != kNoConeNeighbor
+                             ? distance2(L.p, old.node_point[old_row[c]]) * reach_factor
+                             : kUnbounded;
+        reach2 = std::max(reach2, cone_reach2[c]);
       }
       for (std::size_t b = 0; b < boxes.size(); ++b) {
         // (A node in the box sees it: its free triangles meet the box.)
         if (!sight.may_see(b, loc, old_loc)) continue;
         const ChangeBox& box = boxes[b];
-        if (reach2 < kUnbounded && box_distance2(L.p, box) > reach2) continue;
+        const double box_d2 = box_distance2(L.p, box);
+        if (box_d2 > reach2) continue;
+        if (box_d2 > 0.0 && !towards_cones_within_reach(L, box, box_d2)) continue;
         const ApexView view = view_from(L.p, box);
         if (view.holds_apex) {
           std::fill(mode.begin(), mode.end(), kSearch);
