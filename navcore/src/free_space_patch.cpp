@@ -83,34 +83,6 @@ bool EdgeGrid::patch(const EdgeGrid& old, std::span<const IPoint> points, std::s
   return true;
 }
 
-std::vector<ChangeBox> merge_overlapping_boxes(std::vector<ChangeBox> boxes) {
-  bool merged = true;
-  while (merged) {
-    merged = false;
-    std::sort(boxes.begin(), boxes.end(), [](const ChangeBox& a, const ChangeBox& b) { return a.x0 < b.x0; });
-    std::vector<ChangeBox> out;
-    for (const ChangeBox& b : boxes) {
-      bool joined = false;
-      for (auto it = out.rbegin(); it != out.rend(); ++it) {
-        if (it->overlaps(b)) {
-          it->add(b);
-          joined = merged = true;
-          break;
-        }
-      }
-      if (!joined) out.push_back(b);
-    }
-    boxes.swap(out);
-  }
-  // Many far-apart clusters: one box is cheaper to test against than many.
-  if (boxes.size() > 16) {
-    ChangeBox all = boxes[0];
-    for (const ChangeBox& b : boxes) all.add(b);
-    boxes.assign(1, all);
-  }
-  return boxes;
-}
-
 void FreeSpace::build(std::vector<std::vector<IPoint>> rings, bool bounded, const FreeSpace* previous,
                       SpaceChange* change) {
   if (change) change->valid = false;

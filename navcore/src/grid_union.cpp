@@ -52,6 +52,46 @@ struct UnionFind {
   }
 };
 
+std::uint64_t paths_hash(const Paths& paths) {
+  std::uint64_t h = 1469598103934665603ull ^ paths.size();
+  for (const Path& p : paths) {
+    h = hash_step(h, static_cast<std::int64_t>(p.size()));
+    for (const IntPoint& q : p) h = hash_step(hash_step(h, q.X), q.Y);
+  }
+  return h;
+}
+
+// The bounding box of an obstacle's points; false when it has none.
+bool paths_box(const Paths& paths, ClipBox* box) {
+  bool any = false;
+  for (const Path& path : paths) {
+    for (const IntPoint& q : path) {
+      if (!any) *box = {q.X, q.Y, q.X, q.Y};
+      any = true;
+      *box = {std::min(box->x0, q.X), std::min(box->y0, q.Y), std::max(box->x1, q.X), std::max(box->y1, q.Y)};
+    }
+  }
+  return any;
+}
+
+// Unites in `sets` every two of `items` (indices into `boxes`) whose boxes
+// overlap, by a sweep in x; `items` comes back in order of the boxes' x0.
+void unite_overlapping(const std::vector<ClipBox>& boxes, std::vector<std::uint32_t>& items,
+                       UnionFind& sets) {
+  std::sort(items.begin(), items.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return boxes[a].x0 < boxes[b].x0; });
+  std::vector<std::uint32_t> active;
+  for (std::uint32_t i : items) {
+    active.erase(std::remove_if(active.begin(), active.end(),
+                                [&](std::uint32_t a) { return boxes[a].x1 < boxes[i].x0; }),
+                 active.end());
+    for (std::uint32_t a : active) {
+      if (boxes[a].overlaps(boxes[i])) sets.unite(a, i);
+    }
+    active.push_back(i);
+  }
+}
+
 }  // namespace
 
 void GridUnion::build(const GridMap& grid, i64 unit, IPoint origin, double delta, double chord_tolerance) {
@@ -212,16 +252,8 @@ std::vector<std::vector<IPoint>> GridUnion::rings_with(const std::vector<Paths>&
     }
   };
   for (std::size_t i = 0; i < k; ++i) {
-    bool any = false;
     Box b{0, 0, 0, 0};
-    for (const Path& path : obstacles[i]) {
-      for (const IntPoint& q : path) {
-        if (!any) b = {q.X, q.Y, q.X, q.Y};
-        any = true;
-        b = {std::min(b.x0, q.X), std::min(b.y0, q.Y), std::max(b.x1, q.X), std::max(b.y1, q.Y)};
-      }
-    }
-    if (!any) continue;
+    if (!paths_box(obstacles[i], &b)) continue;
     boxes[i] = b;
     bool touched = false;
     for_each_ring_near(b, [&](std::uint32_t ring) {
@@ -231,12 +263,12 @@ std::vector<std::vector<IPoint>> GridUnion::rings_with(const std::vector<Paths>&
     const IntPoint& v = obstacles[i].front().front();
     keep[i] = touched || !blocked_at({v.X, v.Y}) ? 1 : 0;
   }
-  for (std::size_t i = 0; i < k; ++i) {
-    if (!keep[i]) continue;
-    for (std::size_t j = i + 1; j < k; ++j) {
-      if (keep[j] && boxes[i].overlaps(boxes[j]))
-        sets.unite(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j));
+  {
+    std::vector<std::uint32_t> kept;
+    for (std::uint32_t i = 0; i < k; ++i) {
+      if (keep[i]) kept.push_back(i);
     }
+    unite_overlapping(boxes, kept, sets);
   }
   // Closure: a grouped hole brings its outer ring, a grouped outer ring its holes.
   for (std::size_t g = 0; g < grouped_rings.size(); ++g) {
@@ -300,23 +332,6 @@ std::vector<std::vector<IPoint>> GridUnion::rings_with(const std::vector<Paths>&
   return out;
 }
 
-}  // namespace navcore::detail
-
-namespace navcore::detail {
-
-namespace {
-
-std::uint64_t paths_hash(const Paths& paths) {
-  std::uint64_t h = 1469598103934665603ull ^ paths.size();
-  for (const Path& p : paths) {
-    h = hash_step(h, static_cast<std::int64_t>(p.size()));
-    for (const IntPoint& q : p) h = hash_step(hash_step(h, q.X), q.Y);
-  }
-  return h;
-}
-
-}  // namespace
-
 ClipperLib::Paths round_offset(const ClipperLib::Paths& paths, double delta, double chord_tolerance) {
   ClipperLib::ClipperOffset off;
   off.ArcTolerance = chord_tolerance;
@@ -361,39 +376,15 @@ std::vector<std::vector<IPoint>> PolygonUnion::rings(const std::vector<Paths>& o
   const std::size_t k = obstacles.size();
   const auto grow = static_cast<ClipperLib::cInt>(std::ceil(delta)) + 2;
   std::vector<ClipBox> boxes(k);
-  std::vector<std::uint8_t> empty(k, 1);
-  std::vector<IntPoint> first_point(k);
-  for (std::size_t i = 0; i < k; ++i) {
-    for (const Path& path : obstacles[i]) {
-      for (const IntPoint& q : path) {
-        if (empty[i]) {
-          boxes[i] = {q.X, q.Y, q.X, q.Y};
-          first_point[i] = q;
-        }
-        empty[i] = 0;
-        boxes[i] = {std::min(boxes[i].x0, q.X), std::min(boxes[i].y0, q.Y), std::max(boxes[i].x1, q.X),
-                    std::max(boxes[i].y1, q.Y)};
-      }
-    }
-    boxes[i] = {boxes[i].x0 - grow, boxes[i].y0 - grow, boxes[i].x1 + grow, boxes[i].y1 + grow};
-  }
-  std::vector<std::uint32_t> by_x;
+  std::vector<std::uint32_t> by_x;  // the obstacles with points, in x order after the sweep
   for (std::uint32_t i = 0; i < k; ++i) {
-    if (!empty[i]) by_x.push_back(i);
+    ClipBox& b = boxes[i];
+    if (!paths_box(obstacles[i], &b)) continue;
+    b = {b.x0 - grow, b.y0 - grow, b.x1 + grow, b.y1 + grow};
+    by_x.push_back(i);
   }
-  std::sort(by_x.begin(), by_x.end(),
-            [&](std::uint32_t a, std::uint32_t b) { return boxes[a].x0 < boxes[b].x0; });
   UnionFind sets(k);
-  std::vector<std::uint32_t> active;
-  for (std::uint32_t i : by_x) {
-    active.erase(std::remove_if(active.begin(), active.end(),
-                                [&](std::uint32_t a) { return boxes[a].x1 < boxes[i].x0; }),
-                 active.end());
-    for (std::uint32_t a : active) {
-      if (boxes[a].overlaps(boxes[i])) sets.unite(a, i);
-    }
-    active.push_back(i);
-  }
+  unite_overlapping(boxes, by_x, sets);
   std::vector<std::int32_t> group_of_root(k, -1);
   std::vector<Group> groups;
   std::vector<ClipBox> group_boxes;
@@ -494,7 +485,9 @@ std::vector<std::vector<IPoint>> PolygonUnion::rings(const std::vector<Paths>& o
       }
       // Wholly inside or outside the walkable region (its grown box meets no
       // outline edge): one vertex tells which, by crossing parity.
-      const IntPoint& v = first_point[members[g].front()];
+      const Paths& first = obstacles[members[g].front()];
+      const IntPoint& v =
+          std::find_if(first.begin(), first.end(), [](const Path& path) { return !path.empty(); })->front();
       int inside = 0;
       for (const Path& ring : walkable_) inside ^= ClipperLib::PointInPolygon(v, ring) != 0 ? 1 : 0;
       if (inside) append_rings(groups[g].output, false, out);

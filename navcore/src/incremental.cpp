@@ -103,6 +103,34 @@ std::vector<ChangeBox> merge_boxes(std::vector<ChangeBox> boxes) {
 
 }  // namespace
 
+std::vector<ChangeBox> merge_overlapping_boxes(std::vector<ChangeBox> boxes) {
+  bool merged = true;
+  while (merged) {
+    merged = false;
+    std::sort(boxes.begin(), boxes.end(), [](const ChangeBox& a, const ChangeBox& b) { return a.x0 < b.x0; });
+    std::vector<ChangeBox> out;
+    for (const ChangeBox& b : boxes) {
+      bool joined = false;
+      for (auto it = out.rbegin(); it != out.rend(); ++it) {
+        if (it->overlaps(b)) {
+          it->add(b);
+          joined = merged = true;
+          break;
+        }
+      }
+      if (!joined) out.push_back(b);
+    }
+    boxes.swap(out);
+  }
+  // Many far-apart clusters: one box is cheaper to test against than many.
+  if (boxes.size() > 16) {
+    ChangeBox all = boxes[0];
+    for (const ChangeBox& b : boxes) all.add(b);
+    boxes.assign(1, all);
+  }
+  return boxes;
+}
+
 bool segment_touches_box(IPoint a, IPoint b, const ChangeBox& box) {
   if (std::max(a.x, b.x) < box.x0 || std::min(a.x, b.x) > box.x1 || std::max(a.y, b.y) < box.y0 ||
       std::min(a.y, b.y) > box.y1)

@@ -52,7 +52,7 @@ struct ChangeBox {
 bool segment_touches_box(IPoint a, IPoint b, const ChangeBox& box);
 
 /// Boxes that overlap merged into one, until none do; more than 16 become
-/// their one bounding box (free_space_patch.cpp).
+/// their one bounding box.
 std::vector<ChangeBox> merge_overlapping_boxes(std::vector<ChangeBox> boxes);
 
 /// Per change box, which nodes may see a point of it along a sight line, in

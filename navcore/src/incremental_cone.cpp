@@ -134,13 +134,8 @@ class RegionTest {
     // direction outside L's open hull unless both its ends lie strictly
     // inside the hull: an arc under 180 degrees whose ends are in a sector
     // under 180 degrees lies in that sector.
-    const IPoint hs = L.hull_start, he = L.hull_end;
-    auto int_in_hull = [&](IPoint d) { return cross_sign(hs, d) > 0 && cross_sign(d, he) > 0; };
-    auto ray_in_hull = [&](const ConeDirection& b) {
-      return sign_dot(b, -hs.y, hs.x) > 0 && sign_dot(b, he.y, -he.x) > 0;
-    };
-    const bool start_in_hull = right_in ? int_in_hull(v.right) : ray_in_hull(b0);
-    const bool end_in_hull = in_closed_cone(v.left) ? int_in_hull(v.left) : ray_in_hull(b1);
+    const bool start_in_hull = right_in ? in_open_hull(L, v.right) : ray_in_open_hull(L, b0);
+    const bool end_in_hull = in_closed_cone(v.left) ? in_open_hull(L, v.left) : ray_in_open_hull(L, b1);
     return !(start_in_hull && end_in_hull);
   }
 
@@ -149,19 +144,24 @@ class RegionTest {
   /// sector under 180 degrees lies in it)? Then no candidate leaves L in c,
   /// its region is L alone, and only a box holding L meets it.
   bool cone_behind_hull(const Location& L, int c) const {
-    const IPoint hs = L.hull_start, he = L.hull_end;
-    auto ray_in_hull = [&](const ConeDirection& b) {
-      return sign_dot(b, -hs.y, hs.x) > 0 && sign_dot(b, he.y, -he.x) > 0;
-    };
-    return ray_in_hull(frame_.boundary(c)) && ray_in_hull(frame_.boundary((c + 1) % frame_.cones()));
+    return ray_in_open_hull(L, frame_.boundary(c)) &&
+           ray_in_open_hull(L, frame_.boundary((c + 1) % frame_.cones()));
   }
 
   /// Does the box lie behind L's hull (every direction to it strictly
   /// inside the hull), where no cone has a candidate? The same argument as
   /// in meets_cone, for the box's own arc.
   static bool behind_hull(const Location& L, const ApexView& v) {
-    auto in_hull = [&](IPoint d) { return cross_sign(L.hull_start, d) > 0 && cross_sign(d, L.hull_end) > 0; };
-    return !v.holds_apex && in_hull(v.right) && in_hull(v.left);
+    return !v.holds_apex && in_open_hull(L, v.right) && in_open_hull(L, v.left);
+  }
+
+  /// Direction d, or the cone boundary ray b, strictly inside L's open hull.
+  static bool in_open_hull(const Location& L, IPoint d) {
+    return cross_sign(L.hull_start, d) > 0 && cross_sign(d, L.hull_end) > 0;
+  }
+  static bool ray_in_open_hull(const Location& L, const ConeDirection& b) {
+    const IPoint hs = L.hull_start, he = L.hull_end;
+    return sign_dot(b, -hs.y, hs.x) > 0 && sign_dot(b, he.y, -he.x) > 0;
   }
 
   /// (b) and (c) for the choice at offset dw = w - u in cone c (q = u's point).

@@ -172,37 +172,31 @@ void edit_run(NavWorld& world, const Setup& setup, std::mt19937& rng, double ext
   }
 }
 
-TEST(SpacePatch, GridEditRunsEqualFreshWorlds) {
-  std::mt19937 rng(21);
+// Edit runs on `grids` random grids of the given density at one agent
+// radius. Most edits must have taken the patch path (a run that always fell
+// back to a build would test nothing). A crate touching the walls around the
+// frame changes that whole outline, a change too large to patch.
+void grid_edit_runs(std::uint32_t seed, int grids, double density, double radius, int steps,
+                    const std::string& name) {
+  std::mt19937 rng(seed);
   EditCounts run;
-  for (int seed = 0; seed < 6; ++seed) {
-    const GridMap grid = test::random_grid(rng, 24, 20, 0.12);
+  for (int g = 0; g < grids; ++g) {
+    const GridMap grid = test::random_grid(rng, 24, 20, density);
     auto setup = [&](NavWorld& w) { ASSERT_TRUE(w.set_grid(grid)); };
     NavWorld world;
     setup(world);
-    edit_run(world, setup, rng, 20.0, 0.0, "grid " + std::to_string(seed), &run);
+    edit_run(world, setup, rng, 20.0, radius, name + " " + std::to_string(g), &run, steps);
   }
-  // Most edits must have taken the patch path (a run that always fell back
-  // to a build would test nothing). A crate touching the walls around the
-  // frame changes that whole outline, a change too large to patch.
   EXPECT_GT(run.patched_spaces, run.steps / 2) << run.steps;
   EXPECT_GT(run.patched_meshes, run.steps / 2) << run.steps;
-  std::printf("grid runs: %d steps, %d spaces and %d meshes patched\n", run.steps, run.patched_spaces,
-              run.patched_meshes);
+  std::printf("%s runs: %d steps, %d spaces and %d meshes patched\n", name.c_str(), run.steps,
+              run.patched_spaces, run.patched_meshes);
 }
 
+TEST(SpacePatch, GridEditRunsEqualFreshWorlds) { grid_edit_runs(21, 6, 0.12, 0.0, 30, "grid"); }
+
 TEST(SpacePatch, InflatedGridEditRunsEqualFreshWorlds) {
-  std::mt19937 rng(23);
-  EditCounts run;
-  for (int seed = 0; seed < 3; ++seed) {
-    const GridMap grid = test::random_grid(rng, 24, 20, 0.10);
-    auto setup = [&](NavWorld& w) { ASSERT_TRUE(w.set_grid(grid)); };
-    NavWorld world;
-    setup(world);
-    edit_run(world, setup, rng, 20.0, 0.3, "inflated grid " + std::to_string(seed), &run, 10);
-  }
-  EXPECT_GT(run.patched_spaces, run.steps / 2) << run.steps;
-  EXPECT_GT(run.patched_meshes, run.steps / 2) << run.steps;
+  grid_edit_runs(23, 3, 0.10, 0.3, 10, "inflated grid");
 }
 
 // The grid's kept union inflated once and the obstacles inflated on their
