@@ -59,11 +59,13 @@ void give_to_pool(std::vector<T>&& v) {
 
 /// Resizes v (empty) to `entries` value-initialized elements, in a kept
 /// array when one fits, else in new memory whose capacity is rounded up to a
-/// granule of about 1/64 of it (so that later arrays of similar size fit).
+/// granule of about 1/16 of it, so that later arrays of similar size fit: a
+/// run of additions grows a roadmap by a few hundred entries each, and an
+/// array that no longer fits costs its pages again.
 template <class T>
 void resize_from_pool(std::vector<T>& v, std::size_t entries) {
   if (!ArrayPool<T>::instance().take(entries, &v)) {
-    const std::size_t granule = std::max<std::size_t>(4096, std::bit_floor(entries / 64 + 1));
+    const std::size_t granule = std::max<std::size_t>(4096, std::bit_floor(entries / 16 + 1));
     v.reserve((entries + granule - 1) / granule * granule);
   }
   v.resize(entries);

@@ -453,6 +453,14 @@ bool FreeSpace::segment_interior_clear_naive(IPoint a, IPoint b) const {
   return true;
 }
 
+bool FreeSpace::segment_clear_of_edges(IPoint a, IPoint b, std::span<const std::uint32_t> edges) const {
+  if (a == b) return true;
+  for (std::uint32_t e : edges) {
+    if (edge_blocks_segment(e, a, b)) return false;
+  }
+  return true;
+}
+
 bool FreeSpace::segment_valid(IPoint a, IPoint b) const { return segment_valid(classify(a), classify(b)); }
 
 bool FreeSpace::segment_valid(const PointContext& ca, const PointContext& cb) const {

@@ -180,6 +180,10 @@ class FreeSpace {
   bool segment_interior_clear(IPoint a, IPoint b) const;
   /// The same by scanning every edge: the tests' reference.
   bool segment_interior_clear_naive(IPoint a, IPoint b) const;
+  /// The same over the listed edges only: none of them blocks the open
+  /// segment ab. (segment_interior_clear is this over every edge, so an edge
+  /// set that a segment was clear of elsewhere needs only its new edges asked.)
+  bool segment_clear_of_edges(IPoint a, IPoint b, std::span<const std::uint32_t> edges) const;
   /// Full validity of a path piece between two arbitrary points (ends included).
   bool segment_valid(IPoint a, IPoint b) const;
   /// The same, with both ends already classified (ca.p, cb.p are the ends).

@@ -281,6 +281,90 @@ void finish_carried_roadmap(std::unique_ptr<Roadmap::Impl> impl, std::shared_ptr
   *out = std::move(impl);
 }
 
+namespace {
+// The boundary edges of fs1 that are not an edge of fs0 with the same two
+// ends, both unchanged locations (diff).
+std::vector<std::uint32_t> edges_not_in(const FreeSpace& fs1, const FreeSpace& fs0,
+                                        const FreeSpaceDiff& diff) {
+  std::vector<std::uint32_t> old_of_new(fs1.locations().size(), kNoIndex);
+  for (std::size_t i = 0; i < diff.loc_new_of_old.size(); ++i) {
+    if (diff.loc_new_of_old[i] >= 0)
+      old_of_new[static_cast<std::size_t>(diff.loc_new_of_old[i])] = static_cast<std::uint32_t>(i);
+  }
+  const auto edges0 = fs0.edges();
+  const auto edges1 = fs1.edges();
+  std::vector<std::uint32_t> out;
+  for (std::uint32_t e = 0; e < edges1.size(); ++e) {
+    const std::uint32_t a0 = old_of_new[edges1[e].a], b0 = old_of_new[edges1[e].b];
+    bool same = false;
+    if (a0 != kNoIndex && b0 != kNoIndex) {
+      for (std::uint32_t e0 : fs0.incident_edges(a0))
+        same = same || (edges0[e0].a == a0 && edges0[e0].b == b0);
+    }
+    if (!same) out.push_back(e);
+  }
+  return out;
+}
+
+// Whether an old edge of node u0, at p, touches the closed box (exact). A
+// node's row is two groups, by the side of its hull the edge leaves on, each
+// counter-clockwise over its tangent range, which spans less than half a
+// turn (build_roadmap). From p outside the box, the directions to the box's
+// points form a closed arc [r, l] of less than half a turn, spanned by two
+// of its corners; an edge touching the box leaves in that arc. Within a
+// group, "d is counter-clockwise of r (or on it)" changes at most once (a
+// sweep of less than half a turn meets at most one of r and -r), so it holds
+// on a prefix or a suffix of the group, and so does "d is clockwise of l";
+// their common interval is found by bisection and only its edges are tested.
+bool row_touches_box(const Roadmap::Impl& old, std::uint32_t u0, IPoint p, const ChangeBox& box) {
+  const std::uint32_t begin = old.offsets[u0], end = old.offsets[u0 + 1];
+  auto touches = [&](std::uint32_t k) { return segment_touches_box(p, old.node_point[old.targets[k]], box); };
+  auto test_all = [&](std::uint32_t lo, std::uint32_t hi) {
+    for (std::uint32_t k = lo; k < hi; ++k) {
+      if (touches(k)) return true;
+    }
+    return false;
+  };
+  if (box.contains(p) || old.depart_side.size() != old.targets.size()) return test_all(begin, end);
+  const IPoint corners[4] = {{box.x0, box.y0}, {box.x1, box.y0}, {box.x1, box.y1}, {box.x0, box.y1}};
+  IPoint r = sub(corners[0], p), l = r;
+  for (int i = 1; i < 4; ++i) {
+    const IPoint d = sub(corners[i], p);
+    if (cross_sign(r, d) < 0) r = d;
+    if (cross_sign(l, d) > 0) l = d;
+  }
+  auto dir = [&](std::uint32_t k) { return sub(old.node_point[old.targets[k]], p); };
+  // The first k in [lo, hi) where f turns true (f: false, then true).
+  auto first_where = [](std::uint32_t lo, std::uint32_t hi, auto&& f) {
+    while (lo < hi) {
+      const std::uint32_t m = lo + (hi - lo) / 2;
+      if (f(m)) {
+        hi = m;
+      } else {
+        lo = m + 1;
+      }
+    }
+    return lo;
+  };
+  // The interval of [lo, hi) where f holds, f holding on a prefix or a suffix.
+  auto holding = [&](std::uint32_t lo, std::uint32_t hi,
+                     auto&& f) -> std::pair<std::uint32_t, std::uint32_t> {
+    if (lo == hi) return {lo, hi};
+    if (f(lo)) return {lo, first_where(lo, hi, [&](std::uint32_t k) { return !f(k); })};
+    return {first_where(lo, hi, f), hi};
+  };
+  const std::int8_t first_side = old.depart_side[begin];
+  const std::uint32_t mid =
+      first_where(begin, end, [&](std::uint32_t k) { return old.depart_side[k] != first_side; });
+  for (const auto& [gb, ge] : {std::pair{begin, mid}, std::pair{mid, end}}) {
+    const auto [a1, b1] = holding(gb, ge, [&](std::uint32_t k) { return cross_sign(r, dir(k)) >= 0; });
+    const auto [a2, b2] = holding(gb, ge, [&](std::uint32_t k) { return cross_sign(dir(k), l) >= 0; });
+    if (test_all(std::max(a1, a2), std::min(b1, b2))) return true;
+  }
+  return false;
+}
+}  // namespace
+
 bool can_update_incrementally(const Roadmap::Impl& old, const FreeSpace& space) {
   const GraphKind kind = old.options.graph.kind;
   const bool supported = kind == GraphKind::visibility || kind == GraphKind::theta || kind == GraphKind::yao;
@@ -363,6 +447,17 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
       if (w >= 0) may_change[static_cast<std::size_t>(w)] = 1;
     }
   }
+  // In a space that only shrank, an old edge between unchanged nodes is an
+  // edge still iff no boundary edge of the new space blocks its segment
+  // (tangency and leaving directions are the unchanged nodes' own). It was
+  // clear of the old edges, and a new edge identical to an old one (same
+  // ends, which are unchanged locations, so the same passing rule at each)
+  // blocks exactly what that one did: only the new space's other edges can
+  // block it now. So no node needs to look anywhere; its row is its old one
+  // less what those edges block, plus the edges to new nodes (entered from
+  // their side).
+  std::vector<std::uint32_t> new_edges;
+  if (trend == SpaceTrend::shrank) new_edges = edges_not_in(fs1, fs0, diff);
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
   threads = std::min<unsigned>(threads, static_cast<unsigned>(std::max<std::size_t>(1, n / 256)));
   auto work = [&](unsigned t) {
@@ -385,6 +480,22 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
       if (!may_change[u]) continue;
       const std::uint32_t old_begin = old.offsets[static_cast<std::size_t>(u0)];
       const std::uint32_t old_end = old.offsets[static_cast<std::size_t>(u0) + 1];
+      if (trend == SpaceTrend::shrank) {
+        // An edge to a changed node ends in a box (at the node's old place).
+        bool touched = false;
+        for (std::size_t b = 0; b < boxes.size() && !touched; ++b)
+          touched = row_touches_box(old, static_cast<std::uint32_t>(u0), p, boxes[b]);
+        if (!touched) continue;  // every old edge kept: the old row
+        row_changed[u] = 1;
+        for (std::uint32_t k = old_begin; k < old_end; ++k) {
+          const std::int32_t v1 = new_node_of_old[old.targets[k]];
+          if (v1 < 0) continue;  // a changed node: its own row decides
+          const IPoint q = impl->node_point[static_cast<std::size_t>(v1)];
+          if (!touches_a_box(p, q) || fs1.segment_clear_of_edges(p, q, new_edges))
+            row.push_back(static_cast<std::uint32_t>(v1));
+        }
+        continue;
+      }
       // An old edge stays when its other end is unchanged and its segment
       // misses every box; the others are decided afresh (an edge to a
       // changed node by that node's own row, the rest below).
@@ -394,10 +505,6 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
       };
       bool changed = false;
       for (std::uint32_t k = old_begin; k < old_end && !changed; ++k) changed = !stays(k);
-      // In a space that only shrank, every edge to an unchanged node was an
-      // old edge: with all of those kept, the row is the old one (edges to
-      // new nodes are entered from their side).
-      if (trend == SpaceTrend::shrank && !changed) continue;
       // The edges to unchanged nodes whose segments touch a box, found by
       // looking towards the boxes. A tangent unchanged node seen along a
       // segment that misses every box was an old edge, and stays above.

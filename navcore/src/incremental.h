@@ -155,8 +155,10 @@ Status update_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeSpace>
 /// The roadmap of `old.options` over `space`, equal to build_roadmap(space, ...),
 /// made by changing only what the difference between old.space and `space` touches.
 /// Requires can_update_incrementally(old, *space) and a visibility roadmap.
-/// With SpaceTrend::shrank a node none of whose old edges is touched needs
-/// no look towards the boxes (nothing new can be seen there).
+/// With SpaceTrend::shrank no unchanged node looks anywhere (nothing new can
+/// be seen): its row is the old one less the edges a new boundary edge
+/// blocks, and the rows whose edges miss every box are found by bisecting
+/// the angularly ordered old rows.
 Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeSpace> space,
                                  std::uint64_t world_version, unsigned threads,
                                  std::unique_ptr<Roadmap::Impl>* out, IncrementalReport* report = nullptr,

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "array_pool.h"
 #include "cone_roadmap.h"
 #include "incremental.h"
 #include "navcore/cone_spanner.h"
@@ -150,8 +151,10 @@ Status build_roadmap(std::shared_ptr<const FreeSpace> space, const RoadmapOption
     ++impl->offsets[static_cast<std::size_t>(impl->location_node[b]) + 1];
   }
   for (std::size_t i = 0; i < n; ++i) impl->offsets[i + 1] += impl->offsets[i];
-  impl->targets.assign(impl->offsets[n], 0);
-  impl->lengths.assign(impl->offsets[n], 0.0);
+  // In kept memory, or with room to grow (array_pool.h): the first
+  // incremental updates then find arrays that fit.
+  resize_from_pool(impl->targets, impl->offsets[n]);
+  resize_from_pool(impl->lengths, impl->offsets[n]);
   std::vector<std::uint32_t> fill(impl->offsets.begin(), impl->offsets.end() - 1);
   for (const auto& [a, b] : loc_edges) {
     const auto u = static_cast<std::uint32_t>(impl->location_node[a]);
@@ -181,8 +184,8 @@ Status build_roadmap(std::shared_ptr<const FreeSpace> space, const RoadmapOption
   }
   // The sides serve the taut-successor pruning only.
   if (impl->taut_pruning) {
-    impl->depart_side.assign(impl->offsets[n], 0);
-    impl->arrive_side.assign(impl->offsets[n], 0);
+    resize_from_pool(impl->depart_side, impl->offsets[n]);
+    resize_from_pool(impl->arrive_side, impl->offsets[n]);
   }
   for (std::size_t u = 0; u < n && impl->taut_pruning; ++u) {
     const Location& from = locs[impl->node_location[u]];
