@@ -26,7 +26,7 @@ class ArrayPool {
   }
   void give(std::vector<T>&& v) {
     if (v.capacity() < kWorthKeeping) return;
-    v.clear();
+    // Kept at its size: resize_from_pool then initializes only what it adds.
     const std::lock_guard<std::mutex> lock(mutex_);
     kept_.push_back(std::move(v));
     if (kept_.size() > kKept) kept_.erase(kept_.begin());  // the oldest goes
@@ -57,8 +57,10 @@ void give_to_pool(std::vector<T>&& v) {
   ArrayPool<T>::instance().give(std::move(v));
 }
 
-/// Resizes v (empty) to `entries` value-initialized elements, in a kept
-/// array when one fits, else in new memory whose capacity is rounded up to a
+/// Resizes v (empty) to `entries` elements of unspecified value (a kept
+/// array's old contents, zeros beyond them: every caller writes each
+/// element), in a kept array when one fits, else in new memory whose
+/// capacity is rounded up to a
 /// granule of about 1/16 of it, so that later arrays of similar size fit: a
 /// run of additions grows a roadmap by a few hundred entries each, and an
 /// array that no longer fits costs its pages again.

@@ -456,8 +456,26 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
   // block it now. So no node needs to look anywhere; its row is its old one
   // less what those edges block, plus the edges to new nodes (entered from
   // their side).
-  std::vector<std::uint32_t> new_edges;
-  if (trend == SpaceTrend::shrank) new_edges = edges_not_in(fs1, fs0, diff);
+  // Those edges by the box holding them (a segment missing that box misses
+  // them); `loose_edges` lie in no one box.
+  std::vector<std::vector<std::uint32_t>> box_edges(boxes.size());
+  std::vector<std::uint32_t> loose_edges;
+  if (trend == SpaceTrend::shrank) {
+    for (std::uint32_t e : edges_not_in(fs1, fs0, diff)) {
+      const IPoint a = fs1.edge_from(e), b = fs1.edge_to(e);
+      std::size_t holder = 0;
+      while (holder < boxes.size() && !(boxes[holder].contains(a) && boxes[holder].contains(b))) ++holder;
+      (holder < boxes.size() ? box_edges[holder] : loose_edges).push_back(e);
+    }
+  }
+  // The old edge pq, which touches a box, is still clear.
+  auto still_clear = [&](IPoint p, IPoint q) {
+    for (std::size_t b = 0; b < boxes.size(); ++b) {
+      if (segment_touches_box(p, q, boxes[b]) && !fs1.segment_clear_of_edges(p, q, box_edges[b]))
+        return false;
+    }
+    return fs1.segment_clear_of_edges(p, q, loose_edges);
+  };
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
   threads = std::min<unsigned>(threads, static_cast<unsigned>(std::max<std::size_t>(1, n / 256)));
   auto work = [&](unsigned t) {
@@ -480,19 +498,19 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
       if (!may_change[u]) continue;
       const std::uint32_t old_begin = old.offsets[static_cast<std::size_t>(u0)];
       const std::uint32_t old_end = old.offsets[static_cast<std::size_t>(u0) + 1];
+      // Whether an old edge touches a box (an edge to a changed node does: it
+      // ends in a box, at the node's old place).
+      bool changed = false;
+      for (std::size_t b = 0; b < boxes.size() && !changed; ++b)
+        changed = row_touches_box(old, static_cast<std::uint32_t>(u0), p, boxes[b]);
       if (trend == SpaceTrend::shrank) {
-        // An edge to a changed node ends in a box (at the node's old place).
-        bool touched = false;
-        for (std::size_t b = 0; b < boxes.size() && !touched; ++b)
-          touched = row_touches_box(old, static_cast<std::uint32_t>(u0), p, boxes[b]);
-        if (!touched) continue;  // every old edge kept: the old row
+        if (!changed) continue;  // every old edge kept: the old row
         row_changed[u] = 1;
         for (std::uint32_t k = old_begin; k < old_end; ++k) {
           const std::int32_t v1 = new_node_of_old[old.targets[k]];
           if (v1 < 0) continue;  // a changed node: its own row decides
           const IPoint q = impl->node_point[static_cast<std::size_t>(v1)];
-          if (!touches_a_box(p, q) || fs1.segment_clear_of_edges(p, q, new_edges))
-            row.push_back(static_cast<std::uint32_t>(v1));
+          if (!touches_a_box(p, q) || still_clear(p, q)) row.push_back(static_cast<std::uint32_t>(v1));
         }
         continue;
       }
@@ -503,8 +521,6 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
         const std::int32_t v1 = new_node_of_old[old.targets[k]];
         return v1 >= 0 && !touches_a_box(p, impl->node_point[static_cast<std::size_t>(v1)]);
       };
-      bool changed = false;
-      for (std::uint32_t k = old_begin; k < old_end && !changed; ++k) changed = !stays(k);
       // The edges to unchanged nodes whose segments touch a box, found by
       // looking towards the boxes. A tangent unchanged node seen along a
       // segment that misses every box was an old edge, and stays above.
