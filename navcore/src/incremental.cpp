@@ -373,16 +373,16 @@ bool can_update_incrementally(const Roadmap::Impl& old, const FreeSpace& space) 
 
 Status update_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeSpace> space,
                       std::uint64_t world_version, unsigned threads, std::unique_ptr<Roadmap::Impl>* out,
-                      SpaceTrend trend) {
+                      const SpaceGrowth& growth) {
   if (old.options.graph.kind == GraphKind::visibility)
-    return update_visibility_roadmap(old, std::move(space), world_version, threads, out, nullptr, trend);
+    return update_visibility_roadmap(old, std::move(space), world_version, threads, out, nullptr, growth);
   return update_cone_roadmap(old, std::move(space), world_version, threads, out);
 }
 
 Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeSpace> space,
                                  std::uint64_t world_version, unsigned threads,
                                  std::unique_ptr<Roadmap::Impl>* out, IncrementalReport* report,
-                                 SpaceTrend trend) {
+                                 const SpaceGrowth& growth) {
   if (old.options.graph.kind != GraphKind::visibility || !can_update_incrementally(old, *space))
     return Status::invalid("incremental update: needs a visibility roadmap over triangulated free spaces");
   const auto t0 = std::chrono::steady_clock::now();
@@ -412,6 +412,8 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
   const VisibilityMesh& mesh = *fs1.mesh();
   std::vector<std::vector<std::uint32_t>> rows(n);
   std::vector<std::uint8_t> row_changed(n, 0);
+  // Per changed row: how many of its first entries are old ones, in the old order.
+  std::vector<std::uint32_t> kept(n, 0);
   auto tangent = [&](std::uint32_t a, std::uint32_t b) {
     const IPoint d = sub(locs1[b].p, locs1[a].p);
     return fs1.passes_through(a, d) && fs1.passes_through(b, d);
@@ -447,20 +449,21 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
       if (w >= 0) may_change[static_cast<std::size_t>(w)] = 1;
     }
   }
-  // In a space that only shrank, an old edge between unchanged nodes is an
-  // edge still iff no boundary edge of the new space blocks its segment
-  // (tangency and leaving directions are the unchanged nodes' own). It was
-  // clear of the old edges, and a new edge identical to an old one (same
-  // ends, which are unchanged locations, so the same passing rule at each)
-  // blocks exactly what that one did: only the new space's other edges can
-  // block it now. So no node needs to look anywhere; its row is its old one
-  // less what those edges block, plus the edges to new nodes (entered from
-  // their side).
+  // An old edge between unchanged nodes is an edge still iff no boundary
+  // edge of the new space blocks its segment (tangency and leaving
+  // directions are the unchanged nodes' own). It was clear of the old edges,
+  // and a new edge identical to an old one (same ends, which are unchanged
+  // locations, so the same passing rule at each) blocks exactly what that
+  // one did: only the new space's other edges can block it now. With the
+  // growth known, an edge an unchanged node did not have crosses a growth
+  // box (SpaceGrowth), so a node looks only towards those, and after
+  // additions only it looks nowhere: its row is its old one less what those
+  // edges block, plus the edges to new nodes (entered from their side).
   // Those edges by the box holding them (a segment missing that box misses
   // them); `loose_edges` lie in no one box.
   std::vector<std::vector<std::uint32_t>> box_edges(boxes.size());
   std::vector<std::uint32_t> loose_edges;
-  if (trend == SpaceTrend::shrank) {
+  if (growth.known) {
     for (std::uint32_t e : edges_not_in(fs1, fs0, diff)) {
       const IPoint a = fs1.edge_from(e), b = fs1.edge_to(e);
       std::size_t holder = 0;
@@ -481,6 +484,8 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
   auto work = [&](unsigned t) {
     VisibilityMesh::Scratch scratch;
     std::vector<std::uint32_t> seen, found;
+    std::vector<std::uint32_t> old_neighbour;  // stamped u + 1 for the old neighbours of node u
+    if (growth.known && !growth.boxes.empty()) old_neighbour.assign(n, 0);
     for (std::size_t u = t; u < n; u += threads) {
       const std::uint32_t loc = impl->node_location[u];
       const IPoint p = locs1[loc].p;
@@ -503,8 +508,41 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
       bool changed = false;
       for (std::size_t b = 0; b < boxes.size() && !changed; ++b)
         changed = row_touches_box(old, static_cast<std::uint32_t>(u0), p, boxes[b]);
-      if (trend == SpaceTrend::shrank) {
-        if (!changed) continue;  // every old edge kept: the old row
+      if (growth.known) {
+        // The edges the node did not have, towards the growth boxes. One
+        // crosses a change box too (what blocked it before changed), which
+        // the node then sees.
+        found.clear();
+        bool sees_a_box = false;
+        for (std::size_t b = 0; b < boxes.size() && !sees_a_box; ++b)
+          sees_a_box = sight.may_see(b, loc, kNoIndex);
+        if (sees_a_box && !growth.boxes.empty()) {
+          for (const ChangeBox& g : growth.boxes) {
+            const ChangeBox around = g.padded(1);
+            const bool inside = around.contains(p);
+            const VisibilityMesh::Cone cone = inside ? VisibilityMesh::Cone{} : cone_towards(p, around);
+            if (!inside && !cone_meets_tangent_ranges(fs1, loc, cone)) continue;
+            seen.clear();
+            mesh.visible_nodes_from_vertex(fs1, loc, inside ? nullptr : &cone, scratch, seen);
+            for (std::uint32_t w : seen) {
+              if (!loc1_unchanged[w] || !segment_touches_box(p, locs1[w].p, g) || !tangent(loc, w)) continue;
+              found.push_back(static_cast<std::uint32_t>(impl->location_node[w]));
+            }
+            if (inside) break;  // a full expansion saw every box
+          }
+          if (!found.empty()) {
+            // Less the old neighbours (the loop below decides those).
+            const auto stamp = static_cast<std::uint32_t>(u + 1);
+            for (std::uint32_t k = old_begin; k < old_end; ++k) {
+              const std::int32_t v1 = new_node_of_old[old.targets[k]];
+              if (v1 >= 0) old_neighbour[static_cast<std::size_t>(v1)] = stamp;
+            }
+            found.erase(std::remove_if(found.begin(), found.end(),
+                                       [&](std::uint32_t w) { return old_neighbour[w] == stamp; }),
+                        found.end());
+          }
+        }
+        if (!changed && found.empty()) continue;  // every old edge kept, none new: the old row
         row_changed[u] = 1;
         for (std::uint32_t k = old_begin; k < old_end; ++k) {
           const std::int32_t v1 = new_node_of_old[old.targets[k]];
@@ -512,6 +550,10 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
           const IPoint q = impl->node_point[static_cast<std::size_t>(v1)];
           if (!touches_a_box(p, q) || still_clear(p, q)) row.push_back(static_cast<std::uint32_t>(v1));
         }
+        kept[u] = static_cast<std::uint32_t>(row.size());  // a part of the old row: in its order
+        // Seen towards two growth boxes: once in the row.
+        std::sort(found.begin(), found.end());
+        row.insert(row.end(), found.begin(), std::unique(found.begin(), found.end()));
         continue;
       }
       // An old edge stays when its other end is unchanged and its segment
@@ -544,6 +586,7 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
       for (std::uint32_t k = old_begin; k < old_end; ++k) {
         if (stays(k)) row.push_back(static_cast<std::uint32_t>(new_node_of_old[old.targets[k]]));
       }
+      kept[u] = static_cast<std::uint32_t>(row.size());
       // Seen towards two boxes: once in the row.
       std::sort(found.begin(), found.end());
       row.insert(row.end(), found.begin(), std::unique(found.begin(), found.end()));
@@ -569,6 +612,7 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
         for (std::uint32_t k = old.offsets[static_cast<std::size_t>(w0)];
              k < old.offsets[static_cast<std::size_t>(w0) + 1]; ++k)
           r.push_back(static_cast<std::uint32_t>(new_node_of_old[old.targets[k]]));
+        kept[w] = static_cast<std::uint32_t>(r.size());
         row_changed[w] = 1;
       }
       rows[w].push_back(static_cast<std::uint32_t>(u));
@@ -599,7 +643,7 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
     impl->rebuilt_rows.push_back(static_cast<std::uint32_t>(u));
     const Location& L = locs1[impl->node_location[u]];
     auto& row = rows[u];
-    order_adjacency_row(L, impl->node_point, row);
+    order_adjacency_row(L, impl->node_point, row, kept[u]);
     for (std::uint32_t k = 0; k < row.size(); ++k) {
       const std::uint32_t w = row[k];
       const IPoint d = sub(impl->node_point[w], L.p);

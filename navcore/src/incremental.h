@@ -139,30 +139,37 @@ void finish_carried_roadmap(std::unique_ptr<Roadmap::Impl> impl, std::shared_ptr
 /// Θ or Yao roadmap, and both spaces have a triangulation.
 bool can_update_incrementally(const Roadmap::Impl& old, const FreeSpace& space);
 
-/// What the caller knows of the new free space against the old one.
-/// `shrank`: the new free region lies within the old (only obstacles were
-/// added, and the blocked region is their exact union: agent radius 0).
-/// Visibility is then only lost: a segment clear in the new space is clear
-/// in the old, and an unchanged node keeps its wedges, so an edge between
-/// two unchanged nodes is new only if it was there before.
-enum class SpaceTrend : std::uint8_t { unknown, shrank };
+/// What the caller knows of where the free region may have grown since the
+/// old roadmap's space. `known`: the blocked region is the exact union of the
+/// obstacles (agent radius 0), and `boxes` holds a closed box around every
+/// obstacle removed since, and around every moved one's old shape; the new
+/// free region then lies within the old one and these boxes. A segment clear
+/// now but not before meets the interior of the old blocked region, or passes
+/// a location the old one blocked, only where a removed shape was: so every
+/// sight line gained crosses a box. Known with no boxes: only additions, the
+/// free region only shrank, and visibility is only lost.
+struct SpaceGrowth {
+  bool known = false;
+  std::vector<ChangeBox> boxes;
+};
 
 /// update_visibility_roadmap or update_cone_roadmap, by old.options.graph.kind.
 Status update_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeSpace> space,
                       std::uint64_t world_version, unsigned threads, std::unique_ptr<Roadmap::Impl>* out,
-                      SpaceTrend trend = SpaceTrend::unknown);
+                      const SpaceGrowth& growth = {});
 
 /// The roadmap of `old.options` over `space`, equal to build_roadmap(space, ...),
 /// made by changing only what the difference between old.space and `space` touches.
 /// Requires can_update_incrementally(old, *space) and a visibility roadmap.
-/// With SpaceTrend::shrank no unchanged node looks anywhere (nothing new can
-/// be seen): its row is the old one less the edges a new boundary edge
-/// blocks, and the rows whose edges miss every box are found by bisecting
-/// the angularly ordered old rows.
+/// With a known growth, an old edge between unchanged nodes stays unless a
+/// new boundary edge blocks it, and an unchanged node looks only towards the
+/// growth boxes, for edges it did not have (after additions only, it looks
+/// nowhere). The rows whose edges miss every box are found by bisecting the
+/// angularly ordered old rows.
 Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeSpace> space,
                                  std::uint64_t world_version, unsigned threads,
                                  std::unique_ptr<Roadmap::Impl>* out, IncrementalReport* report = nullptr,
-                                 SpaceTrend trend = SpaceTrend::unknown);
+                                 const SpaceGrowth& growth = {});
 
 /// The same for a Θ / Yao roadmap (incremental_cone.cpp): only the nodes
 /// whose cone choices a change can reach look again, and only the rows those

@@ -212,7 +212,7 @@ Status build_roadmap(std::shared_ptr<const FreeSpace> space, const RoadmapOption
 }
 
 void order_adjacency_row(const Location& node, const std::vector<IPoint>& node_point,
-                         std::vector<std::uint32_t>& row) {
+                         std::vector<std::uint32_t>& row, std::size_t sorted) {
   struct Entry {
     std::uint32_t target;
     int side;
@@ -235,11 +235,22 @@ void order_adjacency_row(const Location& node, const std::vector<IPoint>& node_p
     if (angle_less_from(base, y.d, x.d)) return false;
     return dot(x.d.x, x.d.y, x.d.x, x.d.y) < dot(y.d.x, y.d.y, y.d.x, y.d.y);
   };
-  // An updated row is its kept old entries, already in order, then the few
-  // new ones: sort only what follows the ordered prefix, then merge.
-  auto prefix_end = std::is_sorted_until(entries.begin(), entries.end(), before);
+  // An updated row is its kept old entries, already in order (`sorted`
+  // says how many, when the caller knows), then the few new ones: sort only
+  // what follows the ordered prefix, then merge it in, or with only a few
+  // after a long prefix, insert each where a bisection puts it.
+  auto prefix_end = sorted > 0
+                        ? entries.begin() + static_cast<std::ptrdiff_t>(std::min(sorted, entries.size()))
+                        : std::is_sorted_until(entries.begin(), entries.end(), before);
   std::sort(prefix_end, entries.end(), before);
-  std::inplace_merge(entries.begin(), prefix_end, entries.end(), before);
+  const auto tail = static_cast<std::size_t>(entries.end() - prefix_end);
+  if (tail * 8 < static_cast<std::size_t>(prefix_end - entries.begin())) {
+    for (auto it = prefix_end; it != entries.end(); ++it) {
+      std::rotate(std::upper_bound(entries.begin(), it, *it, before), it, it + 1);
+    }
+  } else {
+    std::inplace_merge(entries.begin(), prefix_end, entries.end(), before);
+  }
   for (std::size_t k = 0; k < entries.size(); ++k) row[k] = entries[k].target;
 }
 

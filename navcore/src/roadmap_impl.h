@@ -73,8 +73,10 @@ Status build_roadmap(std::shared_ptr<const FreeSpace> space, const RoadmapOption
 /// Orders one node's neighbours (node indices) as build_roadmap lays out a
 /// row: by the side of the node's hull (right, then left), each side
 /// counter-clockwise from the start of its tangent range, ties by distance.
+/// `sorted`: the first that many are known to be in that order already
+/// (0: found out).
 void order_adjacency_row(const Location& node, const std::vector<IPoint>& node_point,
-                         std::vector<std::uint32_t>& row);
+                         std::vector<std::uint32_t>& row, std::size_t sorted = 0);
 
 /// The taut successors of node u on a path that arrives along from -> u with
 /// u's hull on `side` (+1 left, -1 right): a contiguous range [*first, *last)

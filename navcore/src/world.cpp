@@ -94,6 +94,17 @@ ClipperLib::Paths obstacle_paths(const ObstacleDef& d, double circle_tolerance) 
   return pieces;
 }
 
+// The closed box around an obstacle's blocked interior (fixed-point units),
+// padded for the rounding of the union's crossing points.
+detail::ChangeBox footprint_box(const ObstacleDef& d, double circle_tolerance) {
+  const ClipperLib::Path outer = d.kind == ObstacleDef::Kind::circle
+                                     ? circle_path(d.center, d.radius, circle_tolerance)
+                                     : to_path(d.polygon);
+  detail::ChangeBox box{outer[0].X, outer[0].Y, outer[0].X, outer[0].Y};
+  for (const auto& p : outer) box.add(IPoint{p.X, p.Y});  // holes lie inside the outer ring
+  return box.padded(8);
+}
+
 std::vector<std::vector<IPoint>> to_rings(const ClipperLib::Paths& paths, bool reverse) {
   std::vector<std::vector<IPoint>> rings;
   rings.reserve(paths.size());
@@ -164,6 +175,38 @@ struct NavWorld::Impl {
   void grew() {
     ++version;
     last_growth = version;
+  }
+  // Where the free region may have grown, per version: the footprint of
+  // every obstacle removed and of every moved obstacle's old shape (at
+  // radius 0 the blocked region is their union, so what became free lies in
+  // them). Bounded: the oldest half is forgotten past kGrowthKept entries,
+  // and an update from before what was forgotten cannot use them.
+  static constexpr std::size_t kGrowthKept = 1024;
+  std::vector<std::pair<std::uint64_t, detail::ChangeBox>> growth_log;
+  std::uint64_t growth_forgotten = 0;  // the newest version dropped from the log
+  // Records the footprint of `old_shape`, freed by the change of version version + 1.
+  void note_freed(const ObstacleDef& old_shape) {
+    if (growth_log.size() >= kGrowthKept) {
+      const std::size_t drop = growth_log.size() / 2;
+      growth_forgotten = growth_log[drop - 1].first;
+      growth_log.erase(growth_log.begin(), growth_log.begin() + static_cast<std::ptrdiff_t>(drop));
+    }
+    growth_log.emplace_back(version + 1, footprint_box(old_shape, def.circle_tolerance));
+  }
+  // What is known of the free region's growth since version `since` (radius 0 only).
+  detail::SpaceGrowth growth_since(std::uint64_t since, double radius) const {
+    detail::SpaceGrowth g;
+    if (radius != 0.0) return g;
+    if (last_growth <= since) {
+      g.known = true;  // only additions since: it only shrank
+      return g;
+    }
+    if (growth_forgotten > since) return g;
+    g.known = true;
+    for (const auto& [v, box] : growth_log) {
+      if (v > since) g.boxes.push_back(box);
+    }
+    return g;
   }
   std::shared_ptr<const detail::FreeSpace> free_space(double radius, double* build_ms);
   // The inflation of the blocked region for an agent radius and its chord
@@ -451,6 +494,7 @@ Status not_live(ObstacleId id) {
 
 Status NavWorld::remove_obstacle(ObstacleId id) {
   if (!impl_->slot_of(id)) return not_live(id);
+  impl_->note_freed(impl_->slots[id.index()].def);
   impl_->erase(id);
   impl_->grew();
   return Status::success();
@@ -461,6 +505,7 @@ Status NavWorld::move_obstacle(ObstacleId id, ObstacleDef new_shape) {
   if (!s) return not_live(id);
   if (new_shape.id.empty()) new_shape.id = s->def.id;
   if (Status st = validate_obstacle(new_shape, id.index()); !st) return st;
+  impl_->note_freed(s->def);
   s->def = std::move(new_shape);
   impl_->grew();
   return Status::success();
@@ -489,10 +534,12 @@ Status NavWorld::apply_changes(std::span<const ObstacleChange> changes, std::vec
         ids.push_back(impl_->insert(c.shape));
         break;
       case ObstacleChange::Kind::remove:
+        impl_->note_freed(impl_->slots[c.id.index()].def);
         impl_->erase(c.id);
         break;
       case ObstacleChange::Kind::move: {
         Slot& s = impl_->slots[c.id.index()];
+        impl_->note_freed(s.def);
         std::string name = c.shape.id.empty() ? s.def.id : c.shape.id;
         s.def = c.shape;
         s.def.id = std::move(name);
@@ -583,12 +630,11 @@ Status NavWorld::roadmap(const RoadmapOptions& options, std::shared_ptr<const Ro
     // Only obstacles changed since the previous roadmap: carry it over. The
     // previous Roadmap is left as it was (queries holding it stay consistent).
     // At radius 0 the blocked region is the exact union of the obstacles:
-    // with only additions since, the free region only shrank.
-    const auto trend = options.radius == 0.0 && impl_->last_growth <= previous->roadmap->world_version()
-                           ? detail::SpaceTrend::shrank
-                           : detail::SpaceTrend::unknown;
+    // the free region gained only what removed and moved obstacles covered.
+    const detail::SpaceGrowth growth =
+        impl_->growth_since(previous->roadmap->world_version(), options.radius);
     if (Status st = detail::update_roadmap(previous->roadmap->impl(), space, impl_->version,
-                                           impl_->def.build_threads, &rm, trend);
+                                           impl_->def.build_threads, &rm, growth);
         !st)
       return st;
   } else {

@@ -281,6 +281,39 @@ TEST(Incremental, EditsBetweenRoadmapsEqualRebuilds) {
   }
 }
 
+// The world remembers where obstacles freed space for a bounded number of
+// changes: a wall moved away, then more than that many small moves, and the
+// next roadmap must still see through where the wall was.
+TEST(Incremental, UpdateAfterTheGrowthLogOverflowedEqualsRebuild) {
+  ::Setup setup;
+  NavWorld world;
+  apply_setup(world, setup, std::nullopt);
+  ObstacleId wall, crate;
+  ASSERT_TRUE(
+      world.add_obstacle(ObstacleDef::make_polygon("wall", {{10, 2}, {12, 2}, {12, 30}, {10, 30}}), &wall)
+          .is_ok());
+  for (double y : {6.0, 16.0, 26.0}) {
+    ASSERT_TRUE(
+        world.add_obstacle(ObstacleDef::make_polygon("left", {{4, y}, {6, y}, {6, y + 2}, {4, y + 2}}))
+            .is_ok());
+    ASSERT_TRUE(
+        world.add_obstacle(ObstacleDef::make_polygon("right", {{18, y}, {20, y}, {20, y + 2}, {18, y + 2}}))
+            .is_ok());
+  }
+  auto crate_at = [](double x) {
+    return ObstacleDef::make_polygon("crate", {{x, 34}, {x + 1, 34}, {x + 1, 35}, {x, 35}});
+  };
+  ASSERT_TRUE(world.add_obstacle(crate_at(30), &crate).is_ok());
+  check_step(world, setup, std::nullopt, false, "before");
+  if (::testing::Test::HasFatalFailure()) return;
+  ASSERT_TRUE(
+      world.move_obstacle(wall, ObstacleDef::make_polygon("wall", {{34, 2}, {35, 2}, {35, 3}, {34, 3}}))
+          .is_ok());
+  for (int i = 0; i < 1500; ++i)
+    ASSERT_TRUE(world.move_obstacle(crate, crate_at(30 + 0.001 * (i % 2))).is_ok());
+  check_step(world, setup, std::nullopt, true, "after 1501 moves");
+}
+
 TEST(Incremental, DroppedRoadmapsArraysServeTheNextUpdate) {
   for (const char* graph : {"visibility", "theta:8"}) {
     ::Setup setup;
