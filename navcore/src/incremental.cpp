@@ -636,6 +636,7 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
   const std::size_t entries = impl->offsets[n];
   size_adjacency(impl.get(), entries, true);
   copy_kept_rows(old, new_node_of_old, old_node_of_new, row_changed, true, impl.get());
+  impl->added_edges_known = true;
   for (std::size_t u = 0; u < n; ++u) {
     if (!row_changed[u]) continue;
     const std::uint32_t b = impl->offsets[u];
@@ -643,6 +644,8 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
     impl->rebuilt_rows.push_back(static_cast<std::uint32_t>(u));
     const Location& L = locs1[impl->node_location[u]];
     auto& row = rows[u];
+    // Past the kept old entries: the edges that may be new.
+    for (std::size_t k = kept[u]; k < row.size(); ++k) impl->added_edges.emplace_back(u, row[k]);
     order_adjacency_row(L, impl->node_point, row, kept[u]);
     for (std::uint32_t k = 0; k < row.size(); ++k) {
       const std::uint32_t w = row[k];

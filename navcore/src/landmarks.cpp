@@ -187,10 +187,19 @@ double repair_landmarks(const Roadmap::Impl& old, Roadmap::Impl& rm) {
       }
     }
   };
-  for (std::uint32_t u : rm.rebuilt_rows) {
-    for (std::uint32_t e = rm.offsets[u]; e < rm.offsets[u + 1]; ++e) {
-      relax(u, rm.targets[e], rm.lengths[e]);
-      relax(rm.targets[e], u, rm.lengths[e]);
+  if (rm.added_edges_known) {
+    // The update listed the edges that may be new: only those.
+    for (const auto& [u, w] : rm.added_edges) {
+      const double length = world_distance(rm.node_point[u], rm.node_point[w]);
+      relax(u, w, length);
+      relax(w, u, length);
+    }
+  } else {
+    for (std::uint32_t u : rm.rebuilt_rows) {
+      for (std::uint32_t e = rm.offsets[u]; e < rm.offsets[u + 1]; ++e) {
+        relax(u, rm.targets[e], rm.lengths[e]);
+        relax(rm.targets[e], u, rm.lengths[e]);
+      }
     }
   }
   for (unsigned k = 0; k < m; ++k) {

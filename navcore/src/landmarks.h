@@ -61,9 +61,9 @@ double attach_landmarks(Roadmap::Impl& rm, unsigned count, unsigned threads);
 
 /// After an incremental update from `old` to `rm`: rm.landmarks becomes old's
 /// potentials repaired for rm (see above), or null when old had none. Nodes
-/// are matched by their points; only the edges of rm.rebuilt_rows are looked
-/// at for violations (the other rows are old's). Returns the time taken in
-/// milliseconds.
+/// are matched by their points; only rm.added_edges (when known), else the
+/// edges of rm.rebuilt_rows, are looked at for violations (the other rows
+/// are old's). Returns the time taken in milliseconds.
 double repair_landmarks(const Roadmap::Impl& old, Roadmap::Impl& rm);
 
 /// One Dijkstra from node `source`'s point, joined to the nodes it sees like

@@ -56,6 +56,12 @@ struct Roadmap::Impl {
   // roadmap's row of the node at the same point (renumbered), so only these
   // rows can hold an edge the previous roadmap did not have.
   std::vector<std::uint32_t> rebuilt_rows;
+  // After an incremental update that knows them (added_edges_known): a list
+  // holding every edge the previous roadmap did not have, as (node, node),
+  // possibly with some it did have. Only these can break the landmark
+  // potentials' bound along an edge (landmarks.cpp).
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> added_edges;
+  bool added_edges_known = false;
 };
 
 namespace detail {
