@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
-#include <unordered_map>
 
 #include "visibility.h"
 
@@ -382,6 +381,23 @@ Arc directions_from_box(IPoint lo, IPoint hi, std::initializer_list<IPoint> pts)
     v[count++] = right;
     v[count++] = left;
   }
+  // One point: its own arc. Two: the clockwise-most of the rights and the
+  // counter-clockwise-most of the lefts, when the other two lie between them
+  // (each arc being under half a turn, both then lie in that arc).
+  if (count == 2) {
+    const int c = cross_sign(v[0], v[1]);
+    if (c == 0) return Arc{};
+    return c > 0 ? Arc{false, v[0], v[1]} : Arc{false, v[1], v[0]};
+  }
+  if (count == 4) {
+    const bool b_right = cross_sign(v[0], v[2]) > 0, b_left = cross_sign(v[3], v[1]) < 0;
+    const IPoint r = b_right ? v[2] : v[0], other_r = b_right ? v[0] : v[2];
+    const IPoint l = b_left ? v[3] : v[1], other_l = b_left ? v[1] : v[3];
+    if (cross_sign(r, l) <= 0 || cross_sign(r, other_r) < 0 || cross_sign(other_r, l) < 0 ||
+        cross_sign(r, other_l) < 0 || cross_sign(other_l, l) < 0)
+      return Arc{};
+    return Arc{false, r, l};
+  }
   Arc arc;
   arc.right = arc.left = v[0];
   for (int k = 0; k < count; ++k) {
@@ -442,9 +458,31 @@ bool VisibilityMesh::mark_locations_seeing_box(const FreeSpace& fs, IPoint lo, I
     bool reached = false;  // reach is set
     bool queued = false;
   };
-  std::unordered_map<std::uint32_t, Slot> slots;
+  // The slots of the triangles met, found through an index kept per thread
+  // (all kNoIndex between calls: the guard resets what this call set).
+  thread_local std::vector<std::uint32_t> slot_index;
+  if (slot_index.size() < tri_.triangle_count()) slot_index.resize(tri_.triangle_count(), kNoIndex);
+  std::vector<Slot> slot_store;
+  std::vector<std::uint32_t> slotted;
+  struct ResetIndex {
+    std::vector<std::uint32_t>& index;
+    const std::vector<std::uint32_t>& set;
+    ~ResetIndex() {
+      for (std::uint32_t t : set) index[t] = kNoIndex;
+    }
+  } reset{slot_index, slotted};
+  auto has_slot = [&](std::uint32_t t) { return slot_index[t] != kNoIndex; };
+  // A reference to it stays valid until the next slot is made.
+  auto slot = [&](std::uint32_t t) -> Slot& {
+    if (slot_index[t] == kNoIndex) {
+      slot_index[t] = static_cast<std::uint32_t>(slot_store.size());
+      slot_store.emplace_back();
+      slotted.push_back(t);
+    }
+    return slot_store[slot_index[t]];
+  };
   std::vector<std::uint32_t> queue, meeting{where.triangle};
-  slots[where.triangle];
+  slot(where.triangle);
   const IPoint corners[4] = {lo, {hi.x, lo.y}, hi, {lo.x, hi.y}};
   for (std::size_t i = 0; i < meeting.size(); ++i) {
     const std::uint32_t t = meeting[i];
@@ -458,14 +496,14 @@ bool VisibilityMesh::mark_locations_seeing_box(const FreeSpace& fs, IPoint lo, I
         continue;
       }
       const std::uint32_t n = twin / 3;
-      if (slots.count(n) || !triangle_meets_box(point(3 * n), point(3 * n + 1), point(3 * n + 2), lo, hi))
+      if (has_slot(n) || !triangle_meets_box(point(3 * n), point(3 * n + 1), point(3 * n + 2), lo, hi))
         continue;
-      slots[n];
+      slot(n);
       meeting.push_back(n);
     }
   }
   for (std::uint32_t t : meeting) {
-    Slot& s = slots[t];
+    Slot& s = slot(t);
     s.reached = true;  // reach: every direction
     if (!free_[t]) continue;
     s.queued = true;
@@ -473,7 +511,7 @@ bool VisibilityMesh::mark_locations_seeing_box(const FreeSpace& fs, IPoint lo, I
   }
   // A walk with directions `cut` enters free triangle n.
   auto arrive = [&](std::uint32_t n, const Arc& cut) {
-    Slot& to = slots[n];  // (references into an unordered_map survive its growth)
+    Slot& to = slot(n);  // (used before any other slot is made)
     if (to.reached && arc_contains(to.reach, cut)) return;
     if (!to.reached) {
       to.reach = cut;
@@ -506,9 +544,9 @@ bool VisibilityMesh::mark_locations_seeing_box(const FreeSpace& fs, IPoint lo, I
       return false;
     }
     const std::uint32_t t = queue[next];
-    Slot& from = slots[t];
+    Slot& from = slot(t);
     from.queued = false;
-    const Arc reach = from.reach;
+    const Arc reach = from.reach;  // (a copy: arriving elsewhere may move the slots)
     for (std::uint32_t k = 0; k < 3; ++k) {
       const std::uint32_t h = 3 * t + k;
       if (!out[tri_.triangles[h]]) {
