@@ -390,7 +390,7 @@ Arc directions_from_box(IPoint lo, IPoint hi, std::initializer_list<IPoint> pts)
     return c > 0 ? Arc{false, v[0], v[1]} : Arc{false, v[1], v[0]};
   }
   if (count == 4) {
-    const bool b_right = cross_sign(v[0], v[2]) > 0, b_left = cross_sign(v[3], v[1]) < 0;
+    const bool b_right = cross_sign(v[0], v[2]) < 0, b_left = cross_sign(v[3], v[1]) < 0;
     const IPoint r = b_right ? v[2] : v[0], other_r = b_right ? v[0] : v[2];
     const IPoint l = b_left ? v[3] : v[1], other_l = b_left ? v[1] : v[3];
     if (cross_sign(r, l) <= 0 || cross_sign(r, other_r) < 0 || cross_sign(other_r, l) < 0 ||

@@ -29,6 +29,29 @@ VisibilityMesh::Cone cone_towards(IPoint q, const ChangeBox& box) {
   return cone;
 }
 
+// A direction that no difference of two points below 2^53 is parallel to
+// (coprime coordinates beyond that range), so that of every such difference
+// d and of -d exactly one lies strictly counter-clockwise of it, within half
+// a turn: the "upper" one. A new edge is looked for from the end that sees
+// the other in an upper direction only, and entered at both ends.
+constexpr IPoint kSplitDirection{(i64{1} << 62) - 57, (i64{1} << 61) - 1};
+bool upper_direction(IPoint d) { return cross_sign(kSplitDirection, d) > 0; }
+
+// The open cone (under half a turn) cut down to its upper directions; false
+// when it has none. Going counter-clockwise the cone can cross into the
+// upper side only at kSplitDirection and out of it only at its opposite.
+bool cut_to_upper(VisibilityMesh::Cone& cone) {
+  const int sr = cross_sign(kSplitDirection, cone.right), sl = cross_sign(kSplitDirection, cone.left);
+  if (sr > 0 && sl > 0) return true;
+  if (sr <= 0 && sl <= 0) return false;
+  if (sr <= 0) {
+    cone.right = kSplitDirection;
+  } else {
+    cone.left = IPoint{-kSplitDirection.x, -kSplitDirection.y};
+  }
+  return true;
+}
+
 /// Can an edge leaving a node in a direction strictly inside `cone` be
 /// tangent to the node's hull (tangent_ranges: two closed ranges)? When not,
 /// no edge of the node passes through the cone's box, and it need not look.
@@ -481,6 +504,8 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
   };
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
   threads = std::min<unsigned>(threads, static_cast<unsigned>(std::max<std::size_t>(1, n / 256)));
+  std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> upper_edges(
+      threads);  // per thread: (from, to)
   auto work = [&](unsigned t) {
     VisibilityMesh::Scratch scratch;
     std::vector<std::uint32_t> seen, found;
@@ -520,12 +545,14 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
           for (const ChangeBox& g : growth.boxes) {
             const ChangeBox around = g.padded(1);
             const bool inside = around.contains(p);
-            const VisibilityMesh::Cone cone = inside ? VisibilityMesh::Cone{} : cone_towards(p, around);
-            if (!inside && !cone_meets_tangent_ranges(fs1, loc, cone)) continue;
+            VisibilityMesh::Cone cone = inside ? VisibilityMesh::Cone{} : cone_towards(p, around);
+            if (!inside && (!cut_to_upper(cone) || !cone_meets_tangent_ranges(fs1, loc, cone))) continue;
             seen.clear();
             mesh.visible_nodes_from_vertex(fs1, loc, inside ? nullptr : &cone, scratch, seen);
             for (std::uint32_t w : seen) {
-              if (!loc1_unchanged[w] || !segment_touches_box(p, locs1[w].p, g) || !tangent(loc, w)) continue;
+              if (!loc1_unchanged[w] || !upper_direction(sub(locs1[w].p, p)) ||
+                  !segment_touches_box(p, locs1[w].p, g) || !tangent(loc, w))
+                continue;
               found.push_back(static_cast<std::uint32_t>(impl->location_node[w]));
             }
             if (inside) break;  // a full expansion saw every box
@@ -553,7 +580,9 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
         kept[u] = static_cast<std::uint32_t>(row.size());  // a part of the old row: in its order
         // Seen towards two growth boxes: once in the row.
         std::sort(found.begin(), found.end());
-        row.insert(row.end(), found.begin(), std::unique(found.begin(), found.end()));
+        found.erase(std::unique(found.begin(), found.end()), found.end());
+        row.insert(row.end(), found.begin(), found.end());
+        for (std::uint32_t w : found) upper_edges[t].emplace_back(static_cast<std::uint32_t>(u), w);
         continue;
       }
       // An old edge stays when its other end is unchanged and its segment
@@ -598,6 +627,21 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
     std::vector<std::thread> pool;
     for (unsigned t = 0; t < threads; ++t) pool.emplace_back(work, t);
     for (auto& th : pool) th.join();
+  }
+  // A new edge between unchanged nodes was found from its lower end only:
+  // enter it in the upper end's row too.
+  for (const auto& list : upper_edges) {
+    for (const auto& [u, w] : list) {
+      if (!row_changed[w]) {
+        const auto w0 = static_cast<std::size_t>(old_node_of_new[w]);
+        auto& r = rows[w];
+        for (std::uint32_t k = old.offsets[w0]; k < old.offsets[w0 + 1]; ++k)
+          r.push_back(static_cast<std::uint32_t>(new_node_of_old[old.targets[k]]));
+        kept[w] = static_cast<std::uint32_t>(r.size());
+        row_changed[w] = 1;
+      }
+      rows[w].push_back(u);
+    }
   }
   // Edges between a changed and an unchanged node were found from the
   // changed side only: enter them in the unchanged node's row too.
