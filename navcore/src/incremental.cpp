@@ -399,7 +399,7 @@ Status update_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeSpace>
                       const SpaceGrowth& growth) {
   if (old.options.graph.kind == GraphKind::visibility)
     return update_visibility_roadmap(old, std::move(space), world_version, threads, out, nullptr, growth);
-  return update_cone_roadmap(old, std::move(space), world_version, threads, out);
+  return update_cone_roadmap(old, std::move(space), world_version, threads, out, nullptr, growth);
 }
 
 Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeSpace> space,

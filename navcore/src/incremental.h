@@ -173,10 +173,12 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
 
 /// The same for a Θ / Yao roadmap (incremental_cone.cpp): only the nodes
 /// whose cone choices a change can reach look again, and only the rows those
-/// choices enter or leave are rebuilt. Requires can_update_incrementally(old,
+/// choices enter or leave are rebuilt. After additions only (a known growth
+/// with no boxes) a node whose old choices all still see it needs no look:
+/// only the new nodes can beat them. Requires can_update_incrementally(old,
 /// *space) and a theta or yao roadmap.
 Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeSpace> space,
                            std::uint64_t world_version, unsigned threads, std::unique_ptr<Roadmap::Impl>* out,
-                           IncrementalReport* report = nullptr);
+                           IncrementalReport* report = nullptr, const SpaceGrowth& growth = {});
 
 }  // namespace navcore::detail

@@ -191,7 +191,7 @@ class RegionTest {
 
 Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeSpace> space,
                            std::uint64_t world_version, unsigned threads, std::unique_ptr<Roadmap::Impl>* out,
-                           IncrementalReport* report) {
+                           IncrementalReport* report, const SpaceGrowth& growth) {
   const GraphKind kind = old.options.graph.kind;
   if ((kind != GraphKind::theta && kind != GraphKind::yao) || !old.cone_frame ||
       !can_update_incrementally(old, *space))
@@ -228,6 +228,17 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
   choice.assign(n * m, kNoConeNeighbor);
   std::vector<std::uint8_t> how(n, kCarried);
   const RegionTest region(frame, kind);
+  // After additions only, visibility is only lost and unchanged locations
+  // keep their hulls: a node's old choice in a cone beat every old node it
+  // sees now, so while it is still seen, only the new nodes (few) can beat
+  // it, and an empty cone can only be filled by one. A node whose old
+  // choices are all still nodes and still seen then just offers the new
+  // nodes it sees, without a look around.
+  std::vector<std::uint32_t> new_locations;
+  for (std::size_t u = 0; u < n; ++u) {
+    if (old_node_of_new[u] < 0) new_locations.push_back(impl->node_location[u]);
+  }
+  const bool offer_new_only = growth.known && growth.boxes.empty() && new_locations.size() <= 64;
   // A node seeing a box in neither space has no competitor, old or new,
   // whose segment touches it: the box changes none of its choices. The
   // search is cut short where it would reach far (open maps, where the
@@ -398,6 +409,33 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
       }
       how[u] = kExpanded;
       chooser.reset(loc);
+      if (offer_new_only) {
+        bool still = true;
+        for (std::size_t c = 0; c < m && still; ++c) {
+          const std::uint32_t w0 = old_row[c];
+          if (w0 == kNoConeNeighbor) {
+            chooser.keep(static_cast<int>(c), kNoConeNeighbor, false);
+            continue;
+          }
+          const std::int32_t w1 = new_node_of_old[w0];
+          if (w1 < 0) {
+            still = false;  // gone: the next best old node may take over
+            break;
+          }
+          const std::uint32_t wl = impl->node_location[static_cast<std::size_t>(w1)];
+          // (A box that meets no segment to w cannot block it.)
+          if (mode[c] == kSearch && !fs1.segment_interior_clear(L.p, locs1[wl].p)) still = false;
+          chooser.keep(static_cast<int>(c), wl, false);
+        }
+        if (still) {
+          for (std::uint32_t v : new_locations) {
+            if (v != loc && fs1.segment_interior_clear(L.p, locs1[v].p)) chooser.offer(v);
+          }
+          chooser.store(row);
+          continue;
+        }
+        chooser.reset(loc);
+      }
       for (std::size_t c = 0; c < m; ++c) {
         if (mode[c] == kSearch) continue;
         const std::uint32_t w0 = old_row[c];
