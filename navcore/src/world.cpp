@@ -27,6 +27,7 @@ namespace {
 
 struct Slot {
   ObstacleDef def;
+  ClipperLib::Paths paths;  // def's blocked interior (obstacle_paths), made when def is set
   std::uint32_t generation = 1;
   bool alive = false;
   std::uint64_t sequence = 0;  // insertion order
@@ -260,8 +261,7 @@ std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radiu
     std::vector<ClipperLib::Paths> obstacles;
     for (const auto& s : slots) {
       if (!s.alive) continue;
-      ClipperLib::Paths paths = obstacle_paths(s.def, def.circle_tolerance);
-      obstacles.push_back(delta > 0 ? detail::round_offset(paths, delta, chord_tolerance) : std::move(paths));
+      obstacles.push_back(delta > 0 ? detail::round_offset(s.paths, delta, chord_tolerance) : s.paths);
     }
     fs->build(entry->unions->rings_with(obstacles), true, previous, &change);
   } else if (!grid) {
@@ -279,7 +279,7 @@ std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radiu
     }
     std::vector<ClipperLib::Paths> obstacles;
     for (const auto& s : slots) {
-      if (s.alive) obstacles.push_back(obstacle_paths(s.def, def.circle_tolerance));
+      if (s.alive) obstacles.push_back(s.paths);
     }
     std::optional<ClipperLib::Path> outline;
     if (boundary) {
@@ -295,8 +295,7 @@ std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radiu
     ClipperLib::Paths blocked;
     for (const auto& s : slots) {
       if (!s.alive) continue;
-      ClipperLib::Paths paths = obstacle_paths(s.def, def.circle_tolerance);
-      blocked.insert(blocked.end(), paths.begin(), paths.end());
+      blocked.insert(blocked.end(), s.paths.begin(), s.paths.end());
     }
     if (grid) {
       for (auto& r : detail::trace_grid_rings(*grid, false, unit, grid_origin)) {
@@ -465,6 +464,7 @@ ObstacleId NavWorld::Impl::insert(ObstacleDef obstacle) {
   }
   Slot& s = slots[index];
   s.def = std::move(obstacle);
+  s.paths = obstacle_paths(s.def, def.circle_tolerance);
   s.alive = true;
   s.sequence = next_sequence++;
   return ObstacleId{(static_cast<std::uint64_t>(s.generation) << 32) | (index + 1u)};
@@ -474,6 +474,7 @@ void NavWorld::Impl::erase(ObstacleId id) {
   Slot& s = slots[id.index()];
   s.alive = false;
   s.def = ObstacleDef{};
+  s.paths.clear();
   ++s.generation;  // old handles stay invalid for ever
   free_slots.push_back(id.index());
 }
@@ -507,6 +508,7 @@ Status NavWorld::move_obstacle(ObstacleId id, ObstacleDef new_shape) {
   if (Status st = validate_obstacle(new_shape, id.index()); !st) return st;
   impl_->note_freed(s->def);
   s->def = std::move(new_shape);
+  s->paths = obstacle_paths(s->def, impl_->def.circle_tolerance);
   impl_->grew();
   return Status::success();
 }
@@ -543,6 +545,7 @@ Status NavWorld::apply_changes(std::span<const ObstacleChange> changes, std::vec
         std::string name = c.shape.id.empty() ? s.def.id : c.shape.id;
         s.def = c.shape;
         s.def.id = std::move(name);
+        s.paths = obstacle_paths(s.def, impl_->def.circle_tolerance);
         break;
       }
     }
