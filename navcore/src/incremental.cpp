@@ -494,13 +494,16 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
       (holder < boxes.size() ? box_edges[holder] : loose_edges).push_back(e);
     }
   }
-  // The old edge pq, which touches a box, is still clear.
+  // Whether the old edge pq is still clear: tested against the new edges of
+  // the boxes it touches (and the loose ones); one touching no box is.
   auto still_clear = [&](IPoint p, IPoint q) {
+    bool touched = false;
     for (std::size_t b = 0; b < boxes.size(); ++b) {
-      if (segment_touches_box(p, q, boxes[b]) && !fs1.segment_clear_of_edges(p, q, box_edges[b]))
-        return false;
+      if (!segment_touches_box(p, q, boxes[b])) continue;
+      touched = true;
+      if (!fs1.segment_clear_of_edges(p, q, box_edges[b])) return false;
     }
-    return fs1.segment_clear_of_edges(p, q, loose_edges);
+    return !touched || fs1.segment_clear_of_edges(p, q, loose_edges);
   };
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
   threads = std::min<unsigned>(threads, static_cast<unsigned>(std::max<std::size_t>(1, n / 256)));
@@ -575,7 +578,7 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
           const std::int32_t v1 = new_node_of_old[old.targets[k]];
           if (v1 < 0) continue;  // a changed node: its own row decides
           const IPoint q = impl->node_point[static_cast<std::size_t>(v1)];
-          if (!touches_a_box(p, q) || still_clear(p, q)) row.push_back(static_cast<std::uint32_t>(v1));
+          if (still_clear(p, q)) row.push_back(static_cast<std::uint32_t>(v1));
         }
         kept[u] = static_cast<std::uint32_t>(row.size());  // a part of the old row: in its order
         // Seen towards two growth boxes: once in the row.
@@ -628,20 +631,23 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
     for (unsigned t = 0; t < threads; ++t) pool.emplace_back(work, t);
     for (auto& th : pool) th.join();
   }
+  // Row w of an unchanged node, to be added to: its old row, all kept,
+  // when it has not been rebuilt already.
+  auto open_row = [&](std::uint32_t w) -> std::vector<std::uint32_t>& {
+    auto& r = rows[w];
+    if (!row_changed[w]) {
+      const auto w0 = static_cast<std::size_t>(old_node_of_new[w]);
+      for (std::uint32_t k = old.offsets[w0]; k < old.offsets[w0 + 1]; ++k)
+        r.push_back(static_cast<std::uint32_t>(new_node_of_old[old.targets[k]]));
+      kept[w] = static_cast<std::uint32_t>(r.size());
+      row_changed[w] = 1;
+    }
+    return r;
+  };
   // A new edge between unchanged nodes was found from its lower end only:
   // enter it in the upper end's row too.
   for (const auto& list : upper_edges) {
-    for (const auto& [u, w] : list) {
-      if (!row_changed[w]) {
-        const auto w0 = static_cast<std::size_t>(old_node_of_new[w]);
-        auto& r = rows[w];
-        for (std::uint32_t k = old.offsets[w0]; k < old.offsets[w0 + 1]; ++k)
-          r.push_back(static_cast<std::uint32_t>(new_node_of_old[old.targets[k]]));
-        kept[w] = static_cast<std::uint32_t>(r.size());
-        row_changed[w] = 1;
-      }
-      rows[w].push_back(u);
-    }
+    for (const auto& [u, w] : list) open_row(w).push_back(u);
   }
   // Edges between a changed and an unchanged node were found from the
   // changed side only: enter them in the unchanged node's row too.
@@ -649,17 +655,8 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
     if (old_node_of_new[u] >= 0) continue;
     ++rep.changed_nodes;
     for (std::uint32_t w : rows[u]) {
-      const std::int32_t w0 = old_node_of_new[w];
-      if (w0 < 0) continue;
-      if (!row_changed[w]) {
-        auto& r = rows[w];
-        for (std::uint32_t k = old.offsets[static_cast<std::size_t>(w0)];
-             k < old.offsets[static_cast<std::size_t>(w0) + 1]; ++k)
-          r.push_back(static_cast<std::uint32_t>(new_node_of_old[old.targets[k]]));
-        kept[w] = static_cast<std::uint32_t>(r.size());
-        row_changed[w] = 1;
-      }
-      rows[w].push_back(static_cast<std::uint32_t>(u));
+      if (old_node_of_new[w] < 0) continue;
+      open_row(w).push_back(static_cast<std::uint32_t>(u));
     }
   }
   rep.looked_nodes = n - rep.changed_nodes;

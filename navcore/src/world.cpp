@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include <clipper.hpp>
@@ -95,14 +96,14 @@ ClipperLib::Paths obstacle_paths(const ObstacleDef& d, double circle_tolerance) 
   return pieces;
 }
 
-// The closed box around an obstacle's blocked interior (fixed-point units),
-// padded for the rounding of the union's crossing points.
-detail::ChangeBox footprint_box(const ObstacleDef& d, double circle_tolerance) {
-  const ClipperLib::Path outer = d.kind == ObstacleDef::Kind::circle
-                                     ? circle_path(d.center, d.radius, circle_tolerance)
-                                     : to_path(d.polygon);
-  detail::ChangeBox box{outer[0].X, outer[0].Y, outer[0].X, outer[0].Y};
-  for (const auto& p : outer) box.add(IPoint{p.X, p.Y});  // holes lie inside the outer ring
+// The closed box around an obstacle's blocked interior (its paths, fixed-point
+// units), padded for the rounding of the union's crossing points.
+detail::ChangeBox footprint_box(const ClipperLib::Paths& paths) {
+  const i64 big = std::numeric_limits<i64>::max();
+  detail::ChangeBox box{big, big, -big, -big};
+  for (const auto& path : paths) {
+    for (const auto& p : path) box.add(IPoint{p.X, p.Y});
+  }
   return box.padded(8);
 }
 
@@ -165,6 +166,11 @@ struct NavWorld::Impl {
     if (!s.alive || s.generation != id.generation()) return nullptr;
     return &s;
   }
+  // The slot's shape and its paths, together.
+  void set_shape(Slot& s, ObstacleDef shape) const {
+    s.def = std::move(shape);
+    s.paths = obstacle_paths(s.def, def.circle_tolerance);
+  }
   ObstacleId insert(ObstacleDef obstacle);  // no version step (the caller's)
   void erase(ObstacleId id);                // id must be live; no version step
   void changed() { ++version; }
@@ -185,14 +191,14 @@ struct NavWorld::Impl {
   static constexpr std::size_t kGrowthKept = 1024;
   std::vector<std::pair<std::uint64_t, detail::ChangeBox>> growth_log;
   std::uint64_t growth_forgotten = 0;  // the newest version dropped from the log
-  // Records the footprint of `old_shape`, freed by the change of version version + 1.
-  void note_freed(const ObstacleDef& old_shape) {
+  // Records the footprint of the slot's shape, freed by the change of version version + 1.
+  void note_freed(const Slot& s) {
     if (growth_log.size() >= kGrowthKept) {
       const std::size_t drop = growth_log.size() / 2;
       growth_forgotten = growth_log[drop - 1].first;
       growth_log.erase(growth_log.begin(), growth_log.begin() + static_cast<std::ptrdiff_t>(drop));
     }
-    growth_log.emplace_back(version + 1, footprint_box(old_shape, def.circle_tolerance));
+    growth_log.emplace_back(version + 1, footprint_box(s.paths));
   }
   // What is known of the free region's growth since version `since` (radius 0 only).
   detail::SpaceGrowth growth_since(std::uint64_t since, double radius) const {
@@ -463,8 +469,7 @@ ObstacleId NavWorld::Impl::insert(ObstacleDef obstacle) {
     slots.emplace_back();
   }
   Slot& s = slots[index];
-  s.def = std::move(obstacle);
-  s.paths = obstacle_paths(s.def, def.circle_tolerance);
+  set_shape(s, std::move(obstacle));
   s.alive = true;
   s.sequence = next_sequence++;
   return ObstacleId{(static_cast<std::uint64_t>(s.generation) << 32) | (index + 1u)};
@@ -495,7 +500,7 @@ Status not_live(ObstacleId id) {
 
 Status NavWorld::remove_obstacle(ObstacleId id) {
   if (!impl_->slot_of(id)) return not_live(id);
-  impl_->note_freed(impl_->slots[id.index()].def);
+  impl_->note_freed(impl_->slots[id.index()]);
   impl_->erase(id);
   impl_->grew();
   return Status::success();
@@ -506,9 +511,8 @@ Status NavWorld::move_obstacle(ObstacleId id, ObstacleDef new_shape) {
   if (!s) return not_live(id);
   if (new_shape.id.empty()) new_shape.id = s->def.id;
   if (Status st = validate_obstacle(new_shape, id.index()); !st) return st;
-  impl_->note_freed(s->def);
-  s->def = std::move(new_shape);
-  s->paths = obstacle_paths(s->def, impl_->def.circle_tolerance);
+  impl_->note_freed(*s);
+  impl_->set_shape(*s, std::move(new_shape));
   impl_->grew();
   return Status::success();
 }
@@ -536,16 +540,15 @@ Status NavWorld::apply_changes(std::span<const ObstacleChange> changes, std::vec
         ids.push_back(impl_->insert(c.shape));
         break;
       case ObstacleChange::Kind::remove:
-        impl_->note_freed(impl_->slots[c.id.index()].def);
+        impl_->note_freed(impl_->slots[c.id.index()]);
         impl_->erase(c.id);
         break;
       case ObstacleChange::Kind::move: {
         Slot& s = impl_->slots[c.id.index()];
-        impl_->note_freed(s.def);
-        std::string name = c.shape.id.empty() ? s.def.id : c.shape.id;
-        s.def = c.shape;
-        s.def.id = std::move(name);
-        s.paths = obstacle_paths(s.def, impl_->def.circle_tolerance);
+        impl_->note_freed(s);
+        ObstacleDef shape = c.shape;
+        if (shape.id.empty()) shape.id = s.def.id;
+        impl_->set_shape(s, std::move(shape));
         break;
       }
     }
