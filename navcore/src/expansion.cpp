@@ -34,6 +34,13 @@ struct CollectNodes {
     if (locs[v].hull == HullKind::convex) out.push_back(v);
   }
   static bool wanted(IPoint, IPoint, double) { return true; }
+  static bool follow_beyond(std::uint32_t) { return true; }
+};
+
+// CollectNodes for a join: sight lines stop at the nodes they graze.
+struct CollectJoinNodes : CollectNodes {
+  const std::span<const std::int32_t> location_node;
+  bool follow_beyond(std::uint32_t v) const { return location_node[v] < 0; }
 };
 }  // namespace
 
@@ -263,6 +270,14 @@ void VisibilityMesh::visible_nodes(const FreeSpace& fs, IPoint q, Scratch& scrat
     return;
   }
   CollectNodes collect{locs, out};
+  expand<false>(fs, q, scratch, collect);
+}
+
+void VisibilityMesh::visible_nodes_to_join(const FreeSpace& fs, IPoint q,
+                                           std::span<const std::int32_t> location_node, Scratch& scratch,
+                                           std::vector<std::uint32_t>& out) const {
+  if (!exact_as_double(q)) return visible_nodes(fs, q, scratch, out);
+  CollectJoinNodes collect{{fs.locations(), out}, location_node};
   expand<false>(fs, q, scratch, collect);
 }
 
@@ -631,7 +646,8 @@ void VisibilityMesh::expand(const FreeSpace& fs, IPoint q, Scratch& scratch, Vis
         return visitor.wanted(d, d, segment_distance_lower_bound(q, locs[w].p, locs[w].p)) && mark(w);
       });
     } else {
-      walk_ray(fs, q, v, mark);
+      if (!visitor.follow_beyond(v)) return;
+      walk_ray(fs, q, v, [&](std::uint32_t w) { return mark(w) && visitor.follow_beyond(w); });
     }
   };
   // The window of triangle edge u -> v with q on its left: beyond it, q looks

@@ -78,6 +78,19 @@ class VisibilityMesh {
   /// free direction (q itself must not be blocked). Appends nothing twice.
   void visible_nodes(const FreeSpace& fs, IPoint q, Scratch& scratch, std::vector<std::uint32_t>& out) const;
 
+  /// The nodes a query point must be joined to (location_node[v] >= 0 marks
+  /// the nodes; a visibility graph's, whose edges are tangent at both ends):
+  /// visible_nodes without following a sight line beyond a node it grazes.
+  /// A node w seen only along such a line, past node v (q, v, w collinear,
+  /// the line passing v), is left out. No shortest length changes: q -> v ->
+  /// w is as long as q -> w; v is joined (the line passes v, so the join edge
+  /// is tangent there); and v -> w is a roadmap edge that leaves v straight
+  /// ahead, on the side it arrived, so the taut search takes it. Likewise at
+  /// the goal, w -> v -> goal. On grid maps, where corners line up, this is
+  /// about a third of the join.
+  void visible_nodes_to_join(const FreeSpace& fs, IPoint q, std::span<const std::int32_t> location_node,
+                             Scratch& scratch, std::vector<std::uint32_t>& out) const;
+
   /// The same expansion from location `v` (a vertex of the mesh: no point
   /// location), nearest windows first and only through the windows the
   /// visitor wants; every location seen is reported (not only nodes).

@@ -199,7 +199,11 @@ void SlicedSearch::begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspac
   auto visible_from = [&](IPoint q) {
     ws.visible.clear();
     if (const VisibilityMesh* mesh = fs.mesh()) {
-      mesh->visible_nodes(fs, q, ws.expansion, ws.visible);
+      if (rm_->taut_pruning) {
+        mesh->visible_nodes_to_join(fs, q, rm_->location_node, ws.expansion, ws.visible);
+      } else {
+        mesh->visible_nodes(fs, q, ws.expansion, ws.visible);
+      }
     } else {
       sweep_visible_nodes(fs, q, ws.sweep, ws.visible);
     }

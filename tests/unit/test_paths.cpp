@@ -115,6 +115,59 @@ TEST(Paths, RandomPolygonQueriesAreOptimalAndValid) {
   }
 }
 
+// Sight lines along walls and through lined-up corners: a query point joins
+// the nodes it sees only along a line that grazes a node through that node
+// (visible_nodes_to_join), and the nodes past a flat outline vertex (a
+// collinear vertex the union keeps, no node) along the wall itself.
+TEST(Paths, SightLinesAlongWallsAndLinedUpCornersAreOptimal) {
+  NavWorld world;
+  // Rectangles with collinear vertices in their sides, on a lattice, so that
+  // corners line up along walls and across gaps.
+  const std::vector<Ring> rings{
+      {{0, 0}, {2, 0}, {4, 0}, {4, 2}, {2, 2}, {0, 2}},
+      {{6, 0}, {8, 0}, {8, 1}, {8, 2}, {7, 2}, {6, 2}},
+      {{0, 4}, {4, 4}, {4, 6}, {2, 6}, {0, 6}},
+      {{6, 4}, {8, 4}, {10, 4}, {10, 6}, {6, 6}},
+      {{-3, 2}, {-2, 2}, {-2, 3}, {-3, 3}},
+      // Two triangles touching at (2,10) with their top sides in one line:
+      // a flat location there (its wedges fill a half-plane), no node.
+      {{0, 10}, {1, 9}, {2, 10}},
+      {{2, 10}, {3, 9}, {4, 10}},
+  };
+  for (std::size_t k = 0; k < rings.size(); ++k)
+    ASSERT_TRUE(world.add_obstacle(ObstacleDef::make_polygon(std::to_string(k), rings[k])).is_ok());
+  std::shared_ptr<const Roadmap> rm;
+  ASSERT_TRUE(world.roadmap({}, &rm).is_ok());
+  // From a point on the top wall of the first box, looking along the wall
+  // past its flat vertex (2,2) to the corner (4,2), and down to the goal.
+  SearchWorkspace ws;
+  const PathResult along = find_path(*rm, ws, PathQuery{{1, 2}, {5, -1}});
+  ASSERT_EQ(along.status, StatusCode::ok);
+  EXPECT_NEAR(along.length, 3.0 + distance({4, 2}, {5, -1}), 1e-12);
+  // Along the triangles' top line, past the flat location to the corner (4,10).
+  const PathResult past_flat = find_path(*rm, ws, PathQuery{{1, 10}, {5, 9}});
+  ASSERT_EQ(past_flat.status, StatusCode::ok);
+  EXPECT_NEAR(past_flat.length, 3.0 + distance({4, 10}, {5, 9}), 1e-12);
+  // Every pair of half-lattice points, against the brute force.
+  std::vector<Vec2> points;
+  for (int x = -4; x <= 11; ++x)
+    for (int y = -1; y <= 11; ++y) points.push_back({x * 1.0, y * 1.0});
+  std::mt19937 rng(7);
+  int checked = 0;
+  for (int q = 0; q < 400; ++q) {
+    const Vec2 s = points[rng() % points.size()], g = points[rng() % points.size()];
+    if (rm->is_blocked(s) || rm->is_blocked(g)) continue;
+    PathQuery query{s, g};
+    const PathResult r = find_path(*rm, ws, query);
+    ASSERT_EQ(r.status, StatusCode::ok) << s.x << "," << s.y << " -> " << g.x << "," << g.y;
+    EXPECT_NEAR(r.length, brute_force_length(*rm, s, g), 1e-9)
+        << s.x << "," << s.y << " -> " << g.x << "," << g.y;
+    EXPECT_TRUE(rm->path_valid(r.path));
+    ++checked;
+  }
+  EXPECT_GT(checked, 200);
+}
+
 TEST(Paths, DiagonalPinchIsNotADoorway) {
   // Two cells touching at (1,1): north-west and south-east of it. The straight
   // line from (0,2) to (2,0) through the pinch is closed; the path goes round.
