@@ -634,6 +634,9 @@ void VisibilityMesh::expand(const FreeSpace& fs, IPoint q, Scratch& scratch, Vis
   auto seen = [&](std::uint32_t v) {
     if (cone != nullptr && !strictly_inside_cone(sub(locs[v].p, q), cone->right, cone->left)) return;
     if (!mark(v)) return;
+    if constexpr (!kBestFirst) {
+      if (!visitor.follow_beyond(v)) return;
+    }
     if (!fs.passes_through(v, sub(locs[v].p, q))) return;
     if constexpr (kBestFirst) {
       // Along the ray, each vertex is farther than the last: stop where the
@@ -646,7 +649,6 @@ void VisibilityMesh::expand(const FreeSpace& fs, IPoint q, Scratch& scratch, Vis
         return visitor.wanted(d, d, segment_distance_lower_bound(q, locs[w].p, locs[w].p)) && mark(w);
       });
     } else {
-      if (!visitor.follow_beyond(v)) return;
       walk_ray(fs, q, v, [&](std::uint32_t w) { return mark(w) && visitor.follow_beyond(w); });
     }
   };

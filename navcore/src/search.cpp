@@ -300,11 +300,19 @@ double SlicedSearch::heuristic(std::uint32_t v) const {
   if (alt_ && v < S_) {
     // Landmark bounds, less a relative 1e-12 for the rounding of the summed
     // lengths (so they never exceed the exact bound the search's sums meet).
+    // A vertex not connected to a landmark (dv infinite) is not connected to
+    // the goal either; its bound is then -inf (dt is finite): no test needed.
     const double* from_landmarks = &alt_->distance[static_cast<std::size_t>(v) * alt_->count];
-    for (unsigned i = 0; i < alt_used_; ++i) {
-      const double dv = from_landmarks[alt_index_[i]], dt = alt_goal_[i];
-      if (!std::isfinite(dv)) continue;  // v is not connected to the landmark (nor to the goal)
-      h = std::max(h, dt - dv - 1e-12 * (dv + dt));
+    if (alt_used_ == alt_->count) {  // every landmark reaches the goal: no index
+      for (unsigned i = 0; i < alt_used_; ++i) {
+        const double dv = from_landmarks[i], dt = alt_goal_[i];
+        h = std::max(h, dt - dv - 1e-12 * (dv + dt));
+      }
+    } else {
+      for (unsigned i = 0; i < alt_used_; ++i) {
+        const double dv = from_landmarks[alt_index_[i]], dt = alt_goal_[i];
+        h = std::max(h, dt - dv - 1e-12 * (dv + dt));
+      }
     }
   }
   return h;
