@@ -1,6 +1,7 @@
 // roadmap_impl.h (internal): what a Roadmap holds.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -97,10 +98,15 @@ inline void taut_successors(const Roadmap::Impl& rm, std::uint32_t u, IPoint fro
   // The neighbours of the arrival side form one group, and in it the taut
   // ones a prefix or a suffix (roadmap.cpp): find its bounds by bisection.
   std::uint32_t b = rm.offsets[u], e = rm.offsets[u + 1];
+  // The right group comes first (depart_side < 0, then 0, then > 0): its
+  // bound by bisection too, rows being long on open maps.
+  const std::int8_t* sides = rm.depart_side.data();
   if (side > 0) {
-    while (b < e && rm.depart_side[b] < 0) ++b;  // the right group comes first
+    b = static_cast<std::uint32_t>(
+        std::partition_point(sides + b, sides + e, [](std::int8_t x) { return x < 0; }) - sides);
   } else {
-    while (e > b && rm.depart_side[e - 1] > 0) --e;
+    e = static_cast<std::uint32_t>(
+        std::partition_point(sides + b, sides + e, [](std::int8_t x) { return x <= 0; }) - sides);
   }
   auto taut = [&](std::uint32_t k) { return orient(from, at, rm.node_point[rm.targets[k]]) * side >= 0; };
   if (b < e) {

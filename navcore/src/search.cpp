@@ -264,7 +264,7 @@ void SlicedSearch::begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspac
     for (unsigned k = 0; k < alt->count; ++k) {
       if (!std::isfinite(alt_goal[k])) continue;  // the goal is not connected to that landmark
       alt_index_[alt_used_] = k;
-      alt_goal_[alt_used_++] = alt_goal[k];
+      alt_goal_[alt_used_++] = alt_goal[k] * (1.0 - 1e-12);  // the margin of heuristic()
     }
     if (alt_used_ > 0) alt_ = alt;
   }
@@ -298,33 +298,22 @@ double SlicedSearch::heuristic(std::uint32_t v) const {
   // Through a shortcut link a goal may be nearer than in the plane.
   for (const auto& sc : ws_->shortcuts) h = std::min(h, distance(p, sc.entry) + sc.to_goal);
   if (alt_ && v < S_) {
-    // Landmark bounds, less a relative 1e-12 for the rounding of the summed
-    // lengths (so they never exceed the exact bound the search's sums meet).
+    // Landmark bounds dt - dv, less a relative 1e-12 of dt + dv for the
+    // rounding of the summed lengths (so they never exceed the exact bound
+    // the search's sums meet): dt (1 - 1e-12) - dv (1 + 1e-12), the first
+    // factor applied once per query (alt_goal_).
     // A vertex not connected to a landmark (dv infinite) is not connected to
     // the goal either; its bound is then -inf (dt is finite): no test needed.
     const double* from_landmarks = &alt_->distance[static_cast<std::size_t>(v) * alt_->count];
+    constexpr double kUp = 1.0 + 1e-12;
     if (alt_used_ == alt_->count) {  // every landmark reaches the goal: no index
-      for (unsigned i = 0; i < alt_used_; ++i) {
-        const double dv = from_landmarks[i], dt = alt_goal_[i];
-        h = std::max(h, dt - dv - 1e-12 * (dv + dt));
-      }
+      for (unsigned i = 0; i < alt_used_; ++i) h = std::max(h, alt_goal_[i] - from_landmarks[i] * kUp);
     } else {
-      for (unsigned i = 0; i < alt_used_; ++i) {
-        const double dv = from_landmarks[alt_index_[i]], dt = alt_goal_[i];
-        h = std::max(h, dt - dv - 1e-12 * (dv + dt));
-      }
+      for (unsigned i = 0; i < alt_used_; ++i)
+        h = std::max(h, alt_goal_[i] - from_landmarks[alt_index_[i]] * kUp);
     }
   }
   return h;
-}
-
-// Min-heap on f, ties to the larger g (deeper first), then the smaller node
-// index: a total order, so results do not depend on the heap's internals.
-bool SlicedSearch::heap_greater(const SearchWorkspace::Impl::HeapItem& a,
-                                const SearchWorkspace::Impl::HeapItem& b) {
-  if (a.f != b.f) return a.f > b.f;
-  if (a.g != b.g) return a.g < b.g;
-  return a.node > b.node;
 }
 
 void SlicedSearch::relax(std::uint32_t from, std::uint32_t to, double len, std::int8_t side) {
@@ -342,7 +331,7 @@ void SlicedSearch::relax(std::uint32_t from, std::uint32_t to, double len, std::
   t.parent = from;
   t.arrive_side = side;
   ws.heap.push_back({g + t.h, g, to});
-  std::push_heap(ws.heap.begin(), ws.heap.end(), heap_greater);
+  std::push_heap(ws.heap.begin(), ws.heap.end(), HeapGreater{});
 }
 
 std::uint64_t SlicedSearch::step(std::uint64_t max_expansions) {
@@ -368,7 +357,7 @@ std::uint64_t SlicedSearch::step(std::uint64_t max_expansions) {
       finish(StatusCode::unreachable, "no path joins the start and the goal");
       return done;
     }
-    std::pop_heap(ws.heap.begin(), ws.heap.end(), heap_greater);
+    std::pop_heap(ws.heap.begin(), ws.heap.end(), HeapGreater{});
     const auto item = ws.heap.back();
     ws.heap.pop_back();
     const std::uint32_t u = item.node;

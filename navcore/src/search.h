@@ -146,8 +146,17 @@ class SlicedSearch {
   void finish_partial(StatusCode cause);
   void note_closed(std::uint32_t u);
   void read_path(std::uint32_t last);
-  static bool heap_greater(const SearchWorkspace::Impl::HeapItem& a,
-                           const SearchWorkspace::Impl::HeapItem& b);
+  // Min-heap on f, ties to the larger g (deeper first), then the smaller node
+  // index: a total order, so results do not depend on the heap's internals.
+  // A function object, so that the heap algorithms inline it.
+  struct HeapGreater {
+    bool operator()(const SearchWorkspace::Impl::HeapItem& a,
+                    const SearchWorkspace::Impl::HeapItem& b) const {
+      if (a.f != b.f) return a.f > b.f;
+      if (a.g != b.g) return a.g < b.g;
+      return a.node > b.node;
+    }
+  };
   double heuristic(std::uint32_t v) const;
   void relax(std::uint32_t from, std::uint32_t to, double len, std::int8_t side);
   /// Marks the source vertex reached at cost 0 and queues it.
@@ -174,7 +183,7 @@ class SlicedSearch {
   ClosedListener* listener_ = nullptr;
   // Landmark bounds (landmarks.h), when the roadmap has them and the search is
   // an A* without off-mesh links: the landmarks whose distance to the goal is
-  // finite, and that distance.
+  // finite, and that distance times (1 - 1e-12) (heuristic() says why).
   const LandmarkTable* alt_ = nullptr;
   unsigned alt_used_ = 0;
   unsigned alt_index_[kMaxLandmarks] = {};
