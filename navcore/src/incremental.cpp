@@ -219,8 +219,10 @@ BoxSight::BoxSight(const FreeSpace& fs0, const FreeSpace& fs1, const std::vector
   auto seeing = [&](const FreeSpace& fs, const ChangeBox& box) {
     std::vector<std::uint8_t> sees(fs.locations().size(), 0);
     if (fs.mesh() == nullptr ||
-        !fs.mesh()->mark_locations_seeing_box(fs, {box.x0, box.y0}, {box.x1, box.y1}, sees, max_steps))
+        !fs.mesh()->mark_locations_seeing_box(fs, {box.x0, box.y0}, {box.x1, box.y1}, sees, max_steps)) {
       sees.assign(sees.size(), 1);
+      gave_up_ = true;
+    }
     return sees;
   };
   for (const ChangeBox& box : boxes) {
@@ -450,7 +452,8 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
   // A node that sees no point of a box, now or before, has no edge touching
   // it. On open maps, where the search would reach far, looking from every
   // node is cheaper: it is cut short there.
-  const BoxSight sight(fs0, fs1, boxes, std::max<std::size_t>(1024, n / 16));
+  const BoxSight sight(fs0, fs1, boxes, box_sight_budget(old.box_sight_misses, n));
+  impl->box_sight_misses = sight.gave_up() ? old.box_sight_misses + 1 : 0;
   // The rows that may change: of the nodes that may see a box now (an edge
   // touching it may appear) or before (an old edge touching it may go), of
   // those in a padded box (looked at in full), and of the old neighbours of

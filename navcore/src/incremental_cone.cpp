@@ -243,7 +243,8 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
   // whose segment touches it: the box changes none of its choices. The
   // search is cut short where it would reach far (open maps, where the
   // region tests below are cheaper).
-  const BoxSight sight(*old.space, fs1, boxes, std::max<std::size_t>(1024, n / 16));
+  const BoxSight sight(*old.space, fs1, boxes, box_sight_budget(old.box_sight_misses, n));
+  impl->box_sight_misses = sight.gave_up() ? old.box_sight_misses + 1 : 0;
   // Squared-distance bounds in doubles, widened far past their rounding
   // (relative 1e-12 on values below 2^126): 1 / cos^2(theta / 2), enlarged.
   constexpr double kUnbounded = std::numeric_limits<double>::infinity();

@@ -63,6 +63,9 @@ struct Roadmap::Impl {
   // potentials' bound along an edge (landmarks.cpp).
   std::vector<std::pair<std::uint32_t, std::uint32_t>> added_edges;
   bool added_edges_known = false;
+  // How many updates in a row, up to this roadmap, found their box-sight
+  // search too wide and gave up (box_sight_budget in incremental.h).
+  std::uint32_t box_sight_misses = 0;
 };
 
 namespace detail {

@@ -569,3 +569,58 @@ TEST(Incremental, BatchIsAllOrNothing) {
 }
 
 }  // namespace
+
+// The box-sight budget: after an update whose search gave up, seven small
+// probes, then the full budget again.
+TEST(Incremental, BoxSightBudgetBacksOffAfterAMissAndRetries) {
+  EXPECT_EQ(box_sight_budget(0, 100), 1024u);
+  EXPECT_EQ(box_sight_budget(0, 64000), 4000u);
+  for (std::uint32_t misses = 1; misses < 8; ++misses)
+    EXPECT_EQ(box_sight_budget(misses, 64000), 128u);
+  EXPECT_EQ(box_sight_budget(8, 64000), 4000u);
+  EXPECT_EQ(box_sight_budget(9, 64000), 128u);
+}
+
+// An open scene: small crates scattered in a walled field, each seen
+// from most of the others. The box-sight searches give up, the roadmap
+// counts the misses, and the cheap probes that follow keep every update
+// equal to a rebuild (visibility and Θ).
+TEST(Incremental, OpenSceneUpdatesAfterBoxSightMissesEqualRebuilds) {
+  for (const char* graph : {"visibility", "theta:12"}) {
+    ::Setup setup;
+    setup.boundary = true;
+    setup.graph = graph;
+    NavWorld world;
+    apply_setup(world, setup, std::nullopt);
+    std::mt19937 rng(99);
+    std::uniform_real_distribution<double> coord(-2.0, 41.0);
+    std::vector<ObstacleId> crates;
+    for (int k = 0; k < 400; ++k) {
+      const double x = coord(rng), y = coord(rng);
+      ObstacleId id;
+      ASSERT_TRUE(world
+                      .add_obstacle(ObstacleDef::make_polygon(
+                                        "crate", {{x, y}, {x + 0.5, y}, {x + 0.5, y + 0.5}, {x, y + 0.5}}),
+                                    &id)
+                      .is_ok());
+      crates.push_back(id);
+    }
+    check_step(world, setup, std::nullopt, false, std::string(graph) + " built");
+    std::uint32_t most_misses = 0;
+    for (int step = 0; step < 12; ++step) {
+      const double x = coord(rng), y = coord(rng);
+      ASSERT_TRUE(world
+                      .move_obstacle(crates[rng() % crates.size()],
+                                     ObstacleDef::make_polygon(
+                                         "crate", {{x, y}, {x + 0.5, y}, {x + 0.5, y + 0.5}, {x, y + 0.5}}))
+                      .is_ok());
+      check_step(world, setup, std::nullopt, true, std::string(graph) + " move " + std::to_string(step));
+      if (::testing::Test::HasFatalFailure()) return;
+      std::shared_ptr<const Roadmap> rm;
+      ASSERT_TRUE(world.roadmap(options_of(setup), &rm).is_ok());
+      most_misses = std::max(most_misses, rm->impl().box_sight_misses);
+    }
+    // The probes ran: the searches gave up on several updates in a row.
+    EXPECT_GE(most_misses, 2u) << graph;
+  }
+}
