@@ -52,15 +52,6 @@ struct UnionFind {
   }
 };
 
-std::uint64_t paths_hash(const Paths& paths) {
-  std::uint64_t h = 1469598103934665603ull ^ paths.size();
-  for (const Path& p : paths) {
-    h = hash_step(h, static_cast<std::int64_t>(p.size()));
-    for (const IntPoint& q : p) h = hash_step(hash_step(h, q.X), q.Y);
-  }
-  return h;
-}
-
 // The bounding box of an obstacle's points; false when it has none.
 bool paths_box(const Paths& paths, ClipBox* box) {
   bool any = false;
@@ -93,6 +84,15 @@ void unite_overlapping(const std::vector<ClipBox>& boxes, std::vector<std::uint3
 }
 
 }  // namespace
+
+std::uint64_t paths_hash(const Paths& paths) {
+  std::uint64_t h = 1469598103934665603ull ^ paths.size();
+  for (const Path& p : paths) {
+    h = hash_step(h, static_cast<std::int64_t>(p.size()));
+    for (const IntPoint& q : p) h = hash_step(hash_step(h, q.X), q.Y);
+  }
+  return h;
+}
 
 void GridUnion::build(const GridMap& grid, i64 unit, IPoint origin, double delta, double chord_tolerance) {
   grid_ = grid;
@@ -351,8 +351,9 @@ void append_rings(const ClipperLib::Paths& paths, bool reverse, std::vector<std:
   }
 }
 
-std::vector<std::vector<IPoint>> PolygonUnion::rings(const std::vector<Paths>& obstacles, double delta,
+std::vector<std::vector<IPoint>> PolygonUnion::rings(std::span<const Obstacle> inputs, double delta,
                                                      double chord_tolerance, const Path* outline) {
+  auto obstacles = [&](std::size_t i) -> const Paths& { return *inputs[i].paths; };
   // Another inflation or outline: nothing kept applies.
   const bool same_outline = outline ? has_outline_ && same_path(outline_, *outline) : !has_outline_;
   if (delta != delta_ || chord_tolerance != tolerance_ || !same_outline) {
@@ -373,13 +374,13 @@ std::vector<std::vector<IPoint>> PolygonUnion::rings(const std::vector<Paths>& o
   }
 
   // 1. Groups: obstacles whose grown boxes meet (a sweep in x).
-  const std::size_t k = obstacles.size();
+  const std::size_t k = inputs.size();
   const auto grow = static_cast<ClipperLib::cInt>(std::ceil(delta)) + 2;
   std::vector<ClipBox> boxes(k);
   std::vector<std::uint32_t> by_x;  // the obstacles with points, in x order after the sweep
   for (std::uint32_t i = 0; i < k; ++i) {
     ClipBox& b = boxes[i];
-    if (!paths_box(obstacles[i], &b)) continue;
+    if (!paths_box(obstacles(i), &b)) continue;
     b = {b.x0 - grow, b.y0 - grow, b.x1 + grow, b.y1 + grow};
     by_x.push_back(i);
   }
@@ -388,37 +389,48 @@ std::vector<std::vector<IPoint>> PolygonUnion::rings(const std::vector<Paths>& o
   std::vector<std::int32_t> group_of_root(k, -1);
   std::vector<Group> groups;
   std::vector<ClipBox> group_boxes;
-  std::vector<std::vector<std::uint32_t>> members;
+  std::vector<std::uint32_t> group_of(k, 0);
   for (std::uint32_t i : by_x) {
     const std::uint32_t root = sets.find(i);
     if (group_of_root[root] < 0) {
       group_of_root[root] = static_cast<std::int32_t>(groups.size());
       groups.emplace_back();
       group_boxes.push_back(boxes[i]);
-      members.emplace_back();
     }
     const auto g = static_cast<std::size_t>(group_of_root[root]);
-    members[g].push_back(i);
+    group_of[i] = static_cast<std::uint32_t>(g);
     ClipBox& b = group_boxes[g];
     b = {std::min(b.x0, boxes[i].x0), std::min(b.y0, boxes[i].y0), std::max(b.x1, boxes[i].x1),
          std::max(b.y1, boxes[i].y1)};
   }
+  // Each group's members, in x order so far: group g's are
+  // member_list[member_offsets[g] .. member_offsets[g + 1]).
+  std::vector<std::uint32_t> member_offsets(groups.size() + 1, 0), member_list(by_x.size());
+  for (std::uint32_t i : by_x) ++member_offsets[group_of[i] + 1];
+  for (std::size_t g = 0; g < groups.size(); ++g) member_offsets[g + 1] += member_offsets[g];
+  {
+    std::vector<std::uint32_t> fill(member_offsets.begin(), member_offsets.end() - 1);
+    for (std::uint32_t i : by_x) member_list[fill[group_of[i]]++] = i;
+  }
+  auto members = [&](std::size_t g) {
+    return std::span<std::uint32_t>(member_list.data() + member_offsets[g],
+                                    member_offsets[g + 1] - member_offsets[g]);
+  };
 
   // 2. Each group's union and inflation, reused when its input is the same
   // (members in hash order, ties by content; the kept result is moved over,
   // not copied).
-  std::vector<std::uint64_t> obstacle_hash(k, 0);
-  for (std::uint32_t i : by_x) obstacle_hash[i] = paths_hash(obstacles[i]);
+  auto obstacle_hash = [&](std::size_t i) { return inputs[i].hash; };
   auto member_less = [&](std::uint32_t a, std::uint32_t b) {
-    if (obstacle_hash[a] != obstacle_hash[b]) return obstacle_hash[a] < obstacle_hash[b];
-    return std::lexicographical_compare(obstacles[a].begin(), obstacles[a].end(), obstacles[b].begin(),
-                                        obstacles[b].end(), path_less);
+    if (obstacle_hash(a) != obstacle_hash(b)) return obstacle_hash(a) < obstacle_hash(b);
+    return std::lexicographical_compare(obstacles(a).begin(), obstacles(a).end(), obstacles(b).begin(),
+                                        obstacles(b).end(), path_less);
   };
   // Whether the group's members, in order, are exactly the paths of `input`.
-  auto members_equal = [&](const std::vector<std::uint32_t>& list, const Paths& input) {
+  auto members_equal = [&](std::span<const std::uint32_t> list, const Paths& input) {
     std::size_t at = 0;
     for (std::uint32_t i : list) {
-      for (const Path& path : obstacles[i]) {
+      for (const Path& path : obstacles(i)) {
         if (at >= input.size() || !same_path(input[at], path)) return false;
         ++at;
       }
@@ -427,16 +439,17 @@ std::vector<std::vector<IPoint>> PolygonUnion::rings(const std::vector<Paths>& o
   };
   std::vector<std::uint8_t> taken(previous_.size(), 0);
   for (std::size_t g = 0; g < groups.size(); ++g) {
-    std::sort(members[g].begin(), members[g].end(), member_less);
+    const std::span<std::uint32_t> list = members(g);
+    std::sort(list.begin(), list.end(), member_less);
     Group& group = groups[g];
-    group.hash = 1469598103934665603ull ^ members[g].size();
-    for (std::uint32_t i : members[g])
-      group.hash = hash_step(group.hash, static_cast<std::int64_t>(obstacle_hash[i]));
+    group.hash = 1469598103934665603ull ^ list.size();
+    for (std::uint32_t i : list)
+      group.hash = hash_step(group.hash, static_cast<std::int64_t>(obstacle_hash(i)));
     auto it = std::lower_bound(previous_.begin(), previous_.end(), group.hash,
                                [](const Group& p, std::uint64_t h) { return p.hash < h; });
     for (; it != previous_.end() && it->hash == group.hash; ++it) {
       const auto at = static_cast<std::size_t>(it - previous_.begin());
-      if (!taken[at] && members_equal(members[g], it->input)) break;
+      if (!taken[at] && members_equal(list, it->input)) break;
     }
     if (it != previous_.end() && it->hash == group.hash) {
       taken[static_cast<std::size_t>(it - previous_.begin())] = 1;
@@ -444,8 +457,8 @@ std::vector<std::vector<IPoint>> PolygonUnion::rings(const std::vector<Paths>& o
       group.output = std::move(it->output);
       continue;
     }
-    for (std::uint32_t i : members[g])
-      group.input.insert(group.input.end(), obstacles[i].begin(), obstacles[i].end());
+    for (std::uint32_t i : list)
+      group.input.insert(group.input.end(), obstacles(i).begin(), obstacles(i).end());
     ClipperLib::Clipper c;
     c.StrictlySimple(true);
     c.AddPaths(group.input, ClipperLib::ptSubject, true);
@@ -485,7 +498,7 @@ std::vector<std::vector<IPoint>> PolygonUnion::rings(const std::vector<Paths>& o
       }
       // Wholly inside or outside the walkable region (its grown box meets no
       // outline edge): one vertex tells which, by crossing parity.
-      const Paths& first = obstacles[members[g].front()];
+      const Paths& first = obstacles(members(g).front());
       const IntPoint& v =
           std::find_if(first.begin(), first.end(), [](const Path& path) { return !path.empty(); })->front();
       int inside = 0;
@@ -521,8 +534,14 @@ std::vector<std::vector<IPoint>> PolygonUnion::rings(const std::vector<Paths>& o
     // Free-region rings have the free side on the left: reversed, the blocked side is.
     append_rings(border_output_, true, out);
   }
-  std::sort(groups.begin(), groups.end(), [](const Group& a, const Group& b) { return a.hash < b.hash; });
-  previous_ = std::move(groups);
+  // Kept in hash order: sorted as indices, then moved (a group holds two path lists).
+  std::vector<std::uint32_t> by_hash(groups.size());
+  std::iota(by_hash.begin(), by_hash.end(), 0u);
+  std::sort(by_hash.begin(), by_hash.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return groups[a].hash < groups[b].hash; });
+  previous_.clear();
+  previous_.reserve(groups.size());
+  for (std::uint32_t g : by_hash) previous_.push_back(std::move(groups[g]));
   return out;
 }
 

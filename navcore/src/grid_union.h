@@ -27,6 +27,7 @@
 #include <clipper.hpp>
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "exact.h"
@@ -110,13 +111,23 @@ class GridUnion {
 /// group's input is its obstacles sorted by content), so an edit unions only
 /// the groups it touches, and the outline again only when it touches the
 /// groups at the outline.
+/// The content hash of an obstacle's paths, by which PolygonUnion orders and
+/// matches them (the world keeps it with the obstacle's paths).
+std::uint64_t paths_hash(const ClipperLib::Paths& paths);
+
 class PolygonUnion {
  public:
+  /// One obstacle as the union reads it: its paths (not copied; they must
+  /// outlive the call) and their paths_hash.
+  struct Obstacle {
+    const ClipperLib::Paths* paths;
+    std::uint64_t hash;
+  };
   /// The free region's boundary rings (blocked on the left). `delta`: the
   /// inflation in fixed-point units (0: none), `chord_tolerance` its arc
   /// tolerance; `outline`: the walkable outline (positive), null when the
   /// plane is open.
-  std::vector<std::vector<IPoint>> rings(const std::vector<ClipperLib::Paths>& obstacles, double delta,
+  std::vector<std::vector<IPoint>> rings(std::span<const Obstacle> obstacles, double delta,
                                          double chord_tolerance, const ClipperLib::Path* outline);
 
  private:

@@ -28,7 +28,8 @@ namespace {
 
 struct Slot {
   ObstacleDef def;
-  ClipperLib::Paths paths;  // def's blocked interior (obstacle_paths), made when def is set
+  ClipperLib::Paths paths;       // def's blocked interior (obstacle_paths), made when def is set
+  std::uint64_t paths_hash = 0;  // detail::paths_hash(paths), for the polygon union
   std::uint32_t generation = 1;
   bool alive = false;
   std::uint64_t sequence = 0;  // insertion order
@@ -170,6 +171,7 @@ struct NavWorld::Impl {
   void set_shape(Slot& s, ObstacleDef shape) const {
     s.def = std::move(shape);
     s.paths = obstacle_paths(s.def, def.circle_tolerance);
+    s.paths_hash = detail::paths_hash(s.paths);
   }
   ObstacleId insert(ObstacleDef obstacle);  // no version step (the caller's)
   void erase(ObstacleId id);                // id must be live; no version step
@@ -283,9 +285,9 @@ std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radiu
       polygon_unions.emplace_back(radius, std::make_unique<detail::PolygonUnion>());
       unions = polygon_unions.back().second.get();
     }
-    std::vector<ClipperLib::Paths> obstacles;
+    std::vector<detail::PolygonUnion::Obstacle> obstacles;
     for (const auto& s : slots) {
-      if (s.alive) obstacles.push_back(s.paths);
+      if (s.alive) obstacles.push_back({&s.paths, s.paths_hash});
     }
     std::optional<ClipperLib::Path> outline;
     if (boundary) {

@@ -358,7 +358,9 @@ TEST(PolygonUnion, EqualsOneUnionOfEverything) {
     const auto u = static_cast<ClipperLib::cInt>(scale);
     const ClipperLib::Path outline{{0, 0}, {20 * u, 0}, {20 * u, 20 * u}, {0, 20 * u}};
     detail::PolygonUnion grouped;
-    const auto grouped_rings = grouped.rings(obstacles, delta, tolerance, bounded ? &outline : nullptr);
+    std::vector<detail::PolygonUnion::Obstacle> inputs;
+    for (const auto& o : obstacles) inputs.push_back({&o, detail::paths_hash(o)});
+    const auto grouped_rings = grouped.rings(inputs, delta, tolerance, bounded ? &outline : nullptr);
 
     ClipperLib::Paths all, merged;
     for (const auto& o : obstacles) all.insert(all.end(), o.begin(), o.end());
