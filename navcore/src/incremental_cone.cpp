@@ -71,6 +71,21 @@ namespace navcore::detail {
 
 namespace {
 
+// atan2 within 2.1e-4 radians (an odd polynomial on [0, 1] after folding
+// into the first octant; checked against std::atan2 on 2e7 directions), a
+// fifth of the time. Only the cone guess below uses it, and that widens by
+// a whole cone (at least 2 pi / kMaxCones, 1.5e-3 radians) on each side.
+double approximate_atan2(double y, double x) {
+  const double ax = std::abs(x), ay = std::abs(y);
+  const double big = std::max(ax, ay), small = std::min(ax, ay);
+  if (big == 0.0) return 0.0;
+  const double a = small / big, s = a * a;
+  double r = ((-0.0464964749 * s + 0.15931422) * s - 0.327622764) * s * a + a;
+  if (ay > ax) r = 0.5 * std::numbers::pi - r;
+  if (x < 0) r = std::numbers::pi - r;
+  return y < 0 ? -r : r;
+}
+
 /// One change box as seen from an apex.
 struct ApexView {
   bool holds_apex = false;  // the closed box contains the apex: it meets every region
@@ -289,7 +304,7 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
       if (!(centre > 2.0 * half_diagonal)) return true;  // near or around the box: the exact tests decide
       const double cone_width = 2.0 * std::numbers::pi / static_cast<double>(m);
       const double half_width = 0.5 * std::numbers::pi * half_diagonal / centre;
-      double angle = std::atan2(cy, cx);
+      double angle = approximate_atan2(cy, cx);
       if (angle < 0.0) angle += 2.0 * std::numbers::pi;
       const auto from = static_cast<long>(std::floor((angle - half_width) / cone_width)) - 1;
       const auto to = static_cast<long>(std::floor((angle + half_width) / cone_width)) + 1;
