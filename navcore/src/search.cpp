@@ -195,15 +195,12 @@ void SlicedSearch::begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspac
   const auto locs = fs.locations();
 
   // The nodes a point sees: by triangular expansion when the free space has
-  // its triangulation (cost of the visible region), else by the sweep.
+  // its triangulation (cost of the visible region; not past a node a sight
+  // line grazes, expansion.h says why that loses nothing), else by the sweep.
   auto visible_from = [&](IPoint q) {
     ws.visible.clear();
     if (const VisibilityMesh* mesh = fs.mesh()) {
-      if (rm_->taut_pruning) {
-        mesh->visible_nodes_to_join(fs, q, rm_->location_node, ws.expansion, ws.visible);
-      } else {
-        mesh->visible_nodes(fs, q, ws.expansion, ws.visible);
-      }
+      mesh->visible_nodes_to_join(fs, q, rm_->location_node, ws.expansion, ws.visible);
     } else {
       sweep_visible_nodes(fs, q, ws.sweep, ws.visible);
     }
