@@ -52,15 +52,20 @@ bool VisibilityMesh::taut_path(const FreeSpace& fs, std::span<const IPoint> path
     const bool right_free = sides.right_free;
     if (sides.right_free == sides.left_free) return false;  // both free: not a corner; neither: invalid
     // The neighbours of v strictly inside the free sector, in travel order.
+    // Each neighbour x is met once: as the far end of the half-edge v -> x
+    // (one triangle holds it), or, across a hull edge x -> v (no triangle
+    // holds v -> x), as the near end of that edge.
     around.clear();
+    auto consider = [&](std::uint32_t x) {
+      const IPoint d = sub(point(x), point(v));
+      if (right_free ? strictly_inside_wedge(d, back, ahead) : strictly_inside_wedge(d, ahead, back))
+        around.push_back(x);
+    };
     for (std::uint32_t k = vertex_offsets_[v]; k < vertex_offsets_[v + 1]; ++k) {
-      const std::uint32_t h = vertex_triangles_[k];
-      for (std::uint32_t x : {vertex(next_half_edge(h)), vertex(prev_half_edge(h))}) {
-        const IPoint d = sub(point(x), point(v));
-        const bool inside =
-            right_free ? strictly_inside_wedge(d, back, ahead) : strictly_inside_wedge(d, ahead, back);
-        if (inside && std::find(around.begin(), around.end(), x) == around.end()) around.push_back(x);
-      }
+      const std::uint32_t h = vertex_triangles_[k];  // v -> u in triangle (v, u, w)
+      consider(vertex(next_half_edge(h)));
+      const std::uint32_t into = prev_half_edge(h);  // w -> v
+      if (tri_.twins[into] == kNoIndex) consider(vertex(into));
     }
     const IPoint base = right_free ? back : ahead;
     std::sort(around.begin(), around.end(), [&](std::uint32_t a, std::uint32_t b) {
