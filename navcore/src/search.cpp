@@ -96,6 +96,7 @@ void SlicedSearch::start_common(const Roadmap& roadmap, SearchWorkspace::Impl& w
   links_ = links && links->end_count() > 0 ? links : nullptr;
   reverse_links_ = false;
   direct_ = false;
+  ends_classified_ = false;
   allow_partial_ = false;
   max_expansions_ = std::numeric_limits<std::uint64_t>::max();
   closest_distance_ = std::numeric_limits<double>::infinity();
@@ -138,6 +139,9 @@ void SlicedSearch::begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspac
     t_ = snap_to_boundary(fs, t_);
     ct = fs.classify(t_);
   }
+  cs_ = cs;
+  ct_ = ct;
+  ends_classified_ = true;
   // Exact positions as the fixed-point grid holds them; equal to the input
   // unless it had detail below 2^-31 units or was snapped.
   result_.start_used = to_world(s_);
@@ -428,8 +432,15 @@ void SlicedSearch::smooth_path() {
   // Pulls pts taut through its corridor of triangles (funnel.cpp), kept only
   // when every piece and bend is valid and it is no longer.
   // Each point's context, classified once (every test below needs them).
+  // The ends' contexts come from begin() when it made them (a free point
+  // costs a point location; the corners between are found by bisection).
+  auto context = [&](std::size_t k, std::size_t last, const std::vector<IPoint>& p) {
+    if (ends_classified_ && k == 0) return cs_;
+    if (ends_classified_ && k == last) return ct_;
+    return fs.classify(p[k]);
+  };
   std::vector<PointContext> at(pts.size());
-  for (std::size_t k = 0; k < pts.size(); ++k) at[k] = fs.classify(pts[k]);
+  for (std::size_t k = 0; k < pts.size(); ++k) at[k] = context(k, raw_last, pts);
   const VisibilityMesh* mesh = fs.mesh();
   std::vector<IPoint> taut;
   std::vector<PointContext> taut_at;
@@ -437,7 +448,7 @@ void SlicedSearch::smooth_path() {
     if (!mesh || pts.size() < 3 || !mesh->taut_path(fs, pts, ws_->funnel, taut)) return;
     if (!(taut.front() == s_) || !(taut.back() == t_)) return;
     taut_at.resize(taut.size());
-    for (std::size_t k = 0; k < taut.size(); ++k) taut_at[k] = fs.classify(taut[k]);
+    for (std::size_t k = 0; k < taut.size(); ++k) taut_at[k] = context(k, taut.size() - 1, taut);
     for (std::size_t k = 0; k + 1 < taut.size(); ++k) {
       if (!fs.segment_valid(taut_at[k], taut_at[k + 1])) return;
       if (k > 0 && !bend_valid(fs, taut[k - 1], taut_at[k], taut[k + 1])) return;
