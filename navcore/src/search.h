@@ -135,17 +135,6 @@ class SlicedSearch {
   /// The off-mesh link of an end vertex.
   OffMeshLinkId link_of(std::uint32_t v) const { return links_->links[end_of(v) / 2].id; }
 
- private:
-  void start_common(const Roadmap& roadmap, SearchWorkspace::Impl& workspace, const OffMeshLinks* links);
-  bool has_shortcut_links() const;
-  /// Joins the link ends to the query's start and goal; returns how many ends see the goal.
-  std::size_t begin_links(const PointContext& cs, const PointContext& ct);
-  void relax_start_extras();
-  void expand_link_end(std::uint32_t u);
-  void relax_node_ends(std::uint32_t u);
-  void finish_partial(StatusCode cause);
-  void note_closed(std::uint32_t u);
-  void read_path(std::uint32_t last);
   // Min-heap on f, ties to the larger g (deeper first), then the smaller node
   // index: a total order, so results do not depend on the heap's internals.
   // A function object, so that the heap algorithms inline it.
@@ -157,6 +146,18 @@ class SlicedSearch {
       return a.node > b.node;
     }
   };
+
+ private:
+  void start_common(const Roadmap& roadmap, SearchWorkspace::Impl& workspace, const OffMeshLinks* links);
+  bool has_shortcut_links() const;
+  /// Joins the link ends to the query's start and goal; returns how many ends see the goal.
+  std::size_t begin_links(const PointContext& cs, const PointContext& ct);
+  void relax_start_extras();
+  void expand_link_end(std::uint32_t u);
+  void relax_node_ends(std::uint32_t u);
+  void finish_partial(StatusCode cause);
+  void note_closed(std::uint32_t u);
+  void read_path(std::uint32_t last);
   double heuristic(std::uint32_t v) const;
   void relax(std::uint32_t from, std::uint32_t to, double len, std::int8_t side);
   /// Marks the source vertex reached at cost 0 and queues it.
