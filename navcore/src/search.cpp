@@ -317,51 +317,6 @@ double SlicedSearch::heuristic(std::uint32_t v) const {
   return h;
 }
 
-namespace {
-using HeapItem = SearchWorkspace::Impl::HeapItem;
-// The open list: a 4-ary min-heap in HeapGreater's order. Its order is
-// total, so the vertices come out in the same order as from any heap; four
-// children side by side (96 bytes) make the sift-down half as deep as a
-// binary heap's, in fewer cache lines: on sc1/Aurora, whose searches queue
-// tens of thousands of entries, a third off the median query against
-// std::pop_heap, for the same instruction count.
-constexpr std::size_t kArity = 4;
-void heap_push(std::vector<HeapItem>& heap, const HeapItem& item) {
-  const SlicedSearch::HeapGreater greater;
-  std::size_t hole = heap.size();
-  heap.push_back(item);
-  while (hole > 0) {
-    const std::size_t parent = (hole - 1) / kArity;
-    if (!greater(heap[parent], item)) break;
-    heap[hole] = heap[parent];
-    hole = parent;
-  }
-  heap[hole] = item;
-}
-HeapItem heap_pop(std::vector<HeapItem>& heap) {
-  const SlicedSearch::HeapGreater greater;
-  const HeapItem top = heap.front();
-  const HeapItem last = heap.back();
-  heap.pop_back();
-  const std::size_t n = heap.size();
-  if (n == 0) return top;
-  std::size_t hole = 0;
-  for (;;) {
-    const std::size_t first = hole * kArity + 1;
-    if (first >= n) break;
-    std::size_t best = first;
-    const std::size_t end = std::min(first + kArity, n);
-    for (std::size_t c = first + 1; c < end; ++c)
-      if (greater(heap[best], heap[c])) best = c;
-    if (!greater(last, heap[best])) break;
-    heap[hole] = heap[best];
-    hole = best;
-  }
-  heap[hole] = last;
-  return top;
-}
-}  // namespace
-
 void SlicedSearch::relax(std::uint32_t from, std::uint32_t to, double len, std::int8_t side) {
   SearchWorkspace::Impl& ws = *ws_;
   SearchWorkspace::Impl::VertexState& t = ws.state[to];
@@ -376,7 +331,8 @@ void SlicedSearch::relax(std::uint32_t from, std::uint32_t to, double len, std::
   t.g = g;
   t.parent = from;
   t.arrive_side = side;
-  heap_push(ws.heap, {g + t.h, g, to});
+  ws.heap.push_back({g + t.h, g, to});
+  std::push_heap(ws.heap.begin(), ws.heap.end(), HeapGreater{});
 }
 
 std::uint64_t SlicedSearch::step(std::uint64_t max_expansions) {
@@ -402,7 +358,9 @@ std::uint64_t SlicedSearch::step(std::uint64_t max_expansions) {
       finish(StatusCode::unreachable, "no path joins the start and the goal");
       return done;
     }
-    const auto item = heap_pop(ws.heap);
+    std::pop_heap(ws.heap.begin(), ws.heap.end(), HeapGreater{});
+    const auto item = ws.heap.back();
+    ws.heap.pop_back();
     const std::uint32_t u = item.node;
     SearchWorkspace::Impl::VertexState& us = ws.state[u];
     if (us.closed == stamp_ || item.g > us.g) continue;  // stale entry

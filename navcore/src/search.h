@@ -135,18 +135,6 @@ class SlicedSearch {
   /// The off-mesh link of an end vertex.
   OffMeshLinkId link_of(std::uint32_t v) const { return links_->links[end_of(v) / 2].id; }
 
-  // Min-heap on f, ties to the larger g (deeper first), then the smaller node
-  // index: a total order, so results do not depend on the heap's internals.
-  // A function object, so that the heap algorithms inline it.
-  struct HeapGreater {
-    bool operator()(const SearchWorkspace::Impl::HeapItem& a,
-                    const SearchWorkspace::Impl::HeapItem& b) const {
-      if (a.f != b.f) return a.f > b.f;
-      if (a.g != b.g) return a.g < b.g;
-      return a.node > b.node;
-    }
-  };
-
  private:
   void start_common(const Roadmap& roadmap, SearchWorkspace::Impl& workspace, const OffMeshLinks* links);
   bool has_shortcut_links() const;
@@ -158,6 +146,17 @@ class SlicedSearch {
   void finish_partial(StatusCode cause);
   void note_closed(std::uint32_t u);
   void read_path(std::uint32_t last);
+  // Min-heap on f, ties to the larger g (deeper first), then the smaller node
+  // index: a total order, so results do not depend on the heap's internals.
+  // A function object, so that the heap algorithms inline it.
+  struct HeapGreater {
+    bool operator()(const SearchWorkspace::Impl::HeapItem& a,
+                    const SearchWorkspace::Impl::HeapItem& b) const {
+      if (a.f != b.f) return a.f > b.f;
+      if (a.g != b.g) return a.g < b.g;
+      return a.node > b.node;
+    }
+  };
   double heuristic(std::uint32_t v) const;
   void relax(std::uint32_t from, std::uint32_t to, double len, std::int8_t side);
   /// Marks the source vertex reached at cost 0 and queues it.
