@@ -575,8 +575,7 @@ TEST(Incremental, BatchIsAllOrNothing) {
 TEST(Incremental, BoxSightBudgetBacksOffAfterAMissAndRetries) {
   EXPECT_EQ(box_sight_budget(0, 100), 1024u);
   EXPECT_EQ(box_sight_budget(0, 64000), 4000u);
-  for (std::uint32_t misses = 1; misses < 8; ++misses)
-    EXPECT_EQ(box_sight_budget(misses, 64000), 128u);
+  for (std::uint32_t misses = 1; misses < 8; ++misses) EXPECT_EQ(box_sight_budget(misses, 64000), 128u);
   EXPECT_EQ(box_sight_budget(8, 64000), 4000u);
   EXPECT_EQ(box_sight_budget(9, 64000), 128u);
 }
