@@ -33,6 +33,12 @@ void SearchWorkspace::Impl::prepare(std::size_t n) {
     stamp = 1;
   }
   heap.clear();
+  waiting.clear();
+  waiting_next.clear();
+  std::fill(bucket_head.begin(), bucket_head.begin() + static_cast<std::ptrdiff_t>(buckets_touched),
+            kNoIndex);
+  bucket_now = bucket_items = buckets_touched = 0;
+  bucket_base = bucket_scale = 0.0;
   start_edges.clear();
 }
 
@@ -284,7 +290,50 @@ void SlicedSearch::seed_source() {
   s.g = 0.0;
   s.h = heuristic(S_);
   s.seen = stamp_;
+  // Buckets of a 128th of the straight distance from the source's key on,
+  // 1024 of them (then one for the rest): keys far beyond a path's length
+  // stay unsorted. Without a distance (a tree search) there is one bucket.
+  constexpr std::size_t kBuckets = 1025;
+  const double straight = world_distance(s_, t_);
+  ws_->bucket_base = s.h;
+  ws_->bucket_scale = straight > 0.0 ? 128.0 / straight : 0.0;
+  if (ws_->bucket_head.size() < kBuckets) ws_->bucket_head.assign(kBuckets, kNoIndex);
   ws_->heap.push_back({s.h, 0.0, S_});
+}
+
+void SlicedSearch::queue_push(const SearchWorkspace::Impl::HeapItem& item) {
+  SearchWorkspace::Impl& ws = *ws_;
+  // The bucket of a key, monotone in the key (so every heaped key is below
+  // every waiting one); NaN-free: keys are finite sums of finite lengths.
+  const double at = (item.f - ws.bucket_base) * ws.bucket_scale;
+  const std::size_t last = ws.bucket_head.size() - 1;
+  const std::size_t k = at <= 0.0 ? 0 : at >= static_cast<double>(last) ? last : static_cast<std::size_t>(at);
+  if (k <= ws.bucket_now) {
+    ws.heap.push_back(item);
+    std::push_heap(ws.heap.begin(), ws.heap.end(), HeapGreater{});
+    return;
+  }
+  ws.waiting_next.push_back(ws.bucket_head[k]);
+  ws.bucket_head[k] = static_cast<std::uint32_t>(ws.waiting.size());
+  ws.waiting.push_back(item);
+  ++ws.bucket_items;
+  ws.buckets_touched = std::max(ws.buckets_touched, k + 1);
+}
+
+SearchWorkspace::Impl::HeapItem SlicedSearch::queue_pop() {
+  SearchWorkspace::Impl& ws = *ws_;
+  while (ws.heap.empty()) {  // the next bucket that holds keys: heap it
+    const std::size_t k = ++ws.bucket_now;
+    for (std::uint32_t i = ws.bucket_head[k]; i != kNoIndex; i = ws.waiting_next[i])
+      ws.heap.push_back(ws.waiting[i]);
+    ws.bucket_head[k] = kNoIndex;
+    ws.bucket_items -= ws.heap.size();
+    std::make_heap(ws.heap.begin(), ws.heap.end(), HeapGreater{});
+  }
+  std::pop_heap(ws.heap.begin(), ws.heap.end(), HeapGreater{});
+  const SearchWorkspace::Impl::HeapItem item = ws.heap.back();
+  ws.heap.pop_back();
+  return item;
 }
 
 double SlicedSearch::heuristic(std::uint32_t v) const {
@@ -331,8 +380,7 @@ void SlicedSearch::relax(std::uint32_t from, std::uint32_t to, double len, std::
   t.g = g;
   t.parent = from;
   t.arrive_side = side;
-  ws.heap.push_back({g + t.h, g, to});
-  std::push_heap(ws.heap.begin(), ws.heap.end(), HeapGreater{});
+  queue_push({g + t.h, g, to});
 }
 
 std::uint64_t SlicedSearch::step(std::uint64_t max_expansions) {
@@ -350,7 +398,7 @@ std::uint64_t SlicedSearch::step(std::uint64_t max_expansions) {
       }
       return done;
     }
-    if (ws.heap.empty()) {
+    if (queue_empty()) {
       if (allow_partial_) {
         finish_partial(StatusCode::unreachable);
         return done;
@@ -358,9 +406,7 @@ std::uint64_t SlicedSearch::step(std::uint64_t max_expansions) {
       finish(StatusCode::unreachable, "no path joins the start and the goal");
       return done;
     }
-    std::pop_heap(ws.heap.begin(), ws.heap.end(), HeapGreater{});
-    const auto item = ws.heap.back();
-    ws.heap.pop_back();
+    const auto item = queue_pop();
     const std::uint32_t u = item.node;
     SearchWorkspace::Impl::VertexState& us = ws.state[u];
     if (us.closed == stamp_ || item.g > us.g) continue;  // stale entry

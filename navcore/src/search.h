@@ -44,7 +44,21 @@ struct SearchWorkspace::Impl {
   std::vector<std::pair<std::uint32_t, double>> goal_edges;       // point-node roadmaps' goal joins
   std::vector<std::pair<double, std::uint32_t>> join_candidates;  // scratch of join_point_nodes
   detail::VisibilityMesh::FunnelScratch funnel;                   // smoothing
+  // The open list: `heap`, a binary heap (SlicedSearch::HeapGreater), holds
+  // every queued key of bucket `bucket_now` or below; keys of later buckets
+  // wait unsorted (bucket k: keys from bucket_base + k / bucket_scale on, the
+  // last one everything beyond). A* takes keys out in increasing
+  // order, so a bucket is heaped only when the search reaches it, and most
+  // far keys are never sorted at all. The order out is exactly one heap's.
+  // (A bucket is a list through `waiting`: its newest entry is
+  // waiting[bucket_head[k]], the next older one waiting_next[] of that. One
+  // flat array, so that a warm workspace queues without allocating.)
   std::vector<HeapItem> heap;
+  std::vector<HeapItem> waiting;
+  std::vector<std::uint32_t> waiting_next;
+  std::vector<std::uint32_t> bucket_head;
+  std::size_t bucket_now = 0, bucket_items = 0, buckets_touched = 0;
+  double bucket_base = 0.0, bucket_scale = 0.0;
   std::uint32_t stamp = 0;
   // Off-mesh links, per query: the ends the start sees directly, and the
   // shortcut links' entries with a lower bound of the cost from there to the
@@ -161,6 +175,10 @@ class SlicedSearch {
   void relax(std::uint32_t from, std::uint32_t to, double len, std::int8_t side);
   /// Marks the source vertex reached at cost 0 and queues it.
   void seed_source();
+  /// The open list (SearchWorkspace::Impl::heap and buckets).
+  void queue_push(const SearchWorkspace::Impl::HeapItem& item);
+  bool queue_empty() const { return ws_->heap.empty() && ws_->bucket_items == 0; }
+  SearchWorkspace::Impl::HeapItem queue_pop();  // not empty
   void finish(StatusCode code, const char* message);
   void finish_found();
   void smooth_path();

@@ -168,6 +168,31 @@ TEST(Paths, SightLinesAlongWallsAndLinedUpCornersAreOptimal) {
   EXPECT_GT(checked, 200);
 }
 
+// A detour 45 times the straight distance: the open list's far keys
+// wait in its last bucket (search.h), and the path is still the optimum.
+TEST(Paths, LongDetoursAreOptimal) {
+  NavWorld world;
+  ASSERT_TRUE(
+      world
+          .add_obstacle(ObstacleDef::make_polygon("wall", {{-100, -0.5}, {90, -0.5}, {90, 0.5}, {-100, 0.5}}))
+          .is_ok());
+  ASSERT_TRUE(
+      world.add_obstacle(ObstacleDef::make_polygon("far", {{92, -0.5}, {200, -0.5}, {200, 0.5}, {92, 0.5}}))
+          .is_ok());
+  std::shared_ptr<const Roadmap> rm;
+  ASSERT_TRUE(world.roadmap({}, &rm).is_ok());
+  SearchWorkspace ws;
+  for (const SearchAlgorithm algorithm : {SearchAlgorithm::astar, SearchAlgorithm::dijkstra}) {
+    PathQuery query{{0, 2}, {0, -2}};
+    query.algorithm = algorithm;
+    const PathResult r = find_path(*rm, ws, query);
+    ASSERT_EQ(r.status, StatusCode::ok);
+    // Through the gap at x = 90..92: around (90, 0.5) and (90, -0.5).
+    EXPECT_NEAR(r.length, 2 * distance({0, 2}, {90, 0.5}) + 1.0, 1e-9);
+    EXPECT_NEAR(r.length, brute_force_length(*rm, query.start, query.goal), 1e-9);
+  }
+}
+
 TEST(Paths, DiagonalPinchIsNotADoorway) {
   // Two cells touching at (1,1): north-west and south-east of it. The straight
   // line from (0,2) to (2,0) through the pinch is closed; the path goes round.
