@@ -80,17 +80,18 @@ class VisibilityMesh {
 
   /// The nodes a query point must be joined to (location_node[v] >= 0 marks
   /// the roadmap's nodes): visible_nodes without following a sight line
-  /// beyond a node it grazes. For a visibility graph (edges tangent at both
-  /// ends):
-  /// A node w seen only along such a line, past node v (q, v, w collinear,
-  /// the line passing v), is left out. No shortest length changes: q -> v ->
-  /// w is as long as q -> w; v is joined (the line passes v, so the join edge
-  /// is tangent there); and v -> w is a roadmap edge that leaves v straight
-  /// ahead, on the side it arrived, so the taut search takes it. Likewise at
-  /// the goal, w -> v -> goal. For a Θ / Yao roadmap the query's stretch
-  /// bound stays (cone_roadmap.h): v lies in w's direction and nearer, so w
-  /// is no cone choice of the query point, and the point none of w's. On
-  /// grid maps, where corners line up, this is about a third of the join.
+  /// beyond a node it grazes. A node w seen only along such a line, past
+  /// node v (q, v, w collinear, the line passing v), is left out.
+  /// - Visibility graph: no shortest length changes. q -> v -> w is as long
+  ///   as q -> w; v is joined (the line passes v, so the join edge is
+  ///   tangent there); v -> w is a roadmap edge leaving v straight ahead, on
+  ///   the side the path arrived, so the taut search takes it. Likewise at
+  ///   the goal, w -> v -> goal.
+  /// - Θ / Yao: the query's stretch bound stays (cone_roadmap.h). v lies in
+  ///   w's direction and nearer, so w is no cone choice of the query point,
+  ///   and the point none of w's.
+  /// On grid maps, where corners line up, those walks were about 40 % of
+  /// the join.
   void visible_nodes_to_join(const FreeSpace& fs, IPoint q, std::span<const std::int32_t> location_node,
                              Scratch& scratch, std::vector<std::uint32_t>& out) const;
 

@@ -97,6 +97,10 @@ class GridUnion {
   std::vector<Group> previous_;
 };
 
+/// The content hash of an obstacle's paths, by which PolygonUnion orders and
+/// matches them (the world keeps it with the obstacle's paths).
+std::uint64_t paths_hash(const ClipperLib::Paths& paths);
+
 /// The blocked region of polygon obstacles without a grid (any agent
 /// radius, with or without a walkable outline), unioned locally in the same
 /// way. Obstacles whose boxes, grown by the inflation and two units, meet
@@ -111,10 +115,6 @@ class GridUnion {
 /// group's input is its obstacles sorted by content), so an edit unions only
 /// the groups it touches, and the outline again only when it touches the
 /// groups at the outline.
-/// The content hash of an obstacle's paths, by which PolygonUnion orders and
-/// matches them (the world keeps it with the obstacle's paths).
-std::uint64_t paths_hash(const ClipperLib::Paths& paths);
-
 class PolygonUnion {
  public:
   /// One obstacle as the union reads it: its paths (not copied; they must

@@ -102,7 +102,7 @@ void SlicedSearch::start_common(const Roadmap& roadmap, SearchWorkspace::Impl& w
   links_ = links && links->end_count() > 0 ? links : nullptr;
   reverse_links_ = false;
   direct_ = false;
-  ends_classified_ = false;
+  smooth_ = false;  // only begin() turns it on, after classifying both ends
   allow_partial_ = false;
   max_expansions_ = std::numeric_limits<std::uint64_t>::max();
   closest_distance_ = std::numeric_limits<double>::infinity();
@@ -147,7 +147,6 @@ void SlicedSearch::begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspac
   }
   cs_ = cs;
   ct_ = ct;
-  ends_classified_ = true;
   // Exact positions as the fixed-point grid holds them; equal to the input
   // unless it had detail below 2^-31 units or was snapped.
   result_.start_used = to_world(s_);
@@ -478,11 +477,11 @@ void SlicedSearch::smooth_path() {
   // Pulls pts taut through its corridor of triangles (funnel.cpp), kept only
   // when every piece and bend is valid and it is no longer.
   // Each point's context, classified once (every test below needs them).
-  // The ends' contexts come from begin() when it made them (a free point
-  // costs a point location; the corners between are found by bisection).
+  // The ends' contexts come from begin() (a free point costs a point
+  // location; the corners between are found by bisection).
   auto context = [&](std::size_t k, std::size_t last, const std::vector<IPoint>& p) {
-    if (ends_classified_ && k == 0) return cs_;
-    if (ends_classified_ && k == last) return ct_;
+    if (k == 0) return cs_;
+    if (k == last) return ct_;
     return fs.classify(p[k]);
   };
   std::vector<PointContext> at(pts.size());

@@ -187,9 +187,8 @@ class SlicedSearch {
   const FreeSpace* fs_ = nullptr;
   SearchWorkspace::Impl* ws_ = nullptr;
   IPoint s_, t_;
-  // s_'s and t_'s contexts, when begin() classified them (ends_classified_).
+  // s_'s and t_'s contexts, as begin() classified them (smoothing reuses them).
   PointContext cs_, ct_;
-  bool ends_classified_ = false;
   std::uint32_t S_ = 0, G_ = 0, stamp_ = 0;
   bool astar_ = true;
   bool smooth_ = false;
