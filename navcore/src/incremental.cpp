@@ -211,7 +211,8 @@ std::size_t roadmap_memory_bytes(const Roadmap::Impl& impl) {
   return impl.space->memory_bytes() + impl.offsets.capacity() * 4 + impl.targets.capacity() * 4 +
          impl.lengths.capacity() * 8 + impl.node_location.capacity() * 4 + impl.location_node.capacity() * 4 +
          impl.node_point.capacity() * sizeof(IPoint) + impl.node_world.capacity() * sizeof(Vec2) +
-         impl.depart_side.capacity() + impl.arrive_side.capacity() + impl.cone_choice.capacity() * 4;
+         impl.depart_side.capacity() + impl.arrive_side.capacity() + impl.cone_choice.capacity() * 4 +
+         impl.cone_reach2.capacity() * 8;
 }
 
 BoxSight::BoxSight(const FreeSpace& fs0, const FreeSpace& fs1, const std::vector<ChangeBox>& boxes,

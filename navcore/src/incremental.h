@@ -188,6 +188,14 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
                                  std::unique_ptr<Roadmap::Impl>* out, IncrementalReport* report = nullptr,
                                  const SpaceGrowth& growth = {});
 
+/// Per node of a Θ / Yao roadmap (its nodes, cone_choice and cone_frame
+/// set, over `fs`), Roadmap::Impl::cone_reach2: the largest over its cones
+/// of the squared distance from the node within which a box can meet the
+/// cone's region R (incremental_cone.cpp): |uw|² / cos²(π/M) for a choice w,
+/// 0 for an empty cone behind the hull (R is the node alone), +infinity for
+/// another empty cone.
+void compute_cone_reach(const FreeSpace& fs, Roadmap::Impl& impl);
+
 /// The same for a Θ / Yao roadmap (incremental_cone.cpp): only the nodes
 /// whose cone choices a change can reach look again, and only the rows those
 /// choices enter or leave are rebuilt. After additions only (a known growth

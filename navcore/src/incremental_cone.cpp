@@ -62,6 +62,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <span>
 
 #include "cone_roadmap.h"
 #include "incremental.h"
@@ -163,6 +164,19 @@ class RegionTest {
            ray_in_open_hull(L, frame_.boundary((c + 1) % frame_.cones()));
   }
 
+  /// Does every direction of the half-open cone c lie strictly inside L's
+  /// open hull? Then no candidate ever leaves L in c (while L is unchanged):
+  /// the cone stays empty whatever changes. Behind the hull (above), or
+  /// with its counter-clockwise boundary ray, which the cone does not hold,
+  /// along the hull's end (a rectangle's corner whose walls run along two
+  /// cone boundaries).
+  bool cone_without_candidates(const Location& L, int c) const {
+    if (!ray_in_open_hull(L, frame_.boundary(c))) return false;
+    const ConeDirection& b1 = frame_.boundary((c + 1) % frame_.cones());
+    const IPoint he = L.hull_end;
+    return ray_in_open_hull(L, b1) || (sign_dot(b1, he.y, -he.x) == 0 && sign_dot(b1, he.x, he.y) > 0);
+  }
+
   /// Does the box lie behind L's hull (every direction to it strictly
   /// inside the hull), where no cone has a candidate? The same argument as
   /// in meets_cone, for the box's own arc.
@@ -202,7 +216,80 @@ class RegionTest {
   u128 disc_p_ = 1, disc_q_ = 1;
 };
 
+// Squared-distance bounds in doubles, widened far past their rounding
+// (relative 1e-12 on values below 2^126): 1 / cos^2(theta / 2), enlarged.
+double reach_factor(std::size_t m) {
+  const double half_cone = std::numbers::pi / static_cast<double>(m);
+  return (1.0 + 1e-9) / (std::cos(half_cone) * std::cos(half_cone));
+}
+
+double distance2(IPoint a, IPoint b) {
+  const double dx = static_cast<double>(b.x - a.x), dy = static_cast<double>(b.y - a.y);
+  return dx * dx + dy * dy;
+}
+
+// Roadmap::Impl::cone_reach2 of the node at L with choices `row` (node
+// indices into node_point). Every cone's region truncated at its choice w
+// lies within |uw| / cos(theta / 2) of u (a Θ region: projection at most
+// w's; a Yao one: distance at most |uw|); an empty cone's region is
+// unbounded, but one that no candidate can leave u in stays empty whatever
+// a box does (RegionTest::cone_without_candidates; u's hull is unchanged
+// unless u is in a box, at distance 0).
+double node_reach2(const RegionTest& region, const Location& L, const std::uint32_t* row, std::size_t m,
+                   std::span<const IPoint> node_point, double factor) {
+  double reach2 = 0.0;
+  for (std::size_t c = 0; c < m; ++c) {
+    if (row[c] != kNoConeNeighbor) {
+      reach2 = std::max(reach2, distance2(L.p, node_point[row[c]]) * factor);
+    } else if (!region.cone_without_candidates(L, static_cast<int>(c))) {
+      return std::numeric_limits<double>::infinity();
+    }
+  }
+  return reach2;
+}
+
+// Whether matters(c) holds for one of the cones c around q that the box's
+// directions may meet, or q is near or around the box. Only those cones
+// count (the exact tests decide within them): found in doubles from the
+// box's centre angle and an upper bound of its angular half-width
+// (asin x <= x·π/2), widened by a whole cone on each side, so that
+// rounding cannot drop one.
+template <class Matters>
+bool any_cone_towards_box(IPoint q, const ChangeBox& box, std::size_t m, Matters&& matters) {
+  const double cx =
+      0.5 * (static_cast<double>(box.x0) + static_cast<double>(box.x1)) - static_cast<double>(q.x);
+  const double cy =
+      0.5 * (static_cast<double>(box.y0) + static_cast<double>(box.y1)) - static_cast<double>(q.y);
+  const double wx = static_cast<double>(box.x1 - box.x0), wy = static_cast<double>(box.y1 - box.y0);
+  const double half_diagonal = 0.5 * std::sqrt(wx * wx + wy * wy);
+  const double centre = std::sqrt(cx * cx + cy * cy);
+  if (!(centre > 2.0 * half_diagonal)) return true;  // near or around the box: the exact tests decide
+  const double cone_width = 2.0 * std::numbers::pi / static_cast<double>(m);
+  const double half_width = 0.5 * std::numbers::pi * half_diagonal / centre;
+  double angle = approximate_atan2(cy, cx);
+  if (angle < 0.0) angle += 2.0 * std::numbers::pi;
+  const auto from = static_cast<long>(std::floor((angle - half_width) / cone_width)) - 1;
+  const auto to = static_cast<long>(std::floor((angle + half_width) / cone_width)) + 1;
+  const long mm = static_cast<long>(m);
+  for (long c = from; c <= to && c - from < mm; ++c) {
+    if (matters(static_cast<std::size_t>(((c % mm) + mm) % mm))) return true;
+  }
+  return false;
+}
+
 }  // namespace
+
+void compute_cone_reach(const FreeSpace& fs, Roadmap::Impl& impl) {
+  const std::size_t n = impl.node_location.size(), m = static_cast<std::size_t>(impl.cones);
+  impl.cone_reach2.assign(n, 0.0);
+  if (!impl.cone_frame || m == 0) return;
+  const RegionTest region(*impl.cone_frame, impl.options.graph.kind);
+  const double factor = reach_factor(m);
+  const auto locs = fs.locations();
+  for (std::size_t u = 0; u < n; ++u)
+    impl.cone_reach2[u] = node_reach2(region, locs[impl.node_location[u]], impl.cone_choice.data() + u * m, m,
+                                      impl.node_point, factor);
+}
 
 Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeSpace> space,
                            std::uint64_t world_version, unsigned threads, std::unique_ptr<Roadmap::Impl>* out,
@@ -254,21 +341,8 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
     if (old_node_of_new[u] < 0) new_locations.push_back(impl->node_location[u]);
   }
   const bool offer_new_only = growth.known && growth.boxes.empty() && new_locations.size() <= 64;
-  // A node seeing a box in neither space has no competitor, old or new,
-  // whose segment touches it: the box changes none of its choices. The
-  // search is cut short where it would reach far (open maps, where the
-  // region tests below are cheaper).
-  const BoxSight sight(*old.space, fs1, boxes, box_sight_budget(old.box_sight_misses, n));
-  impl->box_sight_misses = sight.gave_up() ? old.box_sight_misses + 1 : 0;
-  // Squared-distance bounds in doubles, widened far past their rounding
-  // (relative 1e-12 on values below 2^126): 1 / cos^2(theta / 2), enlarged.
   constexpr double kUnbounded = std::numeric_limits<double>::infinity();
-  const double half_cone = std::numbers::pi / static_cast<double>(m);
-  const double reach_factor = (1.0 + 1e-9) / (std::cos(half_cone) * std::cos(half_cone));
-  auto distance2 = [](IPoint a, IPoint b) {
-    const double dx = static_cast<double>(b.x - a.x), dy = static_cast<double>(b.y - a.y);
-    return dx * dx + dy * dy;
-  };
+  const double factor = reach_factor(m);
   // A lower bound on the squared distance from p to the closed box.
   auto box_distance2 = [](IPoint p, const ChangeBox& box) {
     const double dx = p.x < box.x0   ? static_cast<double>(box.x0 - p.x)
@@ -279,6 +353,30 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
                                      : 0.0;
     return (dx * dx + dy * dy) * (1.0 - 1e-9);
   };
+  // The old nodes' reaches (Roadmap::Impl::cone_reach2), kept with the old
+  // roadmap; made here should it lack them.
+  std::vector<double> made_reach;
+  std::span<const double> old_reach = old.cone_reach2;
+  if (old_reach.size() != old.node_location.size()) {
+    const auto locs0 = old.space->locations();
+    made_reach.resize(old.node_location.size());
+    for (std::size_t v = 0; v < made_reach.size(); ++v)
+      made_reach[v] = node_reach2(region, locs0[old.node_location[v]], old.cone_choice.data() + v * m, m,
+                                  old.node_point, factor);
+    old_reach = made_reach;
+  }
+  // A node seeing a box in neither space has no competitor, old or new,
+  // whose segment touches it: the box changes none of its choices. The
+  // search is cut short where it would reach far (open maps, where the
+  // region tests below are cheaper).
+  const BoxSight sight(*old.space, fs1, boxes, box_sight_budget(old.box_sight_misses, n));
+  impl->box_sight_misses = sight.gave_up() ? old.box_sight_misses + 1 : 0;
+  // Per new row, its reach (a carried row keeps the old one).
+  impl->cone_reach2.resize(n);
+  auto reach_of_row = [&](std::size_t u) {
+    impl->cone_reach2[u] = node_reach2(region, locs1[impl->node_location[u]], choice.data() + u * m, m,
+                                       impl->node_point, factor);
+  };
   auto work = [&](unsigned t, unsigned stride) {
     ConeChooser chooser(fs1, impl->location_node, frame, kind);
     VisibilityMesh::Scratch mesh_scratch;
@@ -287,36 +385,13 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
     std::vector<std::uint8_t> mode(m);
     std::vector<ApexView> arcs;
     std::vector<double> cone_reach2(m);  // per cone of the node: the squared reach bound above
-    // Only the cones the box's directions may meet count (the exact span
-    // below): found in doubles from the box's centre angle and an upper
-    // bound of its angular half-width (asin x <= x·π/2), widened by a
-    // whole cone on each side, so that rounding cannot drop one. False when
-    // the box is farther than the reach of each of them.
     auto towards_cones_within_reach = [&](const Location& L, const ChangeBox& box, double box_d2) {
-      const IPoint q = L.p;
-      const double cx =
-          0.5 * (static_cast<double>(box.x0) + static_cast<double>(box.x1)) - static_cast<double>(q.x);
-      const double cy =
-          0.5 * (static_cast<double>(box.y0) + static_cast<double>(box.y1)) - static_cast<double>(q.y);
-      const double wx = static_cast<double>(box.x1 - box.x0), wy = static_cast<double>(box.y1 - box.y0);
-      const double half_diagonal = 0.5 * std::sqrt(wx * wx + wy * wy);
-      const double centre = std::sqrt(cx * cx + cy * cy);
-      if (!(centre > 2.0 * half_diagonal)) return true;  // near or around the box: the exact tests decide
-      const double cone_width = 2.0 * std::numbers::pi / static_cast<double>(m);
-      const double half_width = 0.5 * std::numbers::pi * half_diagonal / centre;
-      double angle = approximate_atan2(cy, cx);
-      if (angle < 0.0) angle += 2.0 * std::numbers::pi;
-      const auto from = static_cast<long>(std::floor((angle - half_width) / cone_width)) - 1;
-      const auto to = static_cast<long>(std::floor((angle + half_width) / cone_width)) + 1;
-      const long mm = static_cast<long>(m);
-      for (long c = from; c <= to && c - from < mm; ++c) {
-        const auto cone = static_cast<std::size_t>(((c % mm) + mm) % mm);
-        if (box_d2 > cone_reach2[cone]) continue;
-        // An empty cone behind the hull has no region beyond the node.
-        if (cone_reach2[cone] == kUnbounded && region.cone_behind_hull(L, static_cast<int>(cone))) continue;
-        return true;
-      }
-      return false;
+      return any_cone_towards_box(L.p, box, m, [&](std::size_t cone) {
+        if (box_d2 > cone_reach2[cone]) return false;
+        // An empty cone no candidate can leave L in has no region beyond it.
+        return !(cone_reach2[cone] == kUnbounded &&
+                 region.cone_without_candidates(L, static_cast<int>(cone)));
+      });
     };
     for (std::size_t u = t; u < n; u += stride) {
       const std::uint32_t loc = impl->node_location[u];
@@ -328,17 +403,31 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
         offer_node_competitors(fs1, impl->node_location, old.options.method, loc, chooser, mesh_scratch,
                                sweep_scratch, seen);
         chooser.store(row);
+        reach_of_row(u);
         continue;
       }
       const Location& L = locs1[loc];
       const std::uint32_t* old_row = old.cone_choice.data() + static_cast<std::size_t>(u0) * m;
       const std::uint32_t old_loc = old.node_location[static_cast<std::size_t>(u0)];
-      // A node that sees no box keeps every choice (most nodes: checked
-      // first, before any per-cone work). Its choices are all still nodes (a
-      // gone one was in a box u saw); should one not be, it is searched below.
+      // A node that sees no box within its reach keeps every choice (most
+      // nodes: checked first, before any per-cone work; with an unbounded
+      // reach, the box must lie towards a cone that is open to the outside or
+      // within its choice's reach). Its choices are all still nodes (a gone
+      // one was in a box u saw); should one not be, it is searched below.
       bool sees_a_box = false;
-      for (std::size_t b = 0; b < boxes.size() && !sees_a_box; ++b)
-        sees_a_box = sight.may_see(b, loc, old_loc);
+      const double reach0 = old_reach[static_cast<std::size_t>(u0)];
+      for (std::size_t b = 0; b < boxes.size() && !sees_a_box; ++b) {
+        if (!sight.may_see(b, loc, old_loc)) continue;
+        const double box_d2 = box_distance2(L.p, boxes[b]);
+        if (box_d2 > reach0) continue;
+        sees_a_box = reach0 != kUnbounded || box_d2 == 0.0 ||
+                     any_cone_towards_box(L.p, boxes[b], m, [&](std::size_t c) {
+                       const std::uint32_t w0 = old_row[c];
+                       if (w0 != kNoConeNeighbor)
+                         return box_d2 <= distance2(L.p, old.node_point[w0]) * factor;
+                       return !region.cone_without_candidates(L, static_cast<int>(c));
+                     });
+      }
       if (!sees_a_box) {
         std::size_t c = 0;
         for (; c < m; ++c) {
@@ -346,7 +435,10 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
           if (w0 != kNoConeNeighbor && new_node_of_old[w0] < 0) break;
           row[c] = w0 == kNoConeNeighbor ? kNoConeNeighbor : static_cast<std::uint32_t>(new_node_of_old[w0]);
         }
-        if (c == m) continue;
+        if (c == m) {
+          impl->cone_reach2[u] = reach0;  // the old choices
+          continue;
+        }
       }
       arcs.clear();
       bool any = false;
@@ -367,9 +459,8 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
       // cones towards a box.)
       double reach2 = 0.0;
       for (std::size_t c = 0; c < m; ++c) {
-        cone_reach2[c] = old_row[c] != kNoConeNeighbor
-                             ? distance2(L.p, old.node_point[old_row[c]]) * reach_factor
-                             : kUnbounded;
+        cone_reach2[c] =
+            old_row[c] != kNoConeNeighbor ? distance2(L.p, old.node_point[old_row[c]]) * factor : kUnbounded;
         reach2 = std::max(reach2, cone_reach2[c]);
       }
       for (std::size_t b = 0; b < boxes.size(); ++b) {
@@ -421,6 +512,7 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
         for (std::size_t c = 0; c < m; ++c)
           row[c] = old_row[c] == kNoConeNeighbor ? kNoConeNeighbor
                                                  : static_cast<std::uint32_t>(new_node_of_old[old_row[c]]);
+        impl->cone_reach2[u] = reach0;
         continue;
       }
       how[u] = kExpanded;
@@ -448,6 +540,7 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
             if (v != loc && fs1.segment_interior_clear(L.p, locs1[v].p)) chooser.offer(v);
           }
           chooser.store(row);
+          reach_of_row(u);
           continue;
         }
         chooser.reset(loc);
@@ -465,6 +558,7 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
       offer_node_competitors(fs1, impl->node_location, old.options.method, loc, chooser, mesh_scratch,
                              sweep_scratch, seen);
       chooser.store(row);
+      reach_of_row(u);
     }
   };
   const unsigned workers = worker_count(threads, n);

@@ -128,6 +128,7 @@ Status build_roadmap(std::shared_ptr<const FreeSpace> space, const RoadmapOption
     impl->cone_frame = std::make_shared<const ConeFrame>(options.graph.cones);
     build_cone_choices(fs, impl->node_location, impl->location_node, options.graph.cones, options.graph.kind,
                        options.method, threads, &impl->cone_choice);
+    compute_cone_reach(fs, *impl);
     const std::size_t m = static_cast<std::size_t>(options.graph.cones);
     loc_edges.reserve(impl->cone_choice.size());
     for (std::size_t k = 0; k < impl->cone_choice.size(); ++k) {
@@ -205,7 +206,8 @@ Status build_roadmap(std::shared_ptr<const FreeSpace> space, const RoadmapOption
       fs.memory_bytes() + impl->offsets.capacity() * 4 + impl->targets.capacity() * 4 +
       impl->lengths.capacity() * 8 + impl->node_location.capacity() * 4 + impl->location_node.capacity() * 4 +
       impl->node_point.capacity() * sizeof(IPoint) + impl->node_world.capacity() * sizeof(Vec2) +
-      impl->depart_side.capacity() + impl->arrive_side.capacity() + impl->cone_choice.capacity() * 4;
+      impl->depart_side.capacity() + impl->arrive_side.capacity() + impl->cone_choice.capacity() * 4 +
+      impl->cone_reach2.capacity() * 8;
   impl->space = std::move(space);
   *out = std::move(impl);
   return Status::success();

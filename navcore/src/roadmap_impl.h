@@ -44,6 +44,11 @@ struct Roadmap::Impl {
   int cones = 0;
   std::vector<std::uint32_t> cone_choice;
   std::shared_ptr<const detail::ConeFrame> cone_frame;  // the cones' exact directions
+  // Θ / Yao: per node, the squared distance (fixed-point units, rounded far
+  // up) beyond which a change box cannot alter any of its choices
+  // (cone_reach2 in incremental.h); +infinity when an empty cone opens away
+  // from its hull. Updates skip the nodes farther than that from every box.
+  std::vector<double> cone_reach2;
   // Set for roadmaps whose nodes are free points rather than convex
   // locations (clearance, gabriel, rng; point_roadmap.h): start and goal join
   // them by exact segment tests, taut_pruning is off (every neighbour counts),

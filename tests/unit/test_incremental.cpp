@@ -10,10 +10,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
 #include <random>
 #include <set>
 
 #include "incremental.h"
+#include "navcore/cone_spanner.h"
 #include "navcore/query_service.h"
 #include "navcore/world.h"
 #include "roadmap_impl.h"
@@ -107,6 +111,7 @@ void expect_equal_arrays(const Roadmap::Impl& got, const Roadmap::Impl& want, co
   ASSERT_EQ(got.arrive_side, want.arrive_side) << what;
   ASSERT_EQ(got.location_node, want.location_node) << what;
   ASSERT_EQ(got.cone_choice, want.cone_choice) << what;
+  ASSERT_EQ(got.cone_reach2, want.cone_reach2) << what;
   ASSERT_EQ(got.taut_pruning, want.taut_pruning) << what;
   ASSERT_EQ(got.stats.edges, want.stats.edges) << what;
 }
@@ -572,6 +577,67 @@ TEST(Incremental, BatchIsAllOrNothing) {
 
 // The box-sight budget: after an update whose search gave up, seven small
 // probes, then the full budget again.
+// A Θ_12 node u whose cones [0°, 30°) and [60°, 90°) are empty, but not
+// for ever: u's hull runs from 20° to 80°, both its walls end at reflex
+// vertices, and the free slivers of directions [0°, 20°) and (80°, 90°)
+// beyond them reach over 100 units out. Every other cone of u holds a node
+// within about 16 units, or lies behind the hull. A crate placed far out in
+// a sliver becomes u's choice there: an update that took u's reach to be
+// its nearest choices' (as if a sliver cone could never fill) misses it.
+TEST(Incremental, ConeEmptySliversFilledFarAwayEqualRebuilds) {
+  NavWorld world;
+  ASSERT_TRUE(world.set_boundary({{-60, -100}, {350, -100}, {350, 200}, {-60, 200}}).is_ok());
+  const double deg = std::numbers::pi / 180.0;
+  auto at = [&](Vec2 from, double r, double angle) {
+    return Vec2{from.x + r * std::cos(angle * deg), from.y + r * std::sin(angle * deg)};
+  };
+  // u = (0, 0) -> a (reflex) -> c -> f -> d -> e (reflex), counter-clockwise.
+  const Vec2 u{0, 0}, a = at(u, 10, 20), c = at(a, 200, -1), e = at(u, 10, 80), d = at(e, 150, 91);
+  ASSERT_TRUE(world.add_obstacle(ObstacleDef::make_polygon("wedge", {u, a, c, {c.x, d.y}, d, e})).is_ok());
+  for (double angle : {105.0, 135.0, 165.0, 195.0, 225.0, 255.0, 285.0, 315.0, 345.0}) {
+    const Vec2 p = at(u, 15, angle);
+    ASSERT_TRUE(world
+                    .add_obstacle(ObstacleDef::make_polygon("post", {{p.x - 0.5, p.y - 0.5},
+                                                                     {p.x + 0.5, p.y - 0.5},
+                                                                     {p.x + 0.5, p.y + 0.5},
+                                                                     {p.x - 0.5, p.y + 0.5}}))
+                    .is_ok());
+  }
+  RoadmapOptions options;
+  ASSERT_TRUE(parse_graph_spec("theta:12", &options.graph).is_ok());
+  constexpr std::size_t m = 12;
+  auto node_u = [](const Roadmap::Impl& rm) {
+    return static_cast<std::size_t>(
+        rm.location_node[static_cast<std::size_t>(rm.space->find_location({0, 0}))]);
+  };
+  std::shared_ptr<const Roadmap> rm;
+  ASSERT_TRUE(world.roadmap(options, &rm).is_ok());
+  ASSERT_EQ(rm->impl().cone_choice[node_u(rm->impl()) * m + 0], kNoConeNeighbor);
+  ASSERT_EQ(rm->impl().cone_choice[node_u(rm->impl()) * m + 2], kNoConeNeighbor);
+  ASSERT_EQ(rm->impl().cone_reach2[node_u(rm->impl())], std::numeric_limits<double>::infinity());
+  // One crate per sliver: (100, 0.9) at about 0.5°, (0.4, 60) at about 89.6°.
+  const std::pair<Vec2, std::size_t> crates[] = {{{100.0, 0.9}, 0}, {{0.4, 60.0}, 2}};
+  for (const auto& [centre, cone] : crates) {
+    const double h = 0.2;
+    ASSERT_TRUE(world
+                    .add_obstacle(ObstacleDef::make_polygon("crate", {{centre.x - h, centre.y - h},
+                                                                      {centre.x + h, centre.y - h},
+                                                                      {centre.x + h, centre.y + h},
+                                                                      {centre.x - h, centre.y + h}}))
+                    .is_ok());
+    ASSERT_TRUE(world.roadmap(options, &rm).is_ok());
+    const Roadmap::Impl& now = rm->impl();
+    ASSERT_TRUE(now.stats.incremental);
+    const std::uint32_t chosen = now.cone_choice[node_u(now) * m + cone];
+    ASSERT_NE(chosen, kNoConeNeighbor) << "the crate fills cone " << cone;
+    EXPECT_LT(std::abs(now.node_world[chosen].x - centre.x) + std::abs(now.node_world[chosen].y - centre.y),
+              0.5);
+    std::unique_ptr<Roadmap::Impl> rebuilt;
+    ASSERT_TRUE(build_roadmap(now.space, options, world.version(), 1, &rebuilt).is_ok());
+    expect_equal_arrays(now, *rebuilt, "crate in cone " + std::to_string(cone));
+  }
+}
+
 TEST(Incremental, BoxSightBudgetBacksOffAfterAMissAndRetries) {
   EXPECT_EQ(box_sight_budget(0, 100), 1024u);
   EXPECT_EQ(box_sight_budget(0, 64000), 4000u);
