@@ -276,7 +276,6 @@ void FreeSpace::build(std::vector<std::vector<IPoint>> rings, bool bounded) {
   wedges_.clear();
   wedges_.reserve(edges_.size());
   for (std::uint32_t l = 0; l < locations_.size(); ++l) append_wedges(l);
-  rings_ = std::move(rings);
 
   // 4. Spatial index.
   grid_.build(pts, edges_);
@@ -475,12 +474,20 @@ bool FreeSpace::segment_valid(const PointContext& ca, const PointContext& cb) co
   return true;
 }
 
+std::vector<std::vector<IPoint>> FreeSpace::rings() const {
+  std::vector<std::vector<IPoint>> out(ring_count());
+  for (std::size_t r = 0; r < out.size(); ++r) {
+    for (std::uint32_t e = ring_edge_offsets_[r]; e < ring_edge_offsets_[r + 1]; ++e)
+      out[r].push_back(edge_from(e));
+  }
+  return out;
+}
+
 std::size_t FreeSpace::memory_bytes() const {
   std::size_t bytes = locations_.capacity() * sizeof(Location) + wedges_.capacity() * sizeof(Wedge) +
                       edges_.capacity() * sizeof(BoundaryEdge) + incident_offsets_.capacity() * 4 +
                       incident_.capacity() * 4 + grid_.memory_bytes() + ring_hash_index_.capacity() * 16 +
                       ring_edge_offsets_.capacity() * 4 + edge_starts_inserted_.capacity();
-  for (const auto& r : rings_) bytes += r.capacity() * sizeof(IPoint);
   if (mesh_) bytes += mesh_->memory_bytes();
   return bytes;
 }

@@ -147,6 +147,11 @@ class FreeSpace {
   /// `change` (optional) says what changed when it patched (SpaceChange).
   void build(std::vector<std::vector<IPoint>> rings, bool bounded, const FreeSpace* previous,
              SpaceChange* change = nullptr);
+  /// The same from rings the caller keeps: they are simplified in place and
+  /// left to it (their storage can serve the next call), unless a build from
+  /// scratch takes them over.
+  void build_reusing(std::vector<std::vector<IPoint>>& rings, bool bounded, const FreeSpace* previous,
+                     SpaceChange* change = nullptr);
 
   bool bounded() const { return bounded_; }
   /// Whether the last build patched a previous space (else it built from scratch).
@@ -157,7 +162,10 @@ class FreeSpace {
   std::span<const std::uint32_t> incident_edges(std::uint32_t loc) const {
     return {incident_.data() + incident_offsets_[loc], incident_.data() + incident_offsets_[loc + 1]};
   }
-  const std::vector<std::vector<IPoint>>& rings() const { return rings_; }
+  /// The split rings (for drawing and tests), made from the edges: ring r's
+  /// vertex i is where edge ring_edge_offsets_[r] + i starts.
+  std::vector<std::vector<IPoint>> rings() const;
+  std::size_t ring_count() const { return ring_edge_offsets_.empty() ? 0 : ring_edge_offsets_.size() - 1; }
   IPoint edge_from(std::uint32_t e) const { return locations_[edges_[e].a].p; }
   IPoint edge_to(std::uint32_t e) const { return locations_[edges_[e].b].p; }
 
@@ -216,7 +224,6 @@ class FreeSpace {
   std::vector<BoundaryEdge> edges_;
   std::vector<std::uint32_t> incident_offsets_;
   std::vector<std::uint32_t> incident_;
-  std::vector<std::vector<IPoint>> rings_;  // after splitting, for drawing
   // Bookkeeping that lets a later space be patched from this one: the
   // rings by the hash of their simplified form (before splitting); edges are laid out
   // ring by ring, edge ring_edge_offsets_[r] + i leaving vertex i of split

@@ -85,6 +85,11 @@ bool EdgeGrid::patch(const EdgeGrid& old, std::span<const IPoint> points, std::s
 
 void FreeSpace::build(std::vector<std::vector<IPoint>> rings, bool bounded, const FreeSpace* previous,
                       SpaceChange* change) {
+  build_reusing(rings, bounded, previous, change);
+}
+
+void FreeSpace::build_reusing(std::vector<std::vector<IPoint>>& rings, bool bounded,
+                              const FreeSpace* previous, SpaceChange* change) {
   if (change) change->valid = false;
   if (previous && previous->bounded_ == bounded) {
     bounded_ = bounded;
@@ -94,22 +99,21 @@ void FreeSpace::build(std::vector<std::vector<IPoint>> rings, bool bounded, cons
 }
 
 bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& rings, SpaceChange* change) {
-  if (old.grid_.empty() || old.ring_hash_index_.size() != old.rings_.size()) return false;
+  if (old.grid_.empty() || old.ring_hash_index_.size() != old.ring_count()) return false;
   for (auto& r : rings) simplify_ring(r);
   rings.erase(std::remove_if(rings.begin(), rings.end(), [](const auto& r) { return r.empty(); }),
               rings.end());
-  const std::size_t R = rings.size(), R0 = old.rings_.size();
+  const std::size_t R = rings.size(), R0 = old.ring_count();
 
   // 1. The rings both spaces have, matched by content (the old split ring
   // without its inserted vertices is the old simplified ring).
   const auto& old_by_hash = old.ring_hash_index_;
+  // (Old split ring o's vertex i is where edge ring_edge_offsets_[o] + i starts.)
   auto same_ring = [&](const std::vector<IPoint>& ring, std::uint32_t o) {
-    const auto& split = old.rings_[o];
-    const std::uint32_t off = old.ring_edge_offsets_[o];
     std::size_t k = 0;
-    for (std::size_t i = 0; i < split.size(); ++i) {
-      if (old.edge_starts_inserted_[off + i]) continue;
-      if (k >= ring.size() || !(split[i] == ring[k])) return false;
+    for (std::uint32_t e = old.ring_edge_offsets_[o]; e < old.ring_edge_offsets_[o + 1]; ++e) {
+      if (old.edge_starts_inserted_[e]) continue;
+      if (k >= ring.size() || !(old.edge_from(e) == ring[k])) return false;
       ++k;
     }
     return k == ring.size();
@@ -140,9 +144,12 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
     return b;
   };
   for (std::uint32_t o = 0; o < R0; ++o) {
-    if (old_ring_kept[o] || old.rings_[o].empty()) continue;
-    ring_boxes.push_back(box_of_ring(old.rings_[o]));
-    changed_vertices += old.rings_[o].size();
+    const std::uint32_t off = old.ring_edge_offsets_[o], end = old.ring_edge_offsets_[o + 1];
+    if (old_ring_kept[o] || off == end) continue;
+    ChangeBox b{old.edge_from(off).x, old.edge_from(off).y, old.edge_from(off).x, old.edge_from(off).y};
+    for (std::uint32_t e = off; e < end; ++e) b.add(old.edge_from(e));
+    ring_boxes.push_back(b);
+    changed_vertices += end - off;
   }
   for (std::uint32_t r = 0; r < R; ++r) {
     total_vertices += rings[r].size();
@@ -174,9 +181,13 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
     box_points.erase(std::unique(box_points.begin(), box_points.end()), box_points.end());
   }
 
-  // 3. Split rings: pieces of original edges that miss the box are copied
-  // (with the old edge each vertex starts), the others split again.
-  std::vector<std::vector<IPoint>> split_rings(R);
+  // 3. Split rings, one flat list (ring r's vertices from split_offsets[r]):
+  // pieces of original edges that miss the box are copied (with the old edge
+  // each vertex starts), the others split again.
+  std::vector<IPoint> split_points;
+  std::vector<std::uint32_t> split_offsets(1, 0);
+  split_offsets.reserve(R + 1);
+  split_points.reserve(old.edges_.size() + 64);
   std::vector<std::uint8_t> inserted;
   std::vector<std::uint32_t>
       old_edge_of_vertex;  // per new edge (= vertex), the old edge it equals, or kNoIndex
@@ -204,42 +215,40 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
     hits.erase(std::unique(hits.begin(), hits.end()), hits.end());
     std::sort(hits.begin(), hits.end(), [&](IPoint u, IPoint v) { return dist2(a, u) < dist2(a, v); });
   };
-  auto push = [&](std::vector<IPoint>& out, IPoint p, std::uint8_t was_inserted, std::uint32_t old_edge) {
-    out.push_back(p);
+  auto push = [&](IPoint p, std::uint8_t was_inserted, std::uint32_t old_edge) {
+    split_points.push_back(p);
     inserted.push_back(was_inserted);
     old_edge_of_vertex.push_back(old_edge);
   };
-  auto push_split = [&](std::vector<IPoint>& out, IPoint a, IPoint b) {
-    push(out, a, 0, kNoIndex);
+  auto push_split = [&](IPoint a, IPoint b) {
+    push(a, 0, kNoIndex);
     split_again(a, b);
-    for (const IPoint& c : hits) push(out, c, 1, kNoIndex);
+    for (const IPoint& c : hits) push(c, 1, kNoIndex);
   };
   for (std::uint32_t r = 0; r < R; ++r) {
-    auto& out = split_rings[r];
     const std::uint32_t o = old_ring_of[r];
     if (o == kNoIndex) {
       const auto& ring = rings[r];
-      out.reserve(ring.size());
-      for (std::size_t i = 0; i < ring.size(); ++i) push_split(out, ring[i], ring[(i + 1) % ring.size()]);
-      continue;
-    }
-    const auto& split = old.rings_[o];
-    const std::uint32_t off = old.ring_edge_offsets_[o];
-    const std::size_t n = split.size();
-    out.reserve(n);
-    // Original vertices are the ones the split did not insert; vertex 0 is one.
-    for (std::size_t i = 0; i < n;) {
-      std::size_t j = i + 1;
-      while (j < n && old.edge_starts_inserted_[off + j]) ++j;
-      const IPoint a = split[i], b = split[j % n];
-      if (any_change && touches_boxes(a, b)) {
-        push_split(out, a, b);
-      } else {
-        for (std::size_t t = i; t < j; ++t)
-          push(out, split[t], old.edge_starts_inserted_[off + t], off + static_cast<std::uint32_t>(t));
+      for (std::size_t i = 0; i < ring.size(); ++i) push_split(ring[i], ring[(i + 1) % ring.size()]);
+    } else {
+      const std::uint32_t off = old.ring_edge_offsets_[o];
+      const std::size_t n = old.ring_edge_offsets_[o + 1] - off;
+      auto split = [&](std::size_t i) { return old.edge_from(off + static_cast<std::uint32_t>(i)); };
+      // Original vertices are the ones the split did not insert; vertex 0 is one.
+      for (std::size_t i = 0; i < n;) {
+        std::size_t j = i + 1;
+        while (j < n && old.edge_starts_inserted_[off + j]) ++j;
+        const IPoint a = split(i), b = split(j % n);
+        if (any_change && touches_boxes(a, b)) {
+          push_split(a, b);
+        } else {
+          for (std::size_t t = i; t < j; ++t)
+            push(split(t), old.edge_starts_inserted_[off + t], off + static_cast<std::uint32_t>(t));
+        }
+        i = j;
       }
-      i = j;
     }
+    split_offsets.push_back(static_cast<std::uint32_t>(split_points.size()));
   }
 
   // 4. Locations: the old ones outside the box and the new points inside it.
@@ -286,17 +295,16 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
   edges_.clear();
   edges_.reserve(inserted.size());
   ring_edge_offsets_.assign(1, 0);
-  std::vector<std::uint32_t> vertex_locs;
-  for (const auto& ring : split_rings) {
-    const std::size_t first = edges_.size();
-    vertex_locs.clear();
-    for (std::size_t i = 0; i < ring.size(); ++i) {
-      const std::uint32_t old_edge = old_edge_of_vertex[first + i];
-      vertex_locs.push_back(old_edge != kNoIndex ? new_loc_of_old[old.edges_[old_edge].a] : loc_at(ring[i]));
-    }
-    for (std::size_t i = 0; i < ring.size(); ++i)
-      edges_.push_back({vertex_locs[i], vertex_locs[(i + 1) % ring.size()]});
-    ring_edge_offsets_.push_back(static_cast<std::uint32_t>(edges_.size()));
+  std::vector<std::uint32_t> vertex_locs(split_points.size());
+  for (std::size_t v = 0; v < split_points.size(); ++v) {
+    const std::uint32_t old_edge = old_edge_of_vertex[v];
+    vertex_locs[v] = old_edge != kNoIndex ? new_loc_of_old[old.edges_[old_edge].a] : loc_at(split_points[v]);
+  }
+  for (std::uint32_t r = 0; r < R; ++r) {
+    const std::uint32_t first = split_offsets[r], end = split_offsets[r + 1];
+    for (std::uint32_t v = first; v < end; ++v)
+      edges_.push_back({vertex_locs[v], vertex_locs[v + 1 < end ? v + 1 : first]});
+    ring_edge_offsets_.push_back(end);
   }
   std::vector<std::uint32_t> new_edge_of_old(old.edges_.size(), kNoIndex);
   std::vector<std::uint32_t> fresh;
@@ -342,7 +350,6 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
     wedges_.insert(wedges_.end(), old.wedges_.begin() + L0[o].first_wedge,
                    old.wedges_.begin() + L0[o].first_wedge + L0[o].wedge_count);
   }
-  rings_ = std::move(split_rings);
   // The new hash index: the old one with the kept rings renumbered (still in
   // hash order), merged with the new rings' entries.
   {

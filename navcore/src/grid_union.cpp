@@ -351,8 +351,8 @@ void append_rings(const ClipperLib::Paths& paths, bool reverse, std::vector<std:
   }
 }
 
-std::vector<std::vector<IPoint>> PolygonUnion::rings(std::span<const Obstacle> inputs, double delta,
-                                                     double chord_tolerance, const Path* outline) {
+std::vector<std::vector<IPoint>>& PolygonUnion::rings(std::span<const Obstacle> inputs, double delta,
+                                                      double chord_tolerance, const Path* outline) {
   auto obstacles = [&](std::size_t i) -> const Paths& { return *inputs[i].paths; };
   // Another inflation or outline: nothing kept applies.
   const bool same_outline = outline ? has_outline_ && same_path(outline_, *outline) : !has_outline_;
@@ -471,9 +471,21 @@ std::vector<std::vector<IPoint>> PolygonUnion::rings(std::span<const Obstacle> i
 
   // 3. The rings: every group's as it is in the open plane; with an outline,
   // the groups at its edges are subtracted from it, the inner ones kept.
-  std::vector<std::vector<IPoint>> out;
+  // Into the last call's ring vectors (their storage is reused, not freed
+  // and allocated again ring by ring).
+  std::vector<std::vector<IPoint>>& out = out_;
+  std::size_t used = 0;
+  auto append = [&](const Paths& paths, bool reverse) {
+    for (const Path& path : paths) {
+      if (used == out.size()) out.emplace_back();
+      std::vector<IPoint>& ring = out[used++];
+      ring.clear();
+      for (const IntPoint& q : path) ring.push_back({q.X, q.Y});
+      if (reverse) std::reverse(ring.begin(), ring.end());
+    }
+  };
   if (!outline) {
-    for (const Group& group : groups) append_rings(group.output, false, out);
+    for (const Group& group : groups) append(group.output, false);
   } else {
     std::vector<ClipBox> edge_boxes;
     for (const Path& ring : walkable_) {
@@ -503,7 +515,7 @@ std::vector<std::vector<IPoint>> PolygonUnion::rings(std::span<const Obstacle> i
           std::find_if(first.begin(), first.end(), [](const Path& path) { return !path.empty(); })->front();
       int inside = 0;
       for (const Path& ring : walkable_) inside ^= ClipperLib::PointInPolygon(v, ring) != 0 ? 1 : 0;
-      if (inside) append_rings(groups[g].output, false, out);
+      if (inside) append(groups[g].output, false);
     }
     // Groups come in x order of their first obstacle; the difference's key
     // is the set of border groups, in hash order.
@@ -532,7 +544,7 @@ std::vector<std::vector<IPoint>> PolygonUnion::rings(std::span<const Obstacle> i
       border_valid_ = true;
     }
     // Free-region rings have the free side on the left: reversed, the blocked side is.
-    append_rings(border_output_, true, out);
+    append(border_output_, true);
   }
   // Kept in hash order: sorted as indices, then moved (a group holds two path lists).
   std::vector<std::uint32_t> by_hash(groups.size());
@@ -542,6 +554,7 @@ std::vector<std::vector<IPoint>> PolygonUnion::rings(std::span<const Obstacle> i
   previous_.clear();
   previous_.reserve(groups.size());
   for (std::uint32_t g : by_hash) previous_.push_back(std::move(groups[g]));
+  out.resize(used);
   return out;
 }
 

@@ -126,9 +126,10 @@ class PolygonUnion {
   /// The free region's boundary rings (blocked on the left). `delta`: the
   /// inflation in fixed-point units (0: none), `chord_tolerance` its arc
   /// tolerance; `outline`: the walkable outline (positive), null when the
-  /// plane is open.
-  std::vector<std::vector<IPoint>> rings(std::span<const Obstacle> obstacles, double delta,
-                                         double chord_tolerance, const ClipperLib::Path* outline);
+  /// plane is open. The rings stay in the union until its next call, which
+  /// reuses their storage (a caller may change them meanwhile).
+  std::vector<std::vector<IPoint>>& rings(std::span<const Obstacle> obstacles, double delta,
+                                          double chord_tolerance, const ClipperLib::Path* outline);
 
  private:
   struct Group {
@@ -145,6 +146,7 @@ class PolygonUnion {
   std::vector<ClipperLib::Paths> border_inputs_;
   ClipperLib::Paths border_output_;
   bool border_valid_ = false;
+  std::vector<std::vector<IPoint>> out_;  // the last call's rings
 };
 
 }  // namespace navcore::detail

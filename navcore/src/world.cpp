@@ -294,8 +294,8 @@ std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radiu
       outline = to_path(*boundary);
       make_positive(*outline);
     }
-    fs->build(unions->rings(obstacles, delta, chord_tolerance, outline ? &*outline : nullptr),
-              outline.has_value(), previous, &change);
+    fs->build_reusing(unions->rings(obstacles, delta, chord_tolerance, outline ? &*outline : nullptr),
+                      outline.has_value(), previous, &change);
   } else {
     // Union of every obstacle interior, in fixed point (Clipper, exact integer
     // topology, intersections rounded to the grid), then inflation by the
