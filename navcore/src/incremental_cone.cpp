@@ -155,21 +155,14 @@ class RegionTest {
     return !(start_in_hull && end_in_hull);
   }
 
-  /// Does the closed cone c lie strictly inside L's open hull (both its
-  /// boundary rays do, and a cone under 180 degrees whose ends are in a
-  /// sector under 180 degrees lies in it)? Then no candidate leaves L in c,
-  /// its region is L alone, and only a box holding L meets it.
-  bool cone_behind_hull(const Location& L, int c) const {
-    return ray_in_open_hull(L, frame_.boundary(c)) &&
-           ray_in_open_hull(L, frame_.boundary((c + 1) % frame_.cones()));
-  }
-
   /// Does every direction of the half-open cone c lie strictly inside L's
   /// open hull? Then no candidate ever leaves L in c (while L is unchanged):
-  /// the cone stays empty whatever changes. Behind the hull (above), or
-  /// with its counter-clockwise boundary ray, which the cone does not hold,
-  /// along the hull's end (a rectangle's corner whose walls run along two
-  /// cone boundaries).
+  /// the cone stays empty whatever changes. So it is when both boundary rays
+  /// lie strictly inside (a cone under 180 degrees whose ends are in a
+  /// sector under 180 degrees lies in it), and also when the
+  /// counter-clockwise ray, which the cone does not hold, runs along the
+  /// hull's end (a rectangle's corner whose walls run along two cone
+  /// boundaries).
   bool cone_without_candidates(const Location& L, int c) const {
     if (!ray_in_open_hull(L, frame_.boundary(c))) return false;
     const ConeDirection& b1 = frame_.boundary((c + 1) % frame_.cones());
@@ -452,11 +445,11 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
       // Every cone's region truncated at its choice w lies within |uw| /
       // cos(theta / 2) of u (a Θ region: projection at most w's; a Yao one:
       // distance at most |uw|); an empty cone's region is unbounded, unless
-      // the cone lies behind u's hull, where it is u alone (a box holding u
-      // passes the bounds below whatever they are). A box farther than all
-      // of them, or than those of the cones towards it, changes no choice of
-      // u. (Whether an empty cone lies behind the hull is asked only of the
-      // cones towards a box.)
+      // no candidate can leave u in it (RegionTest::cone_without_candidates;
+      // a box holding u passes the bounds below whatever they are). A box
+      // farther than all of them, or than those of the cones towards it,
+      // changes no choice of u. (Whether an empty cone can fill is asked only
+      // of the cones towards a box.)
       double reach2 = 0.0;
       for (std::size_t c = 0; c < m; ++c) {
         cone_reach2[c] =
