@@ -4,6 +4,7 @@
 #include "expansion.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <numeric>
 
@@ -195,6 +196,11 @@ void FreeSpace::index_incidence() {
 void FreeSpace::build(std::vector<std::vector<IPoint>> rings, bool bounded) {
   bounded_ = bounded;
   patched_ = false;
+  serial_ = next_serial();
+  patched_from_ = 0;
+  patch_old_of_new_.clear();
+  patch_changed_.clear();
+  patch_removed_.clear();
   for (auto& r : rings) simplify_ring(r);
   rings.erase(std::remove_if(rings.begin(), rings.end(), [](const auto& r) { return r.empty(); }),
               rings.end());
@@ -474,6 +480,11 @@ bool FreeSpace::segment_valid(const PointContext& ca, const PointContext& cb) co
   return true;
 }
 
+std::uint64_t FreeSpace::next_serial() {
+  static std::atomic<std::uint64_t> next{1};
+  return next.fetch_add(1, std::memory_order_relaxed);
+}
+
 std::vector<std::vector<IPoint>> FreeSpace::rings() const {
   std::vector<std::vector<IPoint>> out(ring_count());
   for (std::size_t r = 0; r < out.size(); ++r) {
@@ -484,10 +495,12 @@ std::vector<std::vector<IPoint>> FreeSpace::rings() const {
 }
 
 std::size_t FreeSpace::memory_bytes() const {
-  std::size_t bytes = locations_.capacity() * sizeof(Location) + wedges_.capacity() * sizeof(Wedge) +
-                      edges_.capacity() * sizeof(BoundaryEdge) + incident_offsets_.capacity() * 4 +
-                      incident_.capacity() * 4 + grid_.memory_bytes() + ring_hash_index_.capacity() * 16 +
-                      ring_edge_offsets_.capacity() * 4 + edge_starts_inserted_.capacity();
+  std::size_t bytes =
+      locations_.capacity() * sizeof(Location) + wedges_.capacity() * sizeof(Wedge) +
+      edges_.capacity() * sizeof(BoundaryEdge) + incident_offsets_.capacity() * 4 + incident_.capacity() * 4 +
+      grid_.memory_bytes() + ring_hash_index_.capacity() * 16 + ring_edge_offsets_.capacity() * 4 +
+      edge_starts_inserted_.capacity() +
+      (patch_old_of_new_.capacity() + patch_changed_.capacity() + patch_removed_.capacity()) * 4;
   if (mesh_) bytes += mesh_->memory_bytes();
   return bytes;
 }

@@ -156,6 +156,16 @@ class FreeSpace {
   bool bounded() const { return bounded_; }
   /// Whether the last build patched a previous space (else it built from scratch).
   bool patched() const { return patched_; }
+  /// A number no other free space of this process has (0: none yet).
+  std::uint64_t serial() const { return serial_; }
+  /// After a patch: the serial of the space it was patched from (else 0),
+  /// and what SpaceChange says of it: per location its old index (kNoIndex:
+  /// new), the locations new or whose incident edges may differ, and the old
+  /// locations that are gone.
+  std::uint64_t patched_from() const { return patched_from_; }
+  std::span<const std::uint32_t> patch_old_of_new() const { return patch_old_of_new_; }
+  std::span<const std::uint32_t> patch_changed() const { return patch_changed_; }
+  std::span<const std::uint32_t> patch_removed() const { return patch_removed_; }
   std::span<const Location> locations() const { return locations_; }
   std::span<const Wedge> wedges() const { return wedges_; }
   std::span<const BoundaryEdge> edges() const { return edges_; }
@@ -217,8 +227,12 @@ class FreeSpace {
   void append_wedges(std::uint32_t loc);  // loc's wedges and hull, from its incident edges
   bool patch(const FreeSpace& previous, std::vector<std::vector<IPoint>>& rings, SpaceChange* change);
 
+  static std::uint64_t next_serial();
+
   bool bounded_ = false;
   bool patched_ = false;
+  std::uint64_t serial_ = 0, patched_from_ = 0;
+  std::vector<std::uint32_t> patch_old_of_new_, patch_changed_, patch_removed_;
   std::vector<Location> locations_;  // sorted by point
   std::vector<Wedge> wedges_;
   std::vector<BoundaryEdge> edges_;

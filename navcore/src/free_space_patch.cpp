@@ -381,18 +381,25 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
   for (std::size_t l = 0; l < locations_.size(); ++l) pts[l] = locations_[l].p;
   if (!grid_.patch(old.grid_, pts, edges_, new_edge_of_old, fresh)) grid_.build(pts, edges_);
   patched_ = true;
+  // What changed, kept with the space (diff_free_spaces reads it) and given
+  // to the caller.
+  serial_ = next_serial();
+  patched_from_ = old.serial_;
+  patch_old_of_new_ = std::move(old_loc_of_new);
+  patch_changed_.clear();
+  patch_removed_.clear();
+  for (std::uint32_t l = 0; l < locations_.size(); ++l) {
+    if (dirty[l] || patch_old_of_new_[l] == kNoIndex) patch_changed_.push_back(l);
+  }
+  for (std::uint32_t i = 0; i < new_loc_of_old.size(); ++i) {
+    if (new_loc_of_old[i] == kNoIndex) patch_removed_.push_back(i);
+  }
   if (change) {
     change->valid = true;
     change->new_of_old = std::move(new_loc_of_old);
-    change->old_of_new = std::move(old_loc_of_new);
-    change->changed.clear();
-    change->removed.clear();
-    for (std::uint32_t l = 0; l < locations_.size(); ++l) {
-      if (dirty[l] || change->old_of_new[l] == kNoIndex) change->changed.push_back(l);
-    }
-    for (std::uint32_t i = 0; i < change->new_of_old.size(); ++i) {
-      if (change->new_of_old[i] == kNoIndex) change->removed.push_back(i);
-    }
+    change->old_of_new = patch_old_of_new_;
+    change->changed = patch_changed_;
+    change->removed = patch_removed_;
   }
   return true;
 }

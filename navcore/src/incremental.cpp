@@ -233,6 +233,49 @@ BoxSight::BoxSight(const FreeSpace& fs0, const FreeSpace& fs1, const std::vector
 }
 
 FreeSpaceDiff diff_free_spaces(const FreeSpace& fs0, const FreeSpace& fs1) {
+  if (fs0.serial() == 0 || fs1.patched_from() != fs0.serial()) return diff_free_spaces_by_points(fs0, fs1);
+  // fs1 was patched from fs0: its patch knows the matching. A location it
+  // did not mark changed kept its point and its wedges; a marked one that
+  // had an old location is compared. The item boxes come in the same order
+  // as diff_free_spaces_by_points makes them (point order, an old box before
+  // a new one at the same point).
+  const auto locs0 = fs0.locations();
+  const auto locs1 = fs1.locations();
+  const auto old_of_new = fs1.patch_old_of_new();
+  const auto changed = fs1.patch_changed();
+  const auto removed = fs1.patch_removed();
+  FreeSpaceDiff diff;
+  diff.loc_new_of_old.assign(locs0.size(), -1);
+  diff.loc1_unchanged.assign(locs1.size(), 0);
+  for (std::uint32_t j = 0; j < old_of_new.size(); ++j) {
+    const std::uint32_t i = old_of_new[j];
+    if (i == kNoIndex) continue;
+    diff.loc_new_of_old[i] = static_cast<std::int32_t>(j);
+    diff.loc1_unchanged[j] = 1;
+  }
+  std::vector<ChangeBox> item_boxes;
+  std::size_t r = 0, c = 0;
+  while (r < removed.size() || c < changed.size()) {
+    if (c == changed.size() || (r < removed.size() && locs0[removed[r]].p < locs1[changed[c]].p)) {
+      item_boxes.push_back(location_box(fs0, removed[r++]));
+      continue;
+    }
+    const std::uint32_t j = changed[c++], i = old_of_new[j];
+    if (i == kNoIndex) {
+      item_boxes.push_back(location_box(fs1, j));
+    } else if (!same_location(fs0, i, fs1, j)) {
+      diff.loc_new_of_old[i] = -1;
+      diff.loc1_unchanged[j] = 0;
+      item_boxes.push_back(location_box(fs0, i));
+      item_boxes.push_back(location_box(fs1, j));
+    }
+  }
+  diff.changed_items = item_boxes.size();
+  diff.boxes = merge_boxes(std::move(item_boxes));
+  return diff;
+}
+
+FreeSpaceDiff diff_free_spaces_by_points(const FreeSpace& fs0, const FreeSpace& fs1) {
   const auto locs0 = fs0.locations();
   const auto locs1 = fs1.locations();
   // Match locations (both sorted by point); unmatched or different ones are

@@ -105,7 +105,12 @@ struct FreeSpaceDiff {
   std::vector<ChangeBox> boxes;
   std::size_t changed_items = 0;
 };
+/// When fs1 was patched from fs0 (FreeSpace::patched_from), from what the
+/// patch recorded; else by diff_free_spaces_by_points. The two agree.
 FreeSpaceDiff diff_free_spaces(const FreeSpace& fs0, const FreeSpace& fs1);
+/// By merging the two spaces' locations in point order and comparing every
+/// pair at one point (the brute-force twin).
+FreeSpaceDiff diff_free_spaces_by_points(const FreeSpace& fs0, const FreeSpace& fs1);
 
 /// Starts the carried-over roadmap `impl` over fs1: options and version,
 /// the nodes (the convex locations, in location order) and, both ways, which

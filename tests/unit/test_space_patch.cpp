@@ -17,6 +17,7 @@
 #include "expansion.h"
 #include "free_space.h"
 #include "grid_union.h"
+#include "incremental.h"
 #include "navcore/navcore.h"
 #include "random_scenes.h"
 #include "roadmap_impl.h"
@@ -119,6 +120,7 @@ struct EditCounts {
   int steps = 0;
   int patched_spaces = 0;
   int patched_meshes = 0;
+  int diffs_from_patch = 0;  // steps whose diff came from the patch's record
 };
 
 // One edit run in `world` (its grid / boundary set by the caller, applied
@@ -154,6 +156,7 @@ void edit_run(NavWorld& world, const Setup& setup, std::mt19937& rng, double ext
       live.erase(live.begin() + static_cast<std::ptrdiff_t>(k));
       defs.erase(defs.begin() + static_cast<std::ptrdiff_t>(k));
     }
+    const std::shared_ptr<const FreeSpace> before = rm->impl().space;
     ASSERT_TRUE(world.roadmap(options, &rm));
     NavWorld fresh;
     setup(fresh);
@@ -166,6 +169,21 @@ void edit_run(NavWorld& world, const Setup& setup, std::mt19937& rng, double ext
     ASSERT_FALSE(built.patched()) << where;
     expect_same_space(patched, built, where);
     expect_mesh_sees_the_same(patched, built, rng, -0.5, extent + 0.5, where);
+    // The diff an update reads from the patch equals the one by points.
+    {
+      const detail::FreeSpaceDiff got = detail::diff_free_spaces(*before, patched);
+      const detail::FreeSpaceDiff want = detail::diff_free_spaces_by_points(*before, patched);
+      ASSERT_EQ(got.loc_new_of_old, want.loc_new_of_old) << where;
+      ASSERT_EQ(got.loc1_unchanged, want.loc1_unchanged) << where;
+      ASSERT_EQ(got.changed_items, want.changed_items) << where;
+      ASSERT_EQ(got.boxes.size(), want.boxes.size()) << where;
+      for (std::size_t b = 0; b < got.boxes.size(); ++b) {
+        ASSERT_TRUE(got.boxes[b].x0 == want.boxes[b].x0 && got.boxes[b].y0 == want.boxes[b].y0 &&
+                    got.boxes[b].x1 == want.boxes[b].x1 && got.boxes[b].y1 == want.boxes[b].y1)
+            << where << " box " << b;
+      }
+      run->diffs_from_patch += patched.patched_from() == before->serial() ? 1 : 0;
+    }
     ++run->steps;
     run->patched_spaces += patched.patched() ? 1 : 0;
     run->patched_meshes += patched.mesh() && patched.mesh()->patched() ? 1 : 0;
@@ -189,6 +207,7 @@ void grid_edit_runs(std::uint32_t seed, int grids, double density, double radius
   }
   EXPECT_GT(run.patched_spaces, run.steps / 2) << run.steps;
   EXPECT_GT(run.patched_meshes, run.steps / 2) << run.steps;
+  EXPECT_GT(run.diffs_from_patch, run.steps / 2) << run.steps;
   std::printf("%s runs: %d steps, %d spaces and %d meshes patched\n", name.c_str(), run.steps,
               run.patched_spaces, run.patched_meshes);
 }
@@ -276,6 +295,7 @@ TEST(SpacePatch, PolygonEditRunsEqualFreshWorlds) {
   }
   EXPECT_GT(run.patched_spaces, run.steps / 2) << run.steps;
   EXPECT_GT(run.patched_meshes, run.steps / 2) << run.steps;
+  EXPECT_GT(run.diffs_from_patch, run.steps / 2) << run.steps;
   std::printf("polygon runs: %d steps, %d spaces and %d meshes patched\n", run.steps, run.patched_spaces,
               run.patched_meshes);
 }
