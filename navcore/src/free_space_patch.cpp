@@ -234,6 +234,25 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
       const std::uint32_t off = old.ring_edge_offsets_[o];
       const std::size_t n = old.ring_edge_offsets_[o + 1] - off;
       auto split = [&](std::size_t i) { return old.edge_from(off + static_cast<std::uint32_t>(i)); };
+      // A ring whose box misses every change box has no edge that touches
+      // one: copied whole (most rings).
+      ChangeBox ring_box{split(0).x, split(0).y, split(0).x, split(0).y};
+      for (std::size_t i = 1; i < n; ++i) ring_box.add(split(i));
+      const bool far = !any_change || std::none_of(boxes.begin(), boxes.end(),
+                                                   [&](const ChangeBox& x) { return x.overlaps(ring_box); });
+      if (far) {
+        const std::size_t at = split_points.size();
+        split_points.resize(at + n);
+        old_edge_of_vertex.resize(at + n);
+        for (std::size_t t = 0; t < n; ++t) {
+          split_points[at + t] = split(t);
+          old_edge_of_vertex[at + t] = off + static_cast<std::uint32_t>(t);
+        }
+        inserted.insert(inserted.end(), old.edge_starts_inserted_.begin() + off,
+                        old.edge_starts_inserted_.begin() + off + static_cast<std::ptrdiff_t>(n));
+        split_offsets.push_back(static_cast<std::uint32_t>(split_points.size()));
+        continue;
+      }
       // Original vertices are the ones the split did not insert; vertex 0 is one.
       for (std::size_t i = 0; i < n;) {
         std::size_t j = i + 1;
