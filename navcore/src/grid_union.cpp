@@ -52,19 +52,6 @@ struct UnionFind {
   }
 };
 
-// The bounding box of an obstacle's points; false when it has none.
-bool paths_box(const Paths& paths, ClipBox* box) {
-  bool any = false;
-  for (const Path& path : paths) {
-    for (const IntPoint& q : path) {
-      if (!any) *box = {q.X, q.Y, q.X, q.Y};
-      any = true;
-      *box = {std::min(box->x0, q.X), std::min(box->y0, q.Y), std::max(box->x1, q.X), std::max(box->y1, q.Y)};
-    }
-  }
-  return any;
-}
-
 // Unites in `sets` every two of `items` (indices into `boxes`) whose boxes
 // overlap, by a sweep in x; `items` comes back in order of the boxes' x0.
 void unite_overlapping(const std::vector<ClipBox>& boxes, std::vector<std::uint32_t>& items,
@@ -84,6 +71,18 @@ void unite_overlapping(const std::vector<ClipBox>& boxes, std::vector<std::uint3
 }
 
 }  // namespace
+
+bool paths_box(const Paths& paths, ClipBox* box) {
+  bool any = false;
+  for (const Path& path : paths) {
+    for (const IntPoint& q : path) {
+      if (!any) *box = {q.X, q.Y, q.X, q.Y};
+      any = true;
+      *box = {std::min(box->x0, q.X), std::min(box->y0, q.Y), std::max(box->x1, q.X), std::max(box->y1, q.Y)};
+    }
+  }
+  return any;
+}
 
 std::uint64_t paths_hash(const Paths& paths) {
   std::uint64_t h = 1469598103934665603ull ^ paths.size();
@@ -380,7 +379,11 @@ std::vector<std::vector<IPoint>>& PolygonUnion::rings(std::span<const Obstacle> 
   std::vector<std::uint32_t> by_x;  // the obstacles with points, in x order after the sweep
   for (std::uint32_t i = 0; i < k; ++i) {
     ClipBox& b = boxes[i];
-    if (!paths_box(obstacles(i), &b)) continue;
+    if (inputs[i].box) {
+      b = *inputs[i].box;
+    } else if (!paths_box(obstacles(i), &b)) {
+      continue;
+    }
     b = {b.x0 - grow, b.y0 - grow, b.x1 + grow, b.y1 + grow};
     by_x.push_back(i);
   }
@@ -455,6 +458,7 @@ std::vector<std::vector<IPoint>>& PolygonUnion::rings(std::span<const Obstacle> 
       taken[static_cast<std::size_t>(it - previous_.begin())] = 1;
       group.input = std::move(it->input);
       group.output = std::move(it->output);
+      group.inside = it->inside;  // the same outline (else nothing was kept)
       continue;
     }
     for (std::uint32_t i : list)
@@ -510,12 +514,15 @@ std::vector<std::vector<IPoint>>& PolygonUnion::rings(std::span<const Obstacle> 
       }
       // Wholly inside or outside the walkable region (its grown box meets no
       // outline edge): one vertex tells which, by crossing parity.
-      const Paths& first = obstacles(members(g).front());
-      const IntPoint& v =
-          std::find_if(first.begin(), first.end(), [](const Path& path) { return !path.empty(); })->front();
-      int inside = 0;
-      for (const Path& ring : walkable_) inside ^= ClipperLib::PointInPolygon(v, ring) != 0 ? 1 : 0;
-      if (inside) append(groups[g].output, false);
+      if (groups[g].inside < 0) {
+        const Paths& first = obstacles(members(g).front());
+        const IntPoint& v =
+            std::find_if(first.begin(), first.end(), [](const Path& path) { return !path.empty(); })->front();
+        int inside = 0;
+        for (const Path& ring : walkable_) inside ^= ClipperLib::PointInPolygon(v, ring) != 0 ? 1 : 0;
+        groups[g].inside = static_cast<std::int8_t>(inside);
+      }
+      if (groups[g].inside) append(groups[g].output, false);
     }
     // Groups come in x order of their first obstacle; the difference's key
     // is the set of border groups, in hash order.

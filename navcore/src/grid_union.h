@@ -100,6 +100,8 @@ class GridUnion {
 /// The content hash of an obstacle's paths, by which PolygonUnion orders and
 /// matches them (the world keeps it with the obstacle's paths).
 std::uint64_t paths_hash(const ClipperLib::Paths& paths);
+/// The bounding box of an obstacle's points; false when it has none.
+bool paths_box(const ClipperLib::Paths& paths, ClipBox* box);
 
 /// The blocked region of polygon obstacles without a grid (any agent
 /// radius, with or without a walkable outline), unioned locally in the same
@@ -122,6 +124,7 @@ class PolygonUnion {
   struct Obstacle {
     const ClipperLib::Paths* paths;
     std::uint64_t hash;
+    const ClipBox* box = nullptr;  // paths_box of the paths, when the caller keeps it (null: found here)
   };
   /// The free region's boundary rings (blocked on the left). `delta`: the
   /// inflation in fixed-point units (0: none), `chord_tolerance` its arc
@@ -136,6 +139,7 @@ class PolygonUnion {
     std::uint64_t hash = 0;
     ClipperLib::Paths input;   // the obstacles' paths, sorted by content
     ClipperLib::Paths output;  // unioned, inflated
+    std::int8_t inside = -1;   // off the outline's edges: inside the walkable region (-1: not asked)
   };
   std::vector<Group> previous_;  // sorted by hash
   double delta_ = -1.0, tolerance_ = -1.0;

@@ -30,6 +30,8 @@ struct Slot {
   ObstacleDef def;
   ClipperLib::Paths paths;       // def's blocked interior (obstacle_paths), made when def is set
   std::uint64_t paths_hash = 0;  // detail::paths_hash(paths), for the polygon union
+  detail::ClipBox paths_box{};   // detail::paths_box(paths), when has_points
+  bool has_points = false;
   std::uint32_t generation = 1;
   bool alive = false;
   std::uint64_t sequence = 0;  // insertion order
@@ -172,6 +174,7 @@ struct NavWorld::Impl {
     s.def = std::move(shape);
     s.paths = obstacle_paths(s.def, def.circle_tolerance);
     s.paths_hash = detail::paths_hash(s.paths);
+    s.has_points = detail::paths_box(s.paths, &s.paths_box);
   }
   ObstacleId insert(ObstacleDef obstacle);  // no version step (the caller's)
   void erase(ObstacleId id);                // id must be live; no version step
@@ -287,7 +290,7 @@ std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radiu
     }
     std::vector<detail::PolygonUnion::Obstacle> obstacles;
     for (const auto& s : slots) {
-      if (s.alive) obstacles.push_back({&s.paths, s.paths_hash});
+      if (s.alive) obstacles.push_back({&s.paths, s.paths_hash, s.has_points ? &s.paths_box : nullptr});
     }
     std::optional<ClipperLib::Path> outline;
     if (boundary) {
