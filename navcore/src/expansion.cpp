@@ -137,6 +137,99 @@ void VisibilityMesh::index_vertices(std::span<const Location> locs) {
   std::vector<std::uint32_t> fill(vertex_offsets_.begin(), vertex_offsets_.end() - 1);
   for (std::uint32_t h = 0; h < 3 * T; ++h)
     vertex_triangles_[fill[tri_.triangles[h]]++] = h;  // half-edge leaving the vertex
+  hull_half_edges_.clear();
+  for (std::uint32_t h = 0; h < 3 * T; ++h) {
+    if (tri_.twins[h] == kNoIndex) hull_half_edges_.push_back(h);
+  }
+  index_hints(locs);
+}
+
+void VisibilityMesh::index_vertices_after_patch(const VisibilityMesh& old, std::span<const Location> locs,
+                                                std::span<const std::uint32_t> old_of_new,
+                                                std::span<const std::uint8_t> in_cavity,
+                                                std::span<const std::uint32_t> cavity) {
+  const std::uint32_t T = tri_.triangle_count(), T0 = old.tri_.triangle_count();
+  // Triangle t of the new mesh is old triangle t when t < T0 and t was not
+  // in the cavity (a hole of the cavity gets a moved triangle, itself past
+  // the new end then); old triangle t still is itself when also t < T. The
+  // others: the cavity's ids, the new ids past T0, the old ones past T.
+  auto same = [&](std::uint32_t t) { return t < T0 && t < T && !in_cavity[t]; };
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> fresh;  // (vertex, half-edge) of the others, now
+  auto add_fresh = [&](std::uint32_t t) {
+    for (std::uint32_t s = 0; s < 3; ++s) fresh.emplace_back(tri_.triangles[3 * t + s], 3 * t + s);
+  };
+  for (std::uint32_t t : cavity) {
+    if (t < T) add_fresh(t);
+  }
+  for (std::uint32_t t = T0; t < T; ++t) add_fresh(t);
+  std::sort(fresh.begin(), fresh.end());
+  // Vertex lists: a run of old vertices none of whose triangles changed
+  // keeps its lists (one block); another vertex keeps the half-edges of its
+  // unchanged triangles and gains the fresh ones (each list increasing). A
+  // vertex with a changed triangle has a fresh one: every vertex of the
+  // cavity is a corner of one of its new triangles (mesh_patch.cpp checks),
+  // and a moved triangle is fresh in the hole it moved to.
+  const std::size_t L = locs.size();
+  vertex_offsets_.resize(L + 1);
+  vertex_offsets_[0] = 0;
+  vertex_triangles_.clear();
+  vertex_triangles_.reserve(old.vertex_triangles_.size() + fresh.size());
+  std::size_t f = 0;
+  for (std::uint32_t v = 0; v < L;) {
+    const std::uint32_t o = old_of_new[v];
+    const bool has_fresh = f < fresh.size() && fresh[f].first == v;
+    if (o != kNoIndex && !has_fresh) {
+      std::uint32_t end = v + 1;
+      while (end < L && old_of_new[end] == o + (end - v) && !(f < fresh.size() && fresh[f].first == end))
+        ++end;
+      const std::uint32_t ob = old.vertex_offsets_[o],
+                          base = static_cast<std::uint32_t>(vertex_triangles_.size());
+      vertex_triangles_.insert(vertex_triangles_.end(), old.vertex_triangles_.begin() + ob,
+                               old.vertex_triangles_.begin() + old.vertex_offsets_[o + (end - v)]);
+      for (std::uint32_t w = v; w < end; ++w)
+        vertex_offsets_[w + 1] = base + old.vertex_offsets_[o + (w - v) + 1] - ob;
+      v = end;
+      continue;
+    }
+    const std::size_t first = vertex_triangles_.size();
+    if (o != kNoIndex) {
+      for (std::uint32_t k = old.vertex_offsets_[o]; k < old.vertex_offsets_[o + 1]; ++k) {
+        if (same(old.vertex_triangles_[k] / 3)) vertex_triangles_.push_back(old.vertex_triangles_[k]);
+      }
+    }
+    const std::size_t mid = vertex_triangles_.size();
+    for (; f < fresh.size() && fresh[f].first == v; ++f) vertex_triangles_.push_back(fresh[f].second);
+    if (mid != first && mid != vertex_triangles_.size())
+      std::inplace_merge(vertex_triangles_.begin() + static_cast<std::ptrdiff_t>(first),
+                         vertex_triangles_.begin() + static_cast<std::ptrdiff_t>(mid),
+                         vertex_triangles_.end());
+    vertex_offsets_[v + 1] = static_cast<std::uint32_t>(vertex_triangles_.size());
+    ++v;
+  }
+  // Hull half-edges: the old ones of unchanged triangles and the fresh ones.
+  hull_half_edges_.clear();
+  for (std::uint32_t h : old.hull_half_edges_) {
+    if (same(h / 3)) hull_half_edges_.push_back(h);
+  }
+  const std::size_t kept = hull_half_edges_.size();
+  for (const auto& [v, h] : fresh) {
+    if (tri_.twins[h] == kNoIndex) hull_half_edges_.push_back(h);
+  }
+  std::sort(hull_half_edges_.begin() + static_cast<std::ptrdiff_t>(kept), hull_half_edges_.end());
+  std::inplace_merge(hull_half_edges_.begin(), hull_half_edges_.begin() + static_cast<std::ptrdiff_t>(kept),
+                     hull_half_edges_.end());
+  index_hints(locs);
+}
+
+bool VisibilityMesh::vertex_index_is_fresh(std::span<const Location> locs) const {
+  VisibilityMesh fresh;
+  fresh.tri_ = tri_;
+  fresh.index_vertices(locs);
+  return fresh.vertex_offsets_ == vertex_offsets_ && fresh.vertex_triangles_ == vertex_triangles_ &&
+         fresh.hull_half_edges_ == hull_half_edges_;
+}
+
+void VisibilityMesh::index_hints(std::span<const Location> locs) {
   // Hint grid: about four vertices per cell, at most 512 cells a side.
   {
     i64 x0 = locs[0].p.x, x1 = x0, y0 = locs[0].p.y, y1 = y0;
@@ -164,10 +257,6 @@ void VisibilityMesh::index_vertices(std::span<const Location> locs) {
                                   static_cast<std::size_t>(cx)];
       if (slot == kNoIndex) slot = vertex_triangles_[vertex_offsets_[v]] / 3;
     }
-  }
-  hull_half_edges_.clear();
-  for (std::uint32_t h = 0; h < 3 * T; ++h) {
-    if (tri_.twins[h] == kNoIndex) hull_half_edges_.push_back(h);
   }
 }
 

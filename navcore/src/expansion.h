@@ -164,9 +164,27 @@ class VisibilityMesh {
   template <class Report>
   void walk_ray(const FreeSpace& fs, IPoint q, std::uint32_t v, Report&& report) const;
 
+  // The vertex index (every vertex's half-edges leaving it, increasing),
+  // the hull's half-edges (increasing) and the point-location hints, made
+  // from the triangles.
   void index_vertices(std::span<const Location> locs);
+  // The same after a patch (mesh_patch.cpp), equal to index_vertices: a
+  // triangle id below T0 outside the cavity holds the same triangle as in
+  // `old`, so only the vertices of the cavity's triangles, of the triangles
+  // moved into its holes and of the new ones are listed again.
+  void index_vertices_after_patch(const VisibilityMesh& old, std::span<const Location> locs,
+                                  std::span<const std::uint32_t> old_of_new,
+                                  std::span<const std::uint8_t> in_cavity,
+                                  std::span<const std::uint32_t> cavity);
+  void index_hints(std::span<const Location> locs);
   void label_free(const FreeSpace& fs, std::span<const std::uint32_t> triangles);
 
+ public:
+  /// Tests: whether the vertex index and the hull's half-edges equal what
+  /// index_vertices makes from the triangles.
+  bool vertex_index_is_fresh(std::span<const Location> locs) const;
+
+ private:
   bool usable_ = false;
   bool patched_ = false;
   Triangulation tri_;

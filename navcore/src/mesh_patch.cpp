@@ -326,7 +326,7 @@ bool VisibilityMesh::patch(const VisibilityMesh& old, const FreeSpace& fs0, cons
   for (std::uint32_t v : t0.hull) {
     if (new_of_old[v] != kNoIndex) tri_.hull.push_back(new_of_old[v]);
   }
-  index_vertices(L1);
+  index_vertices_after_patch(old, L1, change.old_of_new, in_cavity, cavity);
   usable_ = true;
   patched_ = true;
   return true;

@@ -169,6 +169,10 @@ void edit_run(NavWorld& world, const Setup& setup, std::mt19937& rng, double ext
     ASSERT_FALSE(built.patched()) << where;
     expect_same_space(patched, built, where);
     expect_mesh_sees_the_same(patched, built, rng, -0.5, extent + 0.5, where);
+    // A patched mesh's vertex index is the one its triangles give.
+    if (patched.mesh()) {
+      ASSERT_TRUE(patched.mesh()->vertex_index_is_fresh(patched.locations())) << where;
+    }
     // The diff an update reads from the patch equals the one by points.
     {
       const detail::FreeSpaceDiff got = detail::diff_free_spaces(*before, patched);
