@@ -197,8 +197,9 @@ Status update_visibility_roadmap(const Roadmap::Impl& old, std::shared_ptr<const
 /// set, over `fs`), Roadmap::Impl::cone_reach2: the largest over its cones
 /// of the squared distance from the node within which a box can meet the
 /// cone's region R (incremental_cone.cpp): |uw|² / cos²(π/M) for a choice w,
-/// 0 for an empty cone behind the hull (R is the node alone), +infinity for
-/// another empty cone.
+/// 0 for an empty cone that no candidate can leave the node in (it never
+/// fills while the node is unchanged), +infinity for another empty cone and
+/// for M = 2 (a Θ region is then a strip).
 void compute_cone_reach(const FreeSpace& fs, Roadmap::Impl& impl);
 
 /// The same for a Θ / Yao roadmap (incremental_cone.cpp): only the nodes

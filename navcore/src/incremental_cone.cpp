@@ -167,7 +167,11 @@ class RegionTest {
     if (!ray_in_open_hull(L, frame_.boundary(c))) return false;
     const ConeDirection& b1 = frame_.boundary((c + 1) % frame_.cones());
     const IPoint he = L.hull_end;
-    return ray_in_open_hull(L, b1) || (sign_dot(b1, he.y, -he.x) == 0 && sign_dot(b1, he.x, he.y) > 0);
+    // (Only a ray at a multiple of 45° can run along an integer direction:
+    // any other has an irrational slope, and a sign of 0 from it would be
+    // the uncertain case of cone_exact.h, not a tie.)
+    return ray_in_open_hull(L, b1) ||
+           (b1.exact && sign_dot(b1, he.y, -he.x) == 0 && sign_dot(b1, he.x, he.y) > 0);
   }
 
   /// Does the box lie behind L's hull (every direction to it strictly
@@ -230,6 +234,8 @@ double distance2(IPoint a, IPoint b) {
 // unless u is in a box, at distance 0).
 double node_reach2(const RegionTest& region, const Location& L, const std::uint32_t* row, std::size_t m,
                    std::span<const IPoint> node_point, double factor) {
+  // Two cones are half-planes: a Θ region is a strip, unbounded.
+  if (m <= 2) return std::numeric_limits<double>::infinity();
   double reach2 = 0.0;
   for (std::size_t c = 0; c < m; ++c) {
     if (row[c] != kNoConeNeighbor) {

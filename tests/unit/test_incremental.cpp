@@ -575,8 +575,6 @@ TEST(Incremental, BatchIsAllOrNothing) {
 
 }  // namespace
 
-// The box-sight budget: after an update whose search gave up, seven small
-// probes, then the full budget again.
 // A Θ_12 node u whose cones [0°, 30°) and [60°, 90°) are empty, but not
 // for ever: u's hull runs from 20° to 80°, both its walls end at reflex
 // vertices, and the free slivers of directions [0°, 20°) and (80°, 90°)
@@ -638,6 +636,8 @@ TEST(Incremental, ConeEmptySliversFilledFarAwayEqualRebuilds) {
   }
 }
 
+// The box-sight budget: after an update whose search gave up, seven small
+// probes, then the full budget again.
 TEST(Incremental, BoxSightBudgetBacksOffAfterAMissAndRetries) {
   EXPECT_EQ(box_sight_budget(0, 100), 1024u);
   EXPECT_EQ(box_sight_budget(0, 64000), 4000u);
