@@ -231,32 +231,30 @@ bool VisibilityMesh::vertex_index_is_fresh(std::span<const Location> locs) const
 
 void VisibilityMesh::index_hints(std::span<const Location> locs) {
   // Hint grid: about four vertices per cell, at most 512 cells a side.
-  {
-    i64 x0 = locs[0].p.x, x1 = x0, y0 = locs[0].p.y, y1 = y0;
-    for (const auto& l : locs) {
-      x0 = std::min(x0, l.p.x);
-      x1 = std::max(x1, l.p.x);
-      y0 = std::min(y0, l.p.y);
-      y1 = std::max(y1, l.p.y);
-    }
-    const double w = static_cast<double>(x1 - x0) + 1.0, h = static_cast<double>(y1 - y0) + 1.0;
-    const double cells = std::clamp(static_cast<double>(locs.size()) / 4.0, 1.0, 512.0 * 512.0);
-    hint_cell_ = std::max({std::sqrt(w * h / cells), w / 512.0, h / 512.0, 1.0});
-    hint_x0_ = x0;
-    hint_y0_ = y0;
-    hint_nx_ = std::max(1, static_cast<int>(w / hint_cell_) + 1);
-    hint_ny_ = std::max(1, static_cast<int>(h / hint_cell_) + 1);
-    hint_triangle_.assign(static_cast<std::size_t>(hint_nx_) * static_cast<std::size_t>(hint_ny_), kNoIndex);
-    for (std::uint32_t v = 0; v < locs.size(); ++v) {
-      if (vertex_offsets_[v] == vertex_offsets_[v + 1]) continue;
-      const int cx =
-          std::min(hint_nx_ - 1, static_cast<int>(static_cast<double>(locs[v].p.x - x0) / hint_cell_));
-      const int cy =
-          std::min(hint_ny_ - 1, static_cast<int>(static_cast<double>(locs[v].p.y - y0) / hint_cell_));
-      auto& slot = hint_triangle_[static_cast<std::size_t>(cy) * static_cast<std::size_t>(hint_nx_) +
-                                  static_cast<std::size_t>(cx)];
-      if (slot == kNoIndex) slot = vertex_triangles_[vertex_offsets_[v]] / 3;
-    }
+  i64 x0 = locs[0].p.x, x1 = x0, y0 = locs[0].p.y, y1 = y0;
+  for (const auto& l : locs) {
+    x0 = std::min(x0, l.p.x);
+    x1 = std::max(x1, l.p.x);
+    y0 = std::min(y0, l.p.y);
+    y1 = std::max(y1, l.p.y);
+  }
+  const double w = static_cast<double>(x1 - x0) + 1.0, h = static_cast<double>(y1 - y0) + 1.0;
+  const double cells = std::clamp(static_cast<double>(locs.size()) / 4.0, 1.0, 512.0 * 512.0);
+  hint_cell_ = std::max({std::sqrt(w * h / cells), w / 512.0, h / 512.0, 1.0});
+  hint_x0_ = x0;
+  hint_y0_ = y0;
+  hint_nx_ = std::max(1, static_cast<int>(w / hint_cell_) + 1);
+  hint_ny_ = std::max(1, static_cast<int>(h / hint_cell_) + 1);
+  hint_triangle_.assign(static_cast<std::size_t>(hint_nx_) * static_cast<std::size_t>(hint_ny_), kNoIndex);
+  for (std::uint32_t v = 0; v < locs.size(); ++v) {
+    if (vertex_offsets_[v] == vertex_offsets_[v + 1]) continue;
+    const int cx =
+        std::min(hint_nx_ - 1, static_cast<int>(static_cast<double>(locs[v].p.x - x0) / hint_cell_));
+    const int cy =
+        std::min(hint_ny_ - 1, static_cast<int>(static_cast<double>(locs[v].p.y - y0) / hint_cell_));
+    auto& slot = hint_triangle_[static_cast<std::size_t>(cy) * static_cast<std::size_t>(hint_nx_) +
+                                static_cast<std::size_t>(cx)];
+    if (slot == kNoIndex) slot = vertex_triangles_[vertex_offsets_[v]] / 3;
   }
 }
 

@@ -340,13 +340,15 @@ ClipperLib::Paths round_offset(const ClipperLib::Paths& paths, double delta, dou
   return out;
 }
 
-void append_rings(const ClipperLib::Paths& paths, bool reverse, std::vector<std::vector<IPoint>>& out) {
+void append_rings(const ClipperLib::Paths& paths, bool reverse, std::vector<std::vector<IPoint>>& out,
+                  std::size_t& used) {
   for (const Path& path : paths) {
-    std::vector<IPoint> ring;
+    if (used == out.size()) out.emplace_back();
+    std::vector<IPoint>& ring = out[used++];
+    ring.clear();
     ring.reserve(path.size());
     for (const IntPoint& q : path) ring.push_back({q.X, q.Y});
     if (reverse) std::reverse(ring.begin(), ring.end());
-    out.push_back(std::move(ring));
   }
 }
 
@@ -479,15 +481,7 @@ std::vector<std::vector<IPoint>>& PolygonUnion::rings(std::span<const Obstacle> 
   // and allocated again ring by ring).
   std::vector<std::vector<IPoint>>& out = out_;
   std::size_t used = 0;
-  auto append = [&](const Paths& paths, bool reverse) {
-    for (const Path& path : paths) {
-      if (used == out.size()) out.emplace_back();
-      std::vector<IPoint>& ring = out[used++];
-      ring.clear();
-      for (const IntPoint& q : path) ring.push_back({q.X, q.Y});
-      if (reverse) std::reverse(ring.begin(), ring.end());
-    }
-  };
+  auto append = [&](const Paths& paths, bool reverse) { append_rings(paths, reverse, out, used); };
   if (!outline) {
     for (const Group& group : groups) append(group.output, false);
   } else {

@@ -38,8 +38,17 @@ namespace navcore::detail {
 /// Closed paths grown by delta (shrunk when negative) with round joins of
 /// the given arc tolerance (world.cpp's free_space explains the values).
 ClipperLib::Paths round_offset(const ClipperLib::Paths& paths, double delta, double chord_tolerance);
-/// Appends Clipper paths as rings (reversed when `reverse`).
-void append_rings(const ClipperLib::Paths& paths, bool reverse, std::vector<std::vector<IPoint>>& out);
+/// Writes Clipper paths as rings (reversed when `reverse`) into out[used],
+/// out[used + 1], ..., reusing the vectors there (out grows as needed);
+/// `used` advances past them.
+void append_rings(const ClipperLib::Paths& paths, bool reverse, std::vector<std::vector<IPoint>>& out,
+                  std::size_t& used);
+/// Appends Clipper paths as rings after out's last (reversed when `reverse`).
+inline void append_rings(const ClipperLib::Paths& paths, bool reverse,
+                         std::vector<std::vector<IPoint>>& out) {
+  std::size_t used = out.size();
+  append_rings(paths, reverse, out, used);
+}
 
 /// A closed box of Clipper coordinates.
 struct ClipBox {

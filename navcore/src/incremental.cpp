@@ -437,7 +437,9 @@ bool row_touches_box(const Roadmap::Impl& old, std::uint32_t u0, IPoint p, const
 bool can_update_incrementally(const Roadmap::Impl& old, const FreeSpace& space) {
   const GraphKind kind = old.options.graph.kind;
   const bool supported = kind == GraphKind::visibility || kind == GraphKind::theta || kind == GraphKind::yao;
-  return supported && old.space && old.space->mesh() != nullptr && space.mesh() != nullptr;
+  // A cone roadmap carries its nodes' reaches (build and update both make them).
+  const bool reaches = kind == GraphKind::visibility || old.cone_reach2.size() == old.node_location.size();
+  return supported && reaches && old.space && old.space->mesh() != nullptr && space.mesh() != nullptr;
 }
 
 Status update_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeSpace> space,

@@ -352,18 +352,9 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
                                      : 0.0;
     return (dx * dx + dy * dy) * (1.0 - 1e-9);
   };
-  // The old nodes' reaches (Roadmap::Impl::cone_reach2), kept with the old
-  // roadmap; made here should it lack them.
-  std::vector<double> made_reach;
-  std::span<const double> old_reach = old.cone_reach2;
-  if (old_reach.size() != old.node_location.size()) {
-    const auto locs0 = old.space->locations();
-    made_reach.resize(old.node_location.size());
-    for (std::size_t v = 0; v < made_reach.size(); ++v)
-      made_reach[v] = node_reach2(region, locs0[old.node_location[v]], old.cone_choice.data() + v * m, m,
-                                  old.node_point, factor);
-    old_reach = made_reach;
-  }
+  // The old nodes' reaches (Roadmap::Impl::cone_reach2; can_update_incrementally
+  // asks that the old roadmap has them).
+  const std::span<const double> old_reach = old.cone_reach2;
   // A node seeing a box in neither space has no competitor, old or new,
   // whose segment touches it: the box changes none of its choices. The
   // search is cut short where it would reach far (open maps, where the
