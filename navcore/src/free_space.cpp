@@ -201,9 +201,18 @@ void FreeSpace::build(std::vector<std::vector<IPoint>> rings, bool bounded) {
   patch_old_of_new_.clear();
   patch_changed_.clear();
   patch_removed_.clear();
-  for (auto& r : rings) simplify_ring(r);
-  rings.erase(std::remove_if(rings.begin(), rings.end(), [](const auto& r) { return r.empty(); }),
-              rings.end());
+  // Simplified, the empty ones dropped (the others keep their order).
+  input_serial_ = 0;
+  ring_of_input_.assign(rings.size(), kNoIndex);
+  std::uint32_t kept = 0;
+  for (std::size_t r = 0; r < rings.size(); ++r) {
+    simplify_ring(rings[r]);
+    if (rings[r].empty()) continue;
+    ring_of_input_[r] = kept;
+    if (kept != r) std::swap(rings[kept], rings[r]);
+    ++kept;
+  }
+  rings.resize(kept);
   ring_hash_index_.clear();
   for (std::uint32_t r = 0; r < rings.size(); ++r) ring_hash_index_.emplace_back(ring_hash(rings[r]), r);
   std::sort(ring_hash_index_.begin(), ring_hash_index_.end());
@@ -498,8 +507,8 @@ std::size_t FreeSpace::memory_bytes() const {
   std::size_t bytes =
       locations_.capacity() * sizeof(Location) + wedges_.capacity() * sizeof(Wedge) +
       edges_.capacity() * sizeof(BoundaryEdge) + incident_offsets_.capacity() * 4 + incident_.capacity() * 4 +
-      grid_.memory_bytes() + ring_hash_index_.capacity() * 16 + ring_edge_offsets_.capacity() * 4 +
-      edge_starts_inserted_.capacity() +
+      grid_.memory_bytes() + ring_hash_index_.capacity() * 16 +
+      (ring_edge_offsets_.capacity() + ring_of_input_.capacity()) * 4 + edge_starts_inserted_.capacity() +
       (patch_old_of_new_.capacity() + patch_changed_.capacity() + patch_removed_.capacity()) * 4;
   if (mesh_) bytes += mesh_->memory_bytes();
   return bytes;

@@ -131,6 +131,15 @@ struct SpaceChange {
   std::vector<std::uint32_t> removed;     ///< old locations that are gone
 };
 
+/// Where the rings given to FreeSpace::build_reusing come from, when their
+/// maker numbers its outputs (PolygonUnion): this output's serial, the
+/// serial of the one before, and per ring its position in that one when it
+/// is the same ring there (kNoIndex: new).
+struct RingOrigins {
+  std::uint64_t serial = 0, previous_serial = 0;
+  std::span<const std::uint32_t> previous_position;
+};
+
 class FreeSpace {
  public:
   /// Builds from rings whose edges have the blocked side on the left.
@@ -150,8 +159,11 @@ class FreeSpace {
   /// The same from rings the caller keeps: they are simplified in place and
   /// left to it (their storage can serve the next call), unless a build from
   /// scratch takes them over.
+  /// With `origins`, a ring that `previous` was made from too (its maker
+  /// says so, and `previous` came from the output before) is taken as the
+  /// ring it was there, without being simplified or compared again.
   void build_reusing(std::vector<std::vector<IPoint>>& rings, bool bounded, const FreeSpace* previous,
-                     SpaceChange* change = nullptr);
+                     SpaceChange* change = nullptr, const RingOrigins* origins = nullptr);
 
   bool bounded() const { return bounded_; }
   /// Whether the last build patched a previous space (else it built from scratch).
@@ -225,7 +237,8 @@ class FreeSpace {
   void set_hull(Location& L) const;       // from L's wedges
   void index_incidence();                 // incident_offsets_ / incident_ from edges_
   void append_wedges(std::uint32_t loc);  // loc's wedges and hull, from its incident edges
-  bool patch(const FreeSpace& previous, std::vector<std::vector<IPoint>>& rings, SpaceChange* change);
+  bool patch(const FreeSpace& previous, std::vector<std::vector<IPoint>>& rings, SpaceChange* change,
+             const RingOrigins* origins);
 
   static std::uint64_t next_serial();
 
@@ -245,6 +258,11 @@ class FreeSpace {
   std::vector<std::pair<std::uint64_t, std::uint32_t>> ring_hash_index_;  // (hash, ring), in hash order
   std::vector<std::uint32_t> ring_edge_offsets_;
   std::vector<std::uint8_t> edge_starts_inserted_;
+  // The rings' maker's output this space was made from (RingOrigins::serial;
+  // 0: unknown), and per ring of that output its ring here (kNoIndex: it
+  // simplified to nothing).
+  std::uint64_t input_serial_ = 0;
+  std::vector<std::uint32_t> ring_of_input_;
   EdgeGrid grid_;
   std::shared_ptr<const VisibilityMesh> mesh_;
 };

@@ -89,24 +89,62 @@ void FreeSpace::build(std::vector<std::vector<IPoint>> rings, bool bounded, cons
 }
 
 void FreeSpace::build_reusing(std::vector<std::vector<IPoint>>& rings, bool bounded,
-                              const FreeSpace* previous, SpaceChange* change) {
+                              const FreeSpace* previous, SpaceChange* change, const RingOrigins* origins) {
   if (change) change->valid = false;
+  ring_of_input_.clear();
   if (previous && previous->bounded_ == bounded) {
     bounded_ = bounded;
-    if (patch(*previous, rings, change)) return;
+    if (patch(*previous, rings, change, origins)) {
+      input_serial_ = origins ? origins->serial : 0;
+      return;
+    }
   }
+  // A patch that gave up late has simplified the rings and dropped the empty
+  // ones already (ring_of_input_ says where each went); the build drops no
+  // more, and its map is composed with that one.
+  std::vector<std::uint32_t> dropped = std::move(ring_of_input_);
   build(std::move(rings), bounded);
+  if (!dropped.empty()) {
+    for (std::uint32_t& r : dropped) r = r == kNoIndex ? kNoIndex : ring_of_input_[r];
+    ring_of_input_ = std::move(dropped);
+  }
+  input_serial_ = origins ? origins->serial : 0;
 }
 
-bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& rings, SpaceChange* change) {
+bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& rings, SpaceChange* change,
+                      const RingOrigins* origins) {
   if (old.grid_.empty() || old.ring_hash_index_.size() != old.ring_count()) return false;
-  for (auto& r : rings) simplify_ring(r);
-  rings.erase(std::remove_if(rings.begin(), rings.end(), [](const auto& r) { return r.empty(); }),
-              rings.end());
-  const std::size_t R = rings.size(), R0 = old.ring_count();
+  const std::size_t R0 = old.ring_count();
+  // 0. A ring the maker says `old` was made from too (its position in the
+  // output `old` came from) is the old ring that one became, simplified
+  // already, or nothing if it simplified to nothing. The others are
+  // simplified here. The empty ones are dropped, the others keep their order.
+  const bool hinted = origins && origins->serial != 0 && old.input_serial_ != 0 &&
+                      old.input_serial_ == origins->previous_serial &&
+                      origins->previous_position.size() == rings.size();
+  std::vector<std::uint32_t> old_ring_of;  // per ring: the old ring it is (kNoIndex: not known yet)
+  old_ring_of.reserve(rings.size());
+  ring_of_input_.assign(rings.size(), kNoIndex);
+  std::uint32_t R = 0;
+  for (std::size_t r = 0; r < rings.size(); ++r) {
+    std::uint32_t o = kNoIndex;
+    if (hinted && origins->previous_position[r] != kNoIndex &&
+        origins->previous_position[r] < old.ring_of_input_.size()) {
+      o = old.ring_of_input_[origins->previous_position[r]];
+      if (o == kNoIndex) continue;  // it simplified to nothing before
+    } else {
+      simplify_ring(rings[r]);
+      if (rings[r].empty()) continue;
+    }
+    ring_of_input_[r] = R;
+    if (R != r) std::swap(rings[R], rings[r]);
+    old_ring_of.push_back(o);
+    ++R;
+  }
+  rings.resize(R);
 
-  // 1. The rings both spaces have, matched by content (the old split ring
-  // without its inserted vertices is the old simplified ring).
+  // 1. The other rings both spaces have, matched by content (the old split
+  // ring without its inserted vertices is the old simplified ring).
   const auto& old_by_hash = old.ring_hash_index_;
   // (Old split ring o's vertex i is where edge ring_edge_offsets_[o] + i starts.)
   auto same_ring = [&](const std::vector<IPoint>& ring, std::uint32_t o) {
@@ -119,9 +157,12 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
     return k == ring.size();
   };
   std::vector<std::uint64_t> hashes(R);
-  std::vector<std::uint32_t> old_ring_of(R, kNoIndex);
   std::vector<std::uint8_t> old_ring_kept(R0, 0);
   for (std::uint32_t r = 0; r < R; ++r) {
+    if (old_ring_of[r] != kNoIndex) old_ring_kept[old_ring_of[r]] = 1;
+  }
+  for (std::uint32_t r = 0; r < R; ++r) {
+    if (old_ring_of[r] != kNoIndex) continue;
     hashes[r] = ring_hash(rings[r]);
     auto it = std::lower_bound(old_by_hash.begin(), old_by_hash.end(), hashes[r],
                                [](const auto& entry, std::uint64_t h) { return entry.first < h; });
@@ -151,9 +192,22 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
     ring_boxes.push_back(b);
     changed_vertices += end - off;
   }
+  // (A kept ring's vertices: its old ring's, without the inserted ones; the
+  // ring itself may be unsimplified.)
+  auto for_each_vertex = [&](std::uint32_t r, auto&& f) {
+    if (const std::uint32_t o = old_ring_of[r]; o != kNoIndex) {
+      for (std::uint32_t e = old.ring_edge_offsets_[o]; e < old.ring_edge_offsets_[o + 1]; ++e) {
+        if (!old.edge_starts_inserted_[e]) f(old.edge_from(e));
+      }
+    } else {
+      for (const IPoint& p : rings[r]) f(p);
+    }
+  };
   for (std::uint32_t r = 0; r < R; ++r) {
-    total_vertices += rings[r].size();
-    if (old_ring_of[r] != kNoIndex) continue;
+    const std::uint32_t o = old_ring_of[r];
+    total_vertices +=
+        o != kNoIndex ? old.ring_edge_offsets_[o + 1] - old.ring_edge_offsets_[o] : rings[r].size();
+    if (o != kNoIndex) continue;
     ring_boxes.push_back(box_of_ring(rings[r]));
     changed_vertices += rings[r].size();
   }
@@ -172,10 +226,10 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
   // The new points inside the boxes: the vertices of the new rings there.
   std::vector<IPoint> box_points;
   if (any_change) {
-    for (const auto& ring : rings) {
-      for (const IPoint& p : ring) {
+    for (std::uint32_t r = 0; r < R; ++r) {
+      for_each_vertex(r, [&](IPoint p) {
         if (in_boxes(p)) box_points.push_back(p);
-      }
+      });
     }
     std::sort(box_points.begin(), box_points.end());
     box_points.erase(std::unique(box_points.begin(), box_points.end()), box_points.end());

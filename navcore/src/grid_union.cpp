@@ -3,10 +3,12 @@
 #include "grid_union.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <numeric>
 
 #include "grid_trace.h"
+#include "navcore/delaunay.h"  // kNoIndex
 
 namespace navcore::detail {
 
@@ -352,13 +354,283 @@ void append_rings(const ClipperLib::Paths& paths, bool reverse, std::vector<std:
   }
 }
 
+namespace {
+
+using Obstacles = std::span<const PolygonUnion::Obstacle>;
+
+// A group's input order: its members by content hash, ties by content.
+void sort_members(std::span<std::uint32_t> list, Obstacles inputs) {
+  std::sort(list.begin(), list.end(), [&](std::uint32_t a, std::uint32_t b) {
+    if (inputs[a].hash != inputs[b].hash) return inputs[a].hash < inputs[b].hash;
+    return std::lexicographical_compare(inputs[a].paths->begin(), inputs[a].paths->end(),
+                                        inputs[b].paths->begin(), inputs[b].paths->end(), path_less);
+  });
+}
+
+std::uint64_t members_hash(std::span<const std::uint32_t> list, Obstacles inputs) {
+  std::uint64_t h = 1469598103934665603ull ^ list.size();
+  for (std::uint32_t i : list) h = hash_step(h, static_cast<std::int64_t>(inputs[i].hash));
+  return h;
+}
+
+// The members' paths in list order (input), unioned and inflated (output).
+void unite_members(std::span<const std::uint32_t> list, Obstacles inputs, double delta,
+                   double chord_tolerance, Paths& input, Paths& output) {
+  for (std::uint32_t i : list) input.insert(input.end(), inputs[i].paths->begin(), inputs[i].paths->end());
+  ClipperLib::Clipper c;
+  c.StrictlySimple(true);
+  c.AddPaths(input, ClipperLib::ptSubject, true);
+  c.Execute(ClipperLib::ctUnion, output, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+  if (delta > 0 && !output.empty()) {
+    // The inflation the whole union would get (world.cpp explains the tolerance).
+    output = round_offset(output, delta, chord_tolerance);
+  }
+}
+
+// For a group off the outline's edges (wholly inside or outside the
+// walkable region): one vertex of its first member tells which, by
+// crossing parity.
+std::int8_t inside_walkable(const Paths& first_member, const Paths& walkable) {
+  const IntPoint& v = std::find_if(first_member.begin(), first_member.end(), [](const Path& path) {
+                        return !path.empty();
+                      })->front();
+  int inside = 0;
+  for (const Path& ring : walkable) inside ^= ClipperLib::PointInPolygon(v, ring) != 0 ? 1 : 0;
+  return static_cast<std::int8_t>(inside);
+}
+
+// Groups from the overlaps of `boxes` (indexed like `items`' values): the
+// components in x order of their first member, as flat member lists
+// (component c's members are list[offsets[c] .. offsets[c + 1]), in x
+// order) with their boxes.
+struct Components {
+  std::vector<std::uint32_t> offsets{0}, list;
+  std::vector<ClipBox> boxes;
+  std::size_t size() const { return boxes.size(); }
+  std::span<std::uint32_t> members(std::size_t c) {
+    return {list.data() + offsets[c], offsets[c + 1] - offsets[c]};
+  }
+};
+Components components_of(const std::vector<ClipBox>& boxes, std::vector<std::uint32_t> items,
+                         std::size_t universe) {
+  UnionFind sets(universe);
+  unite_overlapping(boxes, items, sets);
+  std::vector<std::uint32_t> component_of_root(universe, kNoIndex), component_of(universe, 0);
+  Components out;
+  for (std::uint32_t i : items) {
+    const std::uint32_t root = sets.find(i);
+    if (component_of_root[root] == kNoIndex) {
+      component_of_root[root] = static_cast<std::uint32_t>(out.boxes.size());
+      out.boxes.push_back(boxes[i]);
+    }
+    const std::uint32_t c = component_of_root[root];
+    component_of[i] = c;
+    ClipBox& b = out.boxes[c];
+    b = {std::min(b.x0, boxes[i].x0), std::min(b.y0, boxes[i].y0), std::max(b.x1, boxes[i].x1),
+         std::max(b.y1, boxes[i].y1)};
+  }
+  out.offsets.assign(out.boxes.size() + 1, 0);
+  for (std::uint32_t i : items) ++out.offsets[component_of[i] + 1];
+  for (std::size_t c = 0; c < out.boxes.size(); ++c) out.offsets[c + 1] += out.offsets[c];
+  out.list.resize(items.size());
+  std::vector<std::uint32_t> fill(out.offsets.begin(), out.offsets.end() - 1);
+  for (std::uint32_t i : items) out.list[fill[component_of[i]]++] = i;
+  return out;
+}
+
+// Whether every obstacle has a revision, in strictly increasing key order.
+bool keyed(Obstacles inputs) {
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    if (inputs[i].revision == 0 || (i > 0 && !(inputs[i - 1].key < inputs[i].key))) return false;
+  }
+  return true;
+}
+
+std::atomic<std::uint64_t> union_output_serial{0};
+
+}  // namespace
+
+std::size_t PolygonUnion::write_rings(bool has_outline, std::span<const std::uint8_t> kept,
+                                      bool border_kept) {
+  std::size_t used = 0;
+  previous_position_.clear();
+  auto put = [&](const Paths& paths, bool reverse, bool same, std::uint32_t old_first) {
+    const std::size_t first = used;
+    append_rings(paths, reverse, out_, used);
+    for (std::size_t r = first; r < used; ++r)
+      previous_position_.push_back(same ? old_first + static_cast<std::uint32_t>(r - first) : kNoIndex);
+  };
+  for (std::size_t g = 0; g < previous_.size(); ++g) {
+    Group& group = previous_[g];
+    const auto first = static_cast<std::uint32_t>(used);
+    // With an outline, the border groups are in the difference, and a group
+    // outside the walkable region is dropped.
+    if (!has_outline || (!group.at_border && group.inside == 1))
+      put(group.output, false, kept[g] != 0, group.first_ring);
+    group.first_ring = first;
+    group.ring_count = static_cast<std::uint32_t>(used) - first;
+  }
+  if (has_outline) {
+    // Free-region rings have the free side on the left: reversed, the blocked side is.
+    const auto first = static_cast<std::uint32_t>(used);
+    put(border_output_, true, border_kept, border_first_);
+    border_first_ = first;
+    border_count_ = static_cast<std::uint32_t>(used) - first;
+  }
+  out_.resize(used);
+  return used;
+}
+
+void PolygonUnion::remember_inputs(std::span<const Obstacle> inputs, std::vector<ClipBox> boxes,
+                                   std::vector<std::uint32_t> group_of) {
+  const std::size_t k = inputs.size();
+  last_valid_ = keyed(inputs);
+  if (!last_valid_) return;
+  last_keys_.resize(k);
+  last_revisions_.resize(k);
+  for (std::size_t i = 0; i < k; ++i) {
+    last_keys_[i] = inputs[i].key;
+    last_revisions_[i] = inputs[i].revision;
+  }
+  last_boxes_ = std::move(boxes);
+  last_group_of_ = std::move(group_of);
+}
+
+bool PolygonUnion::update_groups(std::span<const Obstacle> inputs, const Path* outline) {
+  if (!last_valid_) return false;
+  const std::size_t k = inputs.size(), k0 = last_keys_.size();
+  if (!keyed(inputs)) return false;
+  // 1. The obstacles kept (same key and revision), the fresh and the gone:
+  // both lists are in key order.
+  std::vector<std::uint32_t> last_of(k, kNoIndex), fresh, gone;
+  for (std::uint32_t i = 0, j = 0; i < k || j < k0;) {
+    if (j == k0 || (i < k && inputs[i].key < last_keys_[j])) {
+      fresh.push_back(i++);
+    } else if (i == k || last_keys_[j] < inputs[i].key) {
+      gone.push_back(j++);
+    } else {
+      if (inputs[i].revision == last_revisions_[j]) {
+        last_of[i] = j;
+      } else {
+        fresh.push_back(i);
+        gone.push_back(j);
+      }
+      ++i;
+      ++j;
+    }
+  }
+  if (fresh.size() + gone.size() > 8 + k / 16) return false;
+  const auto grow = static_cast<ClipperLib::cInt>(std::ceil(delta_)) + 2;
+  std::vector<ClipBox> boxes(k);
+  for (std::size_t i = 0; i < k; ++i) {
+    if (last_of[i] != kNoIndex) boxes[i] = last_boxes_[last_of[i]];
+  }
+  std::vector<std::uint32_t> fresh_with_points;
+  for (std::uint32_t f : fresh) {
+    ClipBox b;
+    if (inputs[f].box) {
+      b = *inputs[f].box;
+    } else if (!paths_box(*inputs[f].paths, &b)) {
+      continue;
+    }
+    boxes[f] = {b.x0 - grow, b.y0 - grow, b.x1 + grow, b.y1 + grow};
+    fresh_with_points.push_back(f);
+  }
+
+  // 2. The groups that change: those that lost a member, and those a fresh
+  // obstacle may join (its grown box meets theirs). Members of different
+  // last groups never overlap, so the groups formed again from these
+  // groups' remaining members and the fresh obstacles meet no other group.
+  const std::size_t G0 = previous_.size();
+  std::vector<std::uint8_t> dirty(G0, 0);
+  for (std::uint32_t j : gone) {
+    if (last_group_of_[j] != kNoIndex) dirty[last_group_of_[j]] = 1;
+  }
+  for (std::uint32_t f : fresh_with_points) {
+    for (std::size_t g = 0; g < G0; ++g) {
+      if (previous_[g].box.overlaps(boxes[f])) dirty[g] = 1;
+    }
+  }
+  for (std::size_t g = 0; g < G0; ++g) {
+    if (dirty[g] && previous_[g].at_border) return false;  // the difference changes: start over
+  }
+  std::vector<std::uint32_t> work;
+  for (std::uint32_t i = 0; i < k; ++i) {
+    const std::uint32_t j = last_of[i];
+    if (j != kNoIndex && last_group_of_[j] != kNoIndex && dirty[last_group_of_[j]]) work.push_back(i);
+  }
+  work.insert(work.end(), fresh_with_points.begin(), fresh_with_points.end());
+  std::vector<ClipBox> work_boxes(work.size());
+  for (std::size_t w = 0; w < work.size(); ++w) work_boxes[w] = boxes[work[w]];
+  std::vector<std::uint32_t> items(work.size());
+  std::iota(items.begin(), items.end(), 0u);
+  Components formed = components_of(work_boxes, std::move(items), work.size());
+  for (std::uint32_t& w : formed.list) w = work[w];  // members as input indices
+  if (outline) {
+    for (const ClipBox& b : formed.boxes) {
+      if (std::any_of(edge_boxes_.begin(), edge_boxes_.end(),
+                      [&](const ClipBox& e) { return e.overlaps(b); }))
+        return false;
+    }
+  }
+
+  // 3. The new group list: the unchanged groups in their order, then the
+  // formed ones (one with exactly the members of a last group is that group).
+  std::vector<Group> groups;
+  groups.reserve(G0 + formed.size());
+  std::vector<std::uint8_t> kept;
+  kept.reserve(G0 + formed.size());
+  std::vector<std::uint32_t> group_of_last(G0, kNoIndex), group_of(k, kNoIndex);
+  for (std::size_t g = 0; g < G0; ++g) {
+    if (dirty[g]) continue;
+    group_of_last[g] = static_cast<std::uint32_t>(groups.size());
+    groups.push_back(std::move(previous_[g]));
+    kept.push_back(1);
+  }
+  for (std::size_t c = 0; c < formed.size(); ++c) {
+    const std::span<std::uint32_t> list = formed.members(c);
+    const std::uint32_t g0 =
+        last_of[list.front()] != kNoIndex ? last_group_of_[last_of[list.front()]] : kNoIndex;
+    const bool same_as_last = g0 != kNoIndex && previous_[g0].members == list.size() &&
+                              std::all_of(list.begin(), list.end(), [&](std::uint32_t i) {
+                                return last_of[i] != kNoIndex && last_group_of_[last_of[i]] == g0;
+                              });
+    for (std::uint32_t i : list) group_of[i] = static_cast<std::uint32_t>(groups.size());
+    if (same_as_last) {
+      groups.push_back(std::move(previous_[g0]));
+      kept.push_back(1);
+      continue;
+    }
+    Group group;
+    sort_members(list, inputs);
+    group.hash = members_hash(list, inputs);
+    unite_members(list, inputs, delta_, tolerance_, group.input, group.output);
+    group.box = formed.boxes[c];
+    group.members = static_cast<std::uint32_t>(list.size());
+    if (outline) group.inside = inside_walkable(*inputs[list.front()].paths, walkable_);
+    groups.push_back(std::move(group));
+    kept.push_back(0);
+  }
+  for (std::size_t i = 0; i < k; ++i) {
+    const std::uint32_t j = last_of[i];
+    if (group_of[i] == kNoIndex && j != kNoIndex && last_group_of_[j] != kNoIndex)
+      group_of[i] = group_of_last[last_group_of_[j]];
+  }
+  previous_ = std::move(groups);
+  remember_inputs(inputs, std::move(boxes), std::move(group_of));
+  write_rings(outline != nullptr, kept, true);
+  return true;
+}
+
 std::vector<std::vector<IPoint>>& PolygonUnion::rings(std::span<const Obstacle> inputs, double delta,
                                                       double chord_tolerance, const Path* outline) {
-  auto obstacles = [&](std::size_t i) -> const Paths& { return *inputs[i].paths; };
+  previous_serial_ = serial_;
+  serial_ = ++union_output_serial;
   // Another inflation or outline: nothing kept applies.
   const bool same_outline = outline ? has_outline_ && same_path(outline_, *outline) : !has_outline_;
   if (delta != delta_ || chord_tolerance != tolerance_ || !same_outline) {
     previous_.clear();
+    last_valid_ = false;
     border_hashes_.clear();
     border_inputs_.clear();
     border_output_.clear();
@@ -368,155 +640,105 @@ std::vector<std::vector<IPoint>>& PolygonUnion::rings(std::span<const Obstacle> 
     has_outline_ = outline != nullptr;
     outline_ = outline ? *outline : Path{};
     walkable_.clear();
+    edge_boxes_.clear();
     if (outline) {
       walkable_ = {*outline};
       if (delta > 0) walkable_ = round_offset(walkable_, -delta, chord_tolerance);
+      for (const Path& ring : walkable_) {
+        for (std::size_t i = 0; i < ring.size(); ++i) {
+          const IntPoint& a = ring[i];
+          const IntPoint& b = ring[(i + 1) % ring.size()];
+          edge_boxes_.push_back(
+              {std::min(a.X, b.X), std::min(a.Y, b.Y), std::max(a.X, b.X), std::max(a.Y, b.Y)});
+        }
+      }
     }
   }
+  updated_in_place_ = update_groups(inputs, outline);
+  if (updated_in_place_) return out_;
 
   // 1. Groups: obstacles whose grown boxes meet (a sweep in x).
   const std::size_t k = inputs.size();
   const auto grow = static_cast<ClipperLib::cInt>(std::ceil(delta)) + 2;
   std::vector<ClipBox> boxes(k);
-  std::vector<std::uint32_t> by_x;  // the obstacles with points, in x order after the sweep
+  std::vector<std::uint32_t> with_points;
   for (std::uint32_t i = 0; i < k; ++i) {
     ClipBox& b = boxes[i];
     if (inputs[i].box) {
       b = *inputs[i].box;
-    } else if (!paths_box(obstacles(i), &b)) {
+    } else if (!paths_box(*inputs[i].paths, &b)) {
       continue;
     }
     b = {b.x0 - grow, b.y0 - grow, b.x1 + grow, b.y1 + grow};
-    by_x.push_back(i);
+    with_points.push_back(i);
   }
-  UnionFind sets(k);
-  unite_overlapping(boxes, by_x, sets);
-  std::vector<std::int32_t> group_of_root(k, -1);
-  std::vector<Group> groups;
-  std::vector<ClipBox> group_boxes;
-  std::vector<std::uint32_t> group_of(k, 0);
-  for (std::uint32_t i : by_x) {
-    const std::uint32_t root = sets.find(i);
-    if (group_of_root[root] < 0) {
-      group_of_root[root] = static_cast<std::int32_t>(groups.size());
-      groups.emplace_back();
-      group_boxes.push_back(boxes[i]);
-    }
-    const auto g = static_cast<std::size_t>(group_of_root[root]);
-    group_of[i] = static_cast<std::uint32_t>(g);
-    ClipBox& b = group_boxes[g];
-    b = {std::min(b.x0, boxes[i].x0), std::min(b.y0, boxes[i].y0), std::max(b.x1, boxes[i].x1),
-         std::max(b.y1, boxes[i].y1)};
-  }
-  // Each group's members, in x order so far: group g's are
-  // member_list[member_offsets[g] .. member_offsets[g + 1]).
-  std::vector<std::uint32_t> member_offsets(groups.size() + 1, 0), member_list(by_x.size());
-  for (std::uint32_t i : by_x) ++member_offsets[group_of[i] + 1];
-  for (std::size_t g = 0; g < groups.size(); ++g) member_offsets[g + 1] += member_offsets[g];
-  {
-    std::vector<std::uint32_t> fill(member_offsets.begin(), member_offsets.end() - 1);
-    for (std::uint32_t i : by_x) member_list[fill[group_of[i]]++] = i;
-  }
-  auto members = [&](std::size_t g) {
-    return std::span<std::uint32_t>(member_list.data() + member_offsets[g],
-                                    member_offsets[g + 1] - member_offsets[g]);
-  };
+  Components formed = components_of(boxes, std::move(with_points), k);
 
   // 2. Each group's union and inflation, reused when its input is the same
   // (members in hash order, ties by content; the kept result is moved over,
   // not copied).
-  auto obstacle_hash = [&](std::size_t i) { return inputs[i].hash; };
-  auto member_less = [&](std::uint32_t a, std::uint32_t b) {
-    if (obstacle_hash(a) != obstacle_hash(b)) return obstacle_hash(a) < obstacle_hash(b);
-    return std::lexicographical_compare(obstacles(a).begin(), obstacles(a).end(), obstacles(b).begin(),
-                                        obstacles(b).end(), path_less);
-  };
   // Whether the group's members, in order, are exactly the paths of `input`.
   auto members_equal = [&](std::span<const std::uint32_t> list, const Paths& input) {
     std::size_t at = 0;
     for (std::uint32_t i : list) {
-      for (const Path& path : obstacles(i)) {
+      for (const Path& path : *inputs[i].paths) {
         if (at >= input.size() || !same_path(input[at], path)) return false;
         ++at;
       }
     }
     return at == input.size();
   };
-  std::vector<std::uint8_t> taken(previous_.size(), 0);
-  for (std::size_t g = 0; g < groups.size(); ++g) {
-    const std::span<std::uint32_t> list = members(g);
-    std::sort(list.begin(), list.end(), member_less);
+  std::vector<std::uint32_t> last_by_hash(previous_.size());
+  std::iota(last_by_hash.begin(), last_by_hash.end(), 0u);
+  std::sort(last_by_hash.begin(), last_by_hash.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return previous_[a].hash < previous_[b].hash; });
+  std::vector<std::uint8_t> taken(previous_.size(), 0), kept(formed.size(), 0);
+  std::vector<Group> groups(formed.size());
+  std::vector<std::uint32_t> group_of(k, kNoIndex);
+  for (std::size_t g = 0; g < formed.size(); ++g) {
+    const std::span<std::uint32_t> list = formed.members(g);
+    for (std::uint32_t i : list) group_of[i] = static_cast<std::uint32_t>(g);
+    sort_members(list, inputs);
     Group& group = groups[g];
-    group.hash = 1469598103934665603ull ^ list.size();
-    for (std::uint32_t i : list)
-      group.hash = hash_step(group.hash, static_cast<std::int64_t>(obstacle_hash(i)));
-    auto it = std::lower_bound(previous_.begin(), previous_.end(), group.hash,
-                               [](const Group& p, std::uint64_t h) { return p.hash < h; });
-    for (; it != previous_.end() && it->hash == group.hash; ++it) {
-      const auto at = static_cast<std::size_t>(it - previous_.begin());
-      if (!taken[at] && members_equal(list, it->input)) break;
+    group.hash = members_hash(list, inputs);
+    group.box = formed.boxes[g];
+    group.members = static_cast<std::uint32_t>(list.size());
+    auto it = std::lower_bound(last_by_hash.begin(), last_by_hash.end(), group.hash,
+                               [&](std::uint32_t p, std::uint64_t h) { return previous_[p].hash < h; });
+    for (; it != last_by_hash.end() && previous_[*it].hash == group.hash; ++it) {
+      if (!taken[*it] && members_equal(list, previous_[*it].input)) break;
     }
-    if (it != previous_.end() && it->hash == group.hash) {
-      taken[static_cast<std::size_t>(it - previous_.begin())] = 1;
-      group.input = std::move(it->input);
-      group.output = std::move(it->output);
-      group.inside = it->inside;  // the same outline (else nothing was kept)
+    if (it != last_by_hash.end() && previous_[*it].hash == group.hash) {
+      Group& last = previous_[*it];
+      taken[*it] = 1;
+      kept[g] = 1;
+      group.input = std::move(last.input);
+      group.output = std::move(last.output);
+      group.inside = last.inside;  // the same outline (else nothing was kept)
+      group.first_ring = last.first_ring;
       continue;
     }
-    for (std::uint32_t i : list)
-      group.input.insert(group.input.end(), obstacles(i).begin(), obstacles(i).end());
-    ClipperLib::Clipper c;
-    c.StrictlySimple(true);
-    c.AddPaths(group.input, ClipperLib::ptSubject, true);
-    c.Execute(ClipperLib::ctUnion, group.output, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
-    if (delta > 0 && !group.output.empty()) {
-      // The inflation the whole union would get (world.cpp explains the tolerance).
-      group.output = round_offset(group.output, delta, chord_tolerance);
-    }
+    unite_members(list, inputs, delta, chord_tolerance, group.input, group.output);
   }
 
   // 3. The rings: every group's as it is in the open plane; with an outline,
   // the groups at its edges are subtracted from it, the inner ones kept.
-  // Into the last call's ring vectors (their storage is reused, not freed
-  // and allocated again ring by ring).
-  std::vector<std::vector<IPoint>>& out = out_;
-  std::size_t used = 0;
-  auto append = [&](const Paths& paths, bool reverse) { append_rings(paths, reverse, out, used); };
-  if (!outline) {
-    for (const Group& group : groups) append(group.output, false);
-  } else {
-    std::vector<ClipBox> edge_boxes;
-    for (const Path& ring : walkable_) {
-      for (std::size_t i = 0; i < ring.size(); ++i) {
-        const IntPoint& a = ring[i];
-        const IntPoint& b = ring[(i + 1) % ring.size()];
-        edge_boxes.push_back(
-            {std::min(a.X, b.X), std::min(a.Y, b.Y), std::max(a.X, b.X), std::max(a.Y, b.Y)});
-      }
-    }
+  bool border_kept = false;
+  if (outline) {
     std::vector<std::uint64_t> border_hashes;
     std::vector<Paths> border_inputs;
     Paths border_clip;
     for (std::size_t g = 0; g < groups.size(); ++g) {
-      const bool at_border = std::any_of(edge_boxes.begin(), edge_boxes.end(),
-                                         [&](const ClipBox& e) { return e.overlaps(group_boxes[g]); });
-      if (at_border) {
+      groups[g].at_border = std::any_of(edge_boxes_.begin(), edge_boxes_.end(),
+                                        [&](const ClipBox& e) { return e.overlaps(groups[g].box); });
+      if (groups[g].at_border) {
         border_hashes.push_back(groups[g].hash);
         border_inputs.push_back(groups[g].input);
         border_clip.insert(border_clip.end(), groups[g].output.begin(), groups[g].output.end());
         continue;
       }
-      // Wholly inside or outside the walkable region (its grown box meets no
-      // outline edge): one vertex tells which, by crossing parity.
-      if (groups[g].inside < 0) {
-        const Paths& first = obstacles(members(g).front());
-        const IntPoint& v =
-            std::find_if(first.begin(), first.end(), [](const Path& path) { return !path.empty(); })->front();
-        int inside = 0;
-        for (const Path& ring : walkable_) inside ^= ClipperLib::PointInPolygon(v, ring) != 0 ? 1 : 0;
-        groups[g].inside = static_cast<std::int8_t>(inside);
-      }
-      if (groups[g].inside) append(groups[g].output, false);
+      if (groups[g].inside < 0)
+        groups[g].inside = inside_walkable(*inputs[formed.members(g).front()].paths, walkable_);
     }
     // Groups come in x order of their first obstacle; the difference's key
     // is the set of border groups, in hash order.
@@ -533,7 +755,8 @@ std::vector<std::vector<IPoint>>& PolygonUnion::rings(std::span<const Obstacle> 
     bool same_border = sorted_hashes == border_hashes_ && sorted_inputs.size() == border_inputs_.size();
     for (std::size_t i = 0; same_border && i < sorted_inputs.size(); ++i)
       same_border = same_paths(sorted_inputs[i], border_inputs_[i]);
-    if (!same_border || !border_valid_) {
+    border_kept = same_border && border_valid_;
+    if (!border_kept) {
       ClipperLib::Clipper c;
       c.StrictlySimple(true);
       c.AddPaths(walkable_, ClipperLib::ptSubject, true);
@@ -544,19 +767,13 @@ std::vector<std::vector<IPoint>>& PolygonUnion::rings(std::span<const Obstacle> 
       border_inputs_ = std::move(sorted_inputs);
       border_valid_ = true;
     }
-    // Free-region rings have the free side on the left: reversed, the blocked side is.
-    append(border_output_, true);
   }
-  // Kept in hash order: sorted as indices, then moved (a group holds two path lists).
-  std::vector<std::uint32_t> by_hash(groups.size());
-  std::iota(by_hash.begin(), by_hash.end(), 0u);
-  std::sort(by_hash.begin(), by_hash.end(),
-            [&](std::uint32_t a, std::uint32_t b) { return groups[a].hash < groups[b].hash; });
-  previous_.clear();
-  previous_.reserve(groups.size());
-  for (std::uint32_t g : by_hash) previous_.push_back(std::move(groups[g]));
-  out.resize(used);
-  return out;
+  previous_ = std::move(groups);
+  write_rings(outline != nullptr, kept, border_kept);
+
+  // 4. What the next call's shortcut starts from.
+  remember_inputs(inputs, std::move(boxes), std::move(group_of));
+  return out_;
 }
 
 }  // namespace navcore::detail

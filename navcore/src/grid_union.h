@@ -125,7 +125,12 @@ bool paths_box(const ClipperLib::Paths& paths, ClipBox* box);
 /// difference are kept and reused where their inputs are the same again (a
 /// group's input is its obstacles sorted by content), so an edit unions only
 /// the groups it touches, and the outline again only when it touches the
-/// groups at the outline.
+/// groups at the outline. When the obstacles carry keys and revisions (the
+/// world's slots), a call that follows a few edits does not even form the
+/// groups again: it finds the changed obstacles by revision, forms again
+/// only the groups they leave or may join, and says which output rings are
+/// the last output's (previous_positions), so that the free space need not
+/// compare them.
 class PolygonUnion {
  public:
   /// One obstacle as the union reads it: its paths (not copied; they must
@@ -134,6 +139,11 @@ class PolygonUnion {
     const ClipperLib::Paths* paths;
     std::uint64_t hash;
     const ClipBox* box = nullptr;  // paths_box of the paths, when the caller keeps it (null: found here)
+    // Optional, for the shortcut between calls (update_groups): `key`
+    // orders the obstacles (strictly increasing along the list) and names
+    // one from call to call; `revision` changes whenever its paths do, and
+    // is never reused for other paths. 0 (unknown): every call starts over.
+    std::uint64_t key = 0, revision = 0;
   };
   /// The free region's boundary rings (blocked on the left). `delta`: the
   /// inflation in fixed-point units (0: none), `chord_tolerance` its arc
@@ -143,14 +153,50 @@ class PolygonUnion {
   std::vector<std::vector<IPoint>>& rings(std::span<const Obstacle> obstacles, double delta,
                                           double chord_tolerance, const ClipperLib::Path* outline);
 
+  /// Per ring of the last call's output: its position in the output of the
+  /// call before (same content, as given out), or kNoIndex when it is new.
+  std::span<const std::uint32_t> previous_positions() const { return previous_position_; }
+  /// Numbers the calls' outputs: the last call's, and the one before it.
+  std::uint64_t serial() const { return serial_; }
+  std::uint64_t previous_serial() const { return previous_serial_; }
+  /// Whether the last call took the shortcut (update_groups).
+  bool updated_in_place() const { return updated_in_place_; }
+
  private:
   struct Group {
     std::uint64_t hash = 0;
     ClipperLib::Paths input;   // the obstacles' paths, sorted by content
     ClipperLib::Paths output;  // unioned, inflated
     std::int8_t inside = -1;   // off the outline's edges: inside the walkable region (-1: not asked)
+    bool at_border = false;    // its grown box meets an outline edge's box: in the difference
+    ClipBox box{};             // the union of its members' grown boxes
+    std::uint32_t members = 0;
+    std::uint32_t first_ring = 0, ring_count = 0;  // its rings' positions in the last output
   };
-  std::vector<Group> previous_;  // sorted by hash
+  // The shortcut when few obstacles changed since the last call (by key and
+  // revision): only the groups they touch are formed and unioned again, the
+  // others are kept as they are. False (nothing changed) when it does not
+  // apply: no usable last call, too many changes, or a change at the outline.
+  bool update_groups(std::span<const Obstacle> inputs, const ClipperLib::Path* outline);
+  // Writes the groups' rings (and the border difference's) into out_, with
+  // their positions; kept[g]: group g's rings are those of the last output.
+  std::size_t write_rings(bool has_outline, std::span<const std::uint8_t> kept, bool border_kept);
+  // Keeps the inputs' keys, revisions, grown boxes and groups for the next
+  // call (when every input has a key and a revision, in key order).
+  void remember_inputs(std::span<const Obstacle> inputs, std::vector<ClipBox> boxes,
+                       std::vector<std::uint32_t> group_of);
+
+  std::vector<Group> previous_;  // the last call's groups, in the order of its output
+  // The last call's inputs, when each had a key and a revision (last_valid_).
+  bool last_valid_ = false;
+  std::vector<std::uint64_t> last_keys_, last_revisions_;
+  std::vector<ClipBox> last_boxes_;           // grown
+  std::vector<std::uint32_t> last_group_of_;  // into previous_ (kNoIndex: no points)
+  std::vector<ClipBox> edge_boxes_;           // the walkable outline's edges
+  std::uint32_t border_first_ = 0, border_count_ = 0;
+  std::uint64_t serial_ = 0, previous_serial_ = 0;
+  std::vector<std::uint32_t> previous_position_;
+  bool updated_in_place_ = false;
   double delta_ = -1.0, tolerance_ = -1.0;
   bool has_outline_ = false;
   ClipperLib::Path outline_;

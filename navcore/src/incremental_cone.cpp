@@ -383,6 +383,9 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
                  region.cone_without_candidates(L, static_cast<int>(cone)));
       });
     };
+    // (Local copies: the loop's stores through `row` would otherwise make the
+    // compiler reload the vectors' data pointers at every cone.)
+    const std::int32_t* const new_of_old = new_node_of_old.data();
     for (std::size_t u = t; u < n; u += stride) {
       const std::uint32_t loc = impl->node_location[u];
       const std::int32_t u0 = old_node_of_new[u];
@@ -422,8 +425,13 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
         std::size_t c = 0;
         for (; c < m; ++c) {
           const std::uint32_t w0 = old_row[c];
-          if (w0 != kNoConeNeighbor && new_node_of_old[w0] < 0) break;
-          row[c] = w0 == kNoConeNeighbor ? kNoConeNeighbor : static_cast<std::uint32_t>(new_node_of_old[w0]);
+          if (w0 == kNoConeNeighbor) {
+            row[c] = kNoConeNeighbor;
+            continue;
+          }
+          const std::int32_t w1 = new_of_old[w0];
+          if (w1 < 0) break;
+          row[c] = static_cast<std::uint32_t>(w1);
         }
         if (c == m) {
           impl->cone_reach2[u] = reach0;  // the old choices

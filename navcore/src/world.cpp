@@ -35,6 +35,7 @@ struct Slot {
   std::uint32_t generation = 1;
   bool alive = false;
   std::uint64_t sequence = 0;  // insertion order
+  std::uint64_t revision = 0;  // new with every shape, never reused (the polygon union's shortcut)
 };
 
 // Signed area (twice) of a fixed-point ring, in doubles relative to its first
@@ -123,7 +124,7 @@ struct NavWorld::Impl {
   WorldDef def;
   std::vector<Slot> slots;
   std::vector<std::uint32_t> free_slots;
-  std::uint64_t next_sequence = 1;
+  std::uint64_t next_sequence = 1, next_revision = 1;
   std::optional<Ring> boundary;
   std::optional<GridMap> grid;
   std::vector<Vec2> waypoints;
@@ -170,8 +171,9 @@ struct NavWorld::Impl {
     return &s;
   }
   // The slot's shape and its paths, together.
-  void set_shape(Slot& s, ObstacleDef shape) const {
+  void set_shape(Slot& s, ObstacleDef shape) {
     s.def = std::move(shape);
+    s.revision = next_revision++;
     s.paths = obstacle_paths(s.def, def.circle_tolerance);
     s.paths_hash = detail::paths_hash(s.paths);
     s.has_points = detail::paths_box(s.paths, &s.paths_box);
@@ -289,16 +291,20 @@ std::shared_ptr<const detail::FreeSpace> NavWorld::Impl::free_space(double radiu
       unions = polygon_unions.back().second.get();
     }
     std::vector<detail::PolygonUnion::Obstacle> obstacles;
-    for (const auto& s : slots) {
-      if (s.alive) obstacles.push_back({&s.paths, s.paths_hash, s.has_points ? &s.paths_box : nullptr});
+    for (std::size_t i = 0; i < slots.size(); ++i) {
+      const Slot& s = slots[i];
+      if (s.alive)
+        obstacles.push_back({&s.paths, s.paths_hash, s.has_points ? &s.paths_box : nullptr, i, s.revision});
     }
     std::optional<ClipperLib::Path> outline;
     if (boundary) {
       outline = to_path(*boundary);
       make_positive(*outline);
     }
-    fs->build_reusing(unions->rings(obstacles, delta, chord_tolerance, outline ? &*outline : nullptr),
-                      outline.has_value(), previous, &change);
+    auto& rings = unions->rings(obstacles, delta, chord_tolerance, outline ? &*outline : nullptr);
+    const detail::RingOrigins origins{unions->serial(), unions->previous_serial(),
+                                      unions->previous_positions()};
+    fs->build_reusing(rings, outline.has_value(), previous, &change, &origins);
   } else {
     // Union of every obstacle interior, in fixed point (Clipper, exact integer
     // topology, intersections rounded to the grid), then inflation by the

@@ -413,5 +413,158 @@ TEST(PolygonUnion, EqualsOneUnionOfEverything) {
   }
 }
 
+// Edit runs through one PolygonUnion, with keys and revisions as the world
+// gives them (so most calls take the shortcut between calls), against a
+// fresh union of the same obstacles at every step. A ring said to be at a
+// position of the last output is that ring there, and the free space patched
+// with these origins equals one built from scratch.
+TEST(PolygonUnion, EditRunsEqualFreshUnions) {
+  std::mt19937 rng(77);
+  const double scale = kFixedPointScale;
+  const auto u = static_cast<ClipperLib::cInt>(scale);
+  const ClipperLib::Path outline{{0, 0}, {30 * u, 0}, {30 * u, 30 * u}, {0, 30 * u}};
+  auto random_obstacle = [&]() -> ClipperLib::Paths {
+    // Lattice boxes and triangles: overlapping, touching, at the outline.
+    const auto x = static_cast<ClipperLib::cInt>(rng() % 34) - 2,
+               y = static_cast<ClipperLib::cInt>(rng() % 34) - 2;
+    const auto w = 1 + static_cast<ClipperLib::cInt>(rng() % 3),
+               h = 1 + static_cast<ClipperLib::cInt>(rng() % 3);
+    if (rng() % 3 == 0) return {{{x * u, y * u}, {(x + w) * u, y * u}, {x * u, (y + h) * u}}};
+    return {{{x * u, y * u}, {(x + w) * u, y * u}, {(x + w) * u, (y + h) * u}, {x * u, (y + h) * u}}};
+  };
+  auto ring_set = [](const std::vector<std::vector<IPoint>>& rings) {
+    std::multiset<std::vector<std::pair<detail::i64, detail::i64>>> out;
+    for (const auto& r : rings) {
+      std::vector<std::pair<detail::i64, detail::i64>> v;
+      for (const IPoint& p : r) v.emplace_back(p.x, p.y);
+      std::rotate(v.begin(), std::min_element(v.begin(), v.end()), v.end());
+      out.insert(v);
+    }
+    return out;
+  };
+  struct Slot {
+    ClipperLib::Paths paths;
+    std::uint64_t hash = 0, revision = 0;
+    bool alive = false;
+  };
+  int steps = 0, shortcuts = 0, kept_rings = 0, patched = 0;
+  for (int scene = 0; scene < 8; ++scene) {
+    const bool bounded = scene % 2 == 0;
+    const double delta = scene % 4 < 2 ? 0.0 : 0.3 * scale + 2.0;
+    const double tolerance = 0.01 * scale / 2.5;
+    std::vector<Slot> slots(60);  // never resized: the union reads the paths where they are
+    std::uint64_t next_revision = 1;
+    auto set = [&](Slot& s, ClipperLib::Paths paths) {
+      s.paths = std::move(paths);
+      s.hash = detail::paths_hash(s.paths);
+      s.revision = next_revision++;
+      s.alive = true;
+    };
+    for (int k = 0; k < 30; ++k) set(slots[static_cast<std::size_t>(k) * 2], random_obstacle());
+    detail::PolygonUnion grouped;
+    std::shared_ptr<FreeSpace> space;
+    std::vector<std::vector<IPoint>> last_output;
+    for (int step = 0; step < 60; ++step) {
+      // One or two edits; now and then more than the shortcut takes.
+      const int edits = step == 0 ? 0 : step % 10 == 9 ? 12 : 1 + static_cast<int>(rng() % 2);
+      for (int e = 0; e < edits; ++e) {
+        Slot& s = slots[rng() % slots.size()];
+        const auto what = rng() % 3;
+        if (!s.alive || what == 0) {
+          set(s, random_obstacle());  // added, or moved anywhere
+        } else if (what == 1) {
+          s.alive = false;
+        } else {
+          ClipperLib::Paths moved = s.paths;  // moved by a unit: groups merge and split
+          for (auto& path : moved) {
+            for (auto& q : path) q.X += u;
+          }
+          set(s, std::move(moved));
+        }
+      }
+      std::vector<detail::PolygonUnion::Obstacle> inputs;
+      for (std::size_t i = 0; i < slots.size(); ++i) {
+        if (slots[i].alive) inputs.push_back({&slots[i].paths, slots[i].hash, nullptr, i, slots[i].revision});
+      }
+      const std::string where = "scene " + std::to_string(scene) + " step " + std::to_string(step);
+      auto& rings = grouped.rings(inputs, delta, tolerance, bounded ? &outline : nullptr);
+      ++steps;
+      shortcuts += grouped.updated_in_place() ? 1 : 0;
+      detail::PolygonUnion fresh;
+      const std::vector<std::vector<IPoint>> fresh_rings =
+          fresh.rings(inputs, delta, tolerance, bounded ? &outline : nullptr);
+      ASSERT_EQ(ring_set(rings), ring_set(fresh_rings)) << where;
+      const auto positions = grouped.previous_positions();
+      ASSERT_EQ(positions.size(), rings.size()) << where;
+      for (std::size_t r = 0; r < rings.size(); ++r) {
+        if (positions[r] == kNoIndex) continue;
+        ASSERT_LT(positions[r], last_output.size()) << where;
+        EXPECT_TRUE(rings[r] == last_output[positions[r]]) << where << " ring " << r;
+        ++kept_rings;
+      }
+      last_output = rings;  // (the free space below simplifies them in place)
+      auto next = std::make_shared<FreeSpace>();
+      const detail::RingOrigins origins{grouped.serial(), grouped.previous_serial(), positions};
+      next->build_reusing(rings, bounded, space.get(), nullptr, &origins);
+      patched += next->patched() ? 1 : 0;
+      FreeSpace built;
+      built.build(fresh_rings, bounded);
+      expect_same_space(*next, built, where);
+      space = next;
+    }
+  }
+  // The shortcut and the origins were used (else the runs prove little).
+  EXPECT_GT(shortcuts, steps / 2);
+  EXPECT_GT(kept_rings, 20 * steps);
+  EXPECT_GT(patched, steps / 2);
+}
+
+// Ring origins count positions in the maker's output, rings that simplify to
+// nothing included: a position maps to the ring the old space made of it,
+// through a patch and through a patch that gave up and built.
+TEST(SpacePatch, RingOriginsCountRingsThatSimplifiedToNothing) {
+  const detail::i64 u = 1000;
+  auto square = [&](detail::i64 x, detail::i64 y, detail::i64 side) {
+    return std::vector<IPoint>{
+        {x * u, y * u}, {(x + side) * u, y * u}, {(x + side) * u, (y + side) * u}, {x * u, (y + side) * u}};
+  };
+  auto collinear = [&](detail::i64 y) { return std::vector<IPoint>{{0, y * u}, {u, y * u}, {2 * u, y * u}}; };
+  // Many vertices: a change of more than a quarter, so the patch builds.
+  std::vector<IPoint> many;
+  for (int i = 0; i < 120; ++i) {
+    const double a = 2.0 * 3.141592653589793 * i / 120.0;
+    many.push_back({static_cast<detail::i64>(std::llround((80.0 + 6.0 * std::cos(a)) * u)),
+                    static_cast<detail::i64>(std::llround((40.0 + 6.0 * std::sin(a)) * u))});
+  }
+  const std::vector<IPoint> a = square(10, 10, 4), b = square(30, 10, 4), d = square(50, 30, 3);
+  auto step = [&](std::vector<std::vector<IPoint>> rings, std::vector<std::uint32_t> positions,
+                  std::uint64_t serial, const FreeSpace* previous, const std::string& where) {
+    auto fs = std::make_shared<FreeSpace>();
+    const detail::RingOrigins origins{serial, serial - 1, positions};
+    std::vector<std::vector<IPoint>> given = rings;
+    fs->build_reusing(given, false, previous, nullptr, &origins);
+    FreeSpace built;
+    built.build(rings, false);
+    expect_same_space(*fs, built, where);
+    return fs;
+  };
+  const std::uint32_t none = kNoIndex;
+  const auto s0 = step({collinear(0), a, b}, {none, none, none}, 1001, nullptr, "first");
+  // b and a swap places behind a new ring that simplifies to nothing; the
+  // big new ring makes the patch give up.
+  const auto s1 = step({collinear(1), b, a, many}, {none, 2, 1, none}, 1002, s0.get(), "second");
+  EXPECT_FALSE(s1->patched());
+  // a (position 2 above), the empty ring (0) and the big ring (3) are kept,
+  // b goes, d comes.
+  const auto s2 = step({a, collinear(1), many, d}, {2, 0, 3, none}, 1003, s1.get(), "third");
+  EXPECT_TRUE(s2->patched());
+  const auto s3 = step({d, collinear(2), a, many}, {3, none, 0, 2}, 1004, s2.get(), "fourth");
+  EXPECT_TRUE(s3->patched());
+  // Made from another output than the one before (s2, not s3): the
+  // positions say nothing about it.
+  const auto s4 = step({a, many, b}, {2, 3, none}, 1005, s2.get(), "fifth");
+  EXPECT_TRUE(s4->patched());
+}
+
 }  // namespace
 }  // namespace navcore
