@@ -105,7 +105,13 @@ class ConeFrame {
 
  private:
   std::size_t idx(long k) const {
-    return static_cast<std::size_t>(((k % (4L * cones_)) + 4L * cones_) % (4L * cones_));
+    // The accessors ask within one period of [0, 4M) (cone indices in
+    // [0, M)): a subtraction or an addition, not two divisions.
+    const long period = 4L * cones_;
+    if (k >= period) k -= period;
+    if (k < 0) k += period;
+    if (k >= 0 && k < period) return static_cast<std::size_t>(k);
+    return static_cast<std::size_t>(((k % period) + period) % period);
   }
   int cones_;
   std::vector<ConeDirection> dir_;

@@ -189,8 +189,12 @@ void copy_kept_rows(const Roadmap::Impl& old, const std::vector<std::int32_t>& n
       ++end;
     const std::uint32_t ob = old.offsets[first0], oe = old.offsets[first0 + (end - u)];
     const std::uint32_t b = impl->offsets[u];
-    for (std::uint32_t k = ob; k < oe; ++k)
-      impl->targets[b + (k - ob)] = static_cast<std::uint32_t>(new_node_of_old[old.targets[k]]);
+    // (Through local pointers: the stores would otherwise make the compiler
+    // reload the vectors' data pointers at every entry.)
+    const std::int32_t* const remap = new_node_of_old.data();
+    const std::uint32_t* const from = old.targets.data() + ob;
+    std::uint32_t* const to = impl->targets.data() + b;
+    for (std::uint32_t k = 0; k < oe - ob; ++k) to[k] = static_cast<std::uint32_t>(remap[from[k]]);
     std::copy(old.lengths.begin() + ob, old.lengths.begin() + oe, impl->lengths.begin() + b);
     if (sides) {
       std::copy(old.depart_side.begin() + ob, old.depart_side.begin() + oe, impl->depart_side.begin() + b);
@@ -217,6 +221,10 @@ std::size_t roadmap_memory_bytes(const Roadmap::Impl& impl) {
 
 BoxSight::BoxSight(const FreeSpace& fs0, const FreeSpace& fs1, const std::vector<ChangeBox>& boxes,
                    std::size_t max_steps) {
+  if (max_steps == 0) {
+    blind_ = gave_up_ = true;
+    return;
+  }
   auto seeing = [&](const FreeSpace& fs, const ChangeBox& box) {
     std::vector<std::uint8_t> sees(fs.locations().size(), 0);
     if (fs.mesh() == nullptr ||

@@ -72,7 +72,7 @@ class BoxSight {
   /// May the location loc1 of the new space, which was location loc0 of the
   /// old one (kNoIndex for a new location), see box b in either space?
   bool may_see(std::size_t b, std::uint32_t loc1, std::uint32_t loc0) const {
-    return now_[b][loc1] || (loc0 != kNoIndex && !before_.empty() && before_[b][loc0]);
+    return blind_ || now_[b][loc1] || (loc0 != kNoIndex && !before_.empty() && before_[b][loc0]);
   }
   /// Whether the search gave up for some box (every location may see it).
   bool gave_up() const { return gave_up_; }
@@ -80,20 +80,22 @@ class BoxSight {
  private:
   std::vector<std::vector<std::uint8_t>> now_, before_;
   bool gave_up_ = false;
+  bool blind_ = false;  // no search (a budget of 0): every location may see every box
 };
 
 /// The step budget of an update's BoxSight over `nodes` nodes, after
 /// `misses` updates in a row whose search gave up. The search pays where a
 /// change is seen from few places (closed maps); in an open scene it runs
 /// out of steps whatever the box, and that search is wasted. So after a
-/// miss, seven updates search with a small budget only (a box in a closed
-/// pocket is still bounded, cheaply) and the eighth with the full one: an
-/// open scene pays about a quarter of a full search per update, and one
-/// whose changes are seen from few places again finds out within eight
-/// updates. Only the cost depends on it, never the roadmap.
+/// miss, seven updates do not search (0) and the eighth searches with the
+/// full budget: an open scene pays an eighth of a full search per update,
+/// and one whose changes are seen from few places again finds out within
+/// eight updates. (A smaller budget in between does not pay: on the Moving
+/// AI maps the searches that end take 190 to 900 steps.) Only the cost
+/// depends on it, never the roadmap.
 inline std::size_t box_sight_budget(std::uint32_t misses, std::size_t nodes) {
   const std::size_t full = std::max<std::size_t>(1024, nodes / 16);
-  return misses % 8 == 0 ? full : 128;
+  return misses % 8 == 0 ? full : 0;
 }
 
 /// What differs between an old and a new free space: the locations matched

@@ -422,18 +422,17 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
                      });
       }
       if (!sees_a_box) {
-        std::size_t c = 0;
-        for (; c < m; ++c) {
+        // Without branches per cone (an empty cone reads entry 0, unused):
+        // the row is rewritten below if a choice is gone.
+        bool all_kept = true;
+        for (std::size_t c = 0; c < m; ++c) {
           const std::uint32_t w0 = old_row[c];
-          if (w0 == kNoConeNeighbor) {
-            row[c] = kNoConeNeighbor;
-            continue;
-          }
-          const std::int32_t w1 = new_of_old[w0];
-          if (w1 < 0) break;
-          row[c] = static_cast<std::uint32_t>(w1);
+          const bool empty = w0 == kNoConeNeighbor;
+          const std::int32_t w1 = new_of_old[empty ? 0 : w0];
+          row[c] = empty ? kNoConeNeighbor : static_cast<std::uint32_t>(w1);
+          all_kept &= empty || w1 >= 0;
         }
-        if (c == m) {
+        if (all_kept) {
           impl->cone_reach2[u] = reach0;  // the old choices
           continue;
         }

@@ -636,19 +636,35 @@ TEST(Incremental, ConeEmptySliversFilledFarAwayEqualRebuilds) {
   }
 }
 
-// The box-sight budget: after an update whose search gave up, seven small
-// probes, then the full budget again.
+// The box-sight budget: after an update whose search gave up, seven updates
+// without a search, then the full budget again.
 TEST(Incremental, BoxSightBudgetBacksOffAfterAMissAndRetries) {
   EXPECT_EQ(box_sight_budget(0, 100), 1024u);
   EXPECT_EQ(box_sight_budget(0, 64000), 4000u);
-  for (std::uint32_t misses = 1; misses < 8; ++misses) EXPECT_EQ(box_sight_budget(misses, 64000), 128u);
+  for (std::uint32_t misses = 1; misses < 8; ++misses) EXPECT_EQ(box_sight_budget(misses, 64000), 0u);
   EXPECT_EQ(box_sight_budget(8, 64000), 4000u);
-  EXPECT_EQ(box_sight_budget(9, 64000), 128u);
+  EXPECT_EQ(box_sight_budget(9, 64000), 0u);
+}
+
+// A budget of 0 does not search: every location may see every box, and it
+// counts as a miss.
+TEST(Incremental, BoxSightWithoutBudgetSeesEverything) {
+  ::Setup setup;
+  setup.boundary = true;
+  NavWorld world;
+  apply_setup(world, setup, std::nullopt);
+  std::shared_ptr<const Roadmap> rm;
+  ASSERT_TRUE(world.roadmap(RoadmapOptions{}, &rm).is_ok());
+  const detail::FreeSpace& fs = *rm->impl().space;
+  const std::vector<detail::ChangeBox> boxes{{0, 0, 10, 10}};
+  const detail::BoxSight blind(fs, fs, boxes, 0);
+  EXPECT_TRUE(blind.gave_up());
+  for (std::uint32_t l = 0; l < fs.locations().size(); ++l) EXPECT_TRUE(blind.may_see(0, l, l));
 }
 
 // An open scene: small crates scattered in a walled field, each seen
 // from most of the others. The box-sight searches give up, the roadmap
-// counts the misses, and the cheap probes that follow keep every update
+// counts the misses, and the updates without a search that follow stay
 // equal to a rebuild (visibility and Θ).
 TEST(Incremental, OpenSceneUpdatesAfterBoxSightMissesEqualRebuilds) {
   for (const char* graph : {"visibility", "theta:12"}) {
