@@ -322,6 +322,10 @@ void carry_nodes(const Roadmap::Impl& old, const FreeSpace& fs1, const FreeSpace
   impl->options = old.options;
   impl->world_version = world_version;
   impl->location_node.assign(locs1.size(), -1);
+  const std::size_t expected = old.node_location.size() + 64;  // an edit adds a few nodes
+  impl->node_location.reserve(expected);
+  impl->node_point.reserve(expected);
+  impl->node_world.reserve(expected);
   for (std::uint32_t j = 0; j < locs1.size(); ++j) {
     if (locs1[j].hull != HullKind::convex) continue;
     impl->location_node[j] = static_cast<std::int32_t>(impl->node_location.size());

@@ -152,17 +152,23 @@ double repair_landmarks(const Roadmap::Impl& old, Roadmap::Impl& rm) {
   table->nodes = before.nodes;
   table->repairs = before.repairs + 1;
   resize_from_pool(table->distance, n * m);
-  std::fill(table->distance.begin(), table->distance.end(), inf);
   // Nodes are in location order, which is point order: match by merging.
-  for (std::size_t i = 0, j = 0; i < old.node_point.size() && j < n;) {
-    if (old.node_point[i] < rm.node_point[j]) {
+  // Matched nodes come in long runs (an edit renumbers by a shift), each
+  // copied in one block; a new node starts unbounded.
+  const std::size_t n0 = old.node_point.size();
+  std::size_t i = 0, j = 0;
+  while (j < n) {
+    if (i < n0 && old.node_point[i] < rm.node_point[j]) {
       ++i;
-    } else if (rm.node_point[j] < old.node_point[i]) {
+    } else if (i == n0 || rm.node_point[j] < old.node_point[i]) {
+      std::fill_n(&table->distance[j * m], m, inf);
       ++j;
     } else {
-      std::copy_n(&before.distance[i * m], m, &table->distance[j * m]);
-      ++i;
-      ++j;
+      std::size_t run = 1;
+      while (i + run < n0 && j + run < n && old.node_point[i + run] == rm.node_point[j + run]) ++run;
+      std::copy_n(&before.distance[i * m], run * m, &table->distance[j * m]);
+      i += run;
+      j += run;
     }
   }
   // Lower every potential to min(P(w), P(u) + |uw|) until no edge is
