@@ -189,6 +189,13 @@ class ConeChooser {
     const auto it = std::upper_bound(boundary_angle_.begin(), boundary_angle_.end(), a);
     const int m = frame_.cones();
     const int guess = std::max(0, static_cast<int>(it - boundary_angle_.begin()) - 1);
+    // The pseudo-angle is monotone in the angle, and a and the boundaries'
+    // pseudo-angles are within about 1e-15 of the true values: a direction
+    // farther than 1e-9 from both boundaries of the guessed cone is inside it
+    // (the exact tests below decide the ones near a boundary).
+    const double lo = boundary_angle_[static_cast<std::size_t>(guess)];
+    const double hi = guess + 1 < m ? boundary_angle_[static_cast<std::size_t>(guess) + 1] : 4.0;
+    if (a - lo > 1e-9 && hi - a > 1e-9) return guess;
     for (int delta : {0, -1, 1}) {
       const int i = (guess + delta + m) % m;
       if (frame_.in_cone(i, d.x, d.y)) return i;

@@ -186,4 +186,37 @@ TEST(ConeRoadmap, ErrorsNameTheGraph) {
   EXPECT_NE(st.message.find("theta:1"), std::string::npos) << st.message;
 }
 
+// The chooser's cone of a direction (a pseudo-angle guess, confirmed
+// exactly only near a boundary) is the frame's exact cone: on random
+// directions of every size and on directions a unit or so off each
+// boundary ray, for cone counts with and without exact boundaries.
+TEST(ConeChooser, ConeIndexIsTheExactCone) {
+  std::mt19937_64 rng(12);
+  const detail::FreeSpace empty;
+  for (int m : {4, 6, 7, 8, 12, 16, 30}) {
+    const detail::ConeFrame frame(m);
+    const detail::ConeChooser chooser(empty, {}, frame, GraphKind::theta);
+    auto check = [&](detail::i64 x, detail::i64 y) {
+      if (x == 0 && y == 0) return;
+      ASSERT_EQ(chooser.cone_index({x, y}), frame.cone_of(x, y)) << "m " << m << " d " << x << " " << y;
+    };
+    for (int k = 0; k < 20000; ++k) {
+      const int bits = 1 + static_cast<int>(rng() % 40);
+      const auto range = detail::i64{1} << bits;
+      check(static_cast<detail::i64>(rng() % (2 * range)) - range,
+            static_cast<detail::i64>(rng() % (2 * range)) - range);
+    }
+    for (int i = 0; i < m; ++i) {
+      const double a = 2.0 * 3.141592653589793 * i / m;
+      for (double r : {1e3, 1e6, 1e9, 1e12}) {
+        const auto x = static_cast<detail::i64>(std::llround(r * std::cos(a)));
+        const auto y = static_cast<detail::i64>(std::llround(r * std::sin(a)));
+        for (detail::i64 dx = -2; dx <= 2; ++dx) {
+          for (detail::i64 dy = -2; dy <= 2; ++dy) check(x + dx, y + dy);
+        }
+      }
+    }
+  }
+}
+
 }  // namespace
