@@ -215,8 +215,12 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
   if (4 * changed_vertices > total_vertices + 64) return false;
   const std::vector<ChangeBox> boxes = merge_overlapping_boxes(std::move(ring_boxes));
   const bool any_change = !boxes.empty();
+  // (Most points lie outside the boxes' hull: one test rejects them.)
+  ChangeBox hull = any_change ? boxes[0] : ChangeBox{0, 0, -1, -1};
+  for (const ChangeBox& b : boxes) hull.add(b);
   auto in_boxes = [&](IPoint p) {
-    return std::any_of(boxes.begin(), boxes.end(), [&](const ChangeBox& b) { return b.contains(p); });
+    return hull.contains(p) &&
+           std::any_of(boxes.begin(), boxes.end(), [&](const ChangeBox& b) { return b.contains(p); });
   };
   auto touches_boxes = [&](IPoint a, IPoint b) {
     return std::any_of(boxes.begin(), boxes.end(),
@@ -329,15 +333,12 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
   std::vector<std::uint32_t> new_loc_of_old(L0.size(), kNoIndex);
   std::vector<std::uint32_t> old_loc_of_new;
   old_loc_of_new.reserve(L0.size() + box_points.size());
-  locations_.clear();
-  locations_.reserve(L0.size() + box_points.size());
-  auto push_location = [&](IPoint p) {
-    Location L;
-    L.p = p;
-    locations_.push_back(L);
-  };
+  // (Sized for the most there can be, written in place, trimmed after.)
+  locations_.assign(L0.size() + box_points.size(), Location{});
+  std::size_t location_count = 0;
+  auto push_location = [&](IPoint p) { locations_[location_count++].p = p; };
   for (std::size_t i = 0, j = 0; i < L0.size() || j < box_points.size();) {
-    const auto next = static_cast<std::uint32_t>(locations_.size());
+    const auto next = static_cast<std::uint32_t>(location_count);
     if (i < L0.size() && j < box_points.size() && L0[i].p == box_points[j]) {
       new_loc_of_old[i] = next;
       old_loc_of_new.push_back(static_cast<std::uint32_t>(i));
@@ -357,6 +358,7 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
       ++j;
     }
   }
+  locations_.resize(location_count);
   auto loc_at = [&](IPoint p) {
     return static_cast<std::uint32_t>(
         std::lower_bound(locations_.begin(), locations_.end(), p,
