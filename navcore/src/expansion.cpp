@@ -246,12 +246,12 @@ void VisibilityMesh::index_hints(std::span<const Location> locs) {
   hint_nx_ = std::max(1, static_cast<int>(w / hint_cell_) + 1);
   hint_ny_ = std::max(1, static_cast<int>(h / hint_cell_) + 1);
   hint_triangle_.assign(static_cast<std::size_t>(hint_nx_) * static_cast<std::size_t>(hint_ny_), kNoIndex);
+  // (A product, not a division per vertex: any cell near the vertex serves.)
+  const double per_cell = 1.0 / hint_cell_;
   for (std::uint32_t v = 0; v < locs.size(); ++v) {
     if (vertex_offsets_[v] == vertex_offsets_[v + 1]) continue;
-    const int cx =
-        std::min(hint_nx_ - 1, static_cast<int>(static_cast<double>(locs[v].p.x - x0) / hint_cell_));
-    const int cy =
-        std::min(hint_ny_ - 1, static_cast<int>(static_cast<double>(locs[v].p.y - y0) / hint_cell_));
+    const int cx = std::min(hint_nx_ - 1, static_cast<int>(static_cast<double>(locs[v].p.x - x0) * per_cell));
+    const int cy = std::min(hint_ny_ - 1, static_cast<int>(static_cast<double>(locs[v].p.y - y0) * per_cell));
     auto& slot = hint_triangle_[static_cast<std::size_t>(cy) * static_cast<std::size_t>(hint_nx_) +
                                 static_cast<std::size_t>(cx)];
     if (slot == kNoIndex) slot = vertex_triangles_[vertex_offsets_[v]] / 3;
