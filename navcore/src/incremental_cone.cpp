@@ -290,6 +290,27 @@ void compute_cone_reach(const FreeSpace& fs, Roadmap::Impl& impl) {
                                       impl.node_point, factor);
 }
 
+namespace {
+
+// An old choice that is no node any more.
+constexpr std::uint32_t kGone = kNoConeNeighbor - 1;
+
+// Carries a row of cone choices through carry_table (cone count M, or m
+// when M is 0; a fixed count lets the loop unroll). False if a choice is gone.
+template <std::size_t M>
+bool carry_row(const std::uint32_t* old_row, const std::uint32_t* carry, std::uint32_t* row, std::size_t m) {
+  const std::size_t count = M != 0 ? M : m;
+  std::uint32_t gone = 0;
+  for (std::size_t c = 0; c < count; ++c) {
+    const std::uint32_t w1 = carry[old_row[c] + 1];
+    row[c] = w1;
+    gone |= w1 == kGone ? 1u : 0u;
+  }
+  return gone == 0;
+}
+
+}  // namespace
+
 Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeSpace> space,
                            std::uint64_t world_version, unsigned threads, std::unique_ptr<Roadmap::Impl>* out,
                            IncrementalReport* report, const SpaceGrowth& growth) {
@@ -367,6 +388,12 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
     impl->cone_reach2[u] = node_reach2(region, locs1[impl->node_location[u]], choice.data() + u * m, m,
                                        impl->node_point, factor);
   };
+  // A carried choice w0 becomes carry_table[w0 + 1]: entry 0 serves an
+  // empty cone (kNoConeNeighbor + 1 wraps to 0), a gone node is kGone.
+  std::vector<std::uint32_t> carry_table(new_node_of_old.size() + 1);
+  carry_table[0] = kNoConeNeighbor;
+  for (std::size_t w = 0; w < new_node_of_old.size(); ++w)
+    carry_table[w + 1] = new_node_of_old[w] < 0 ? kGone : static_cast<std::uint32_t>(new_node_of_old[w]);
   auto work = [&](unsigned t, unsigned stride) {
     ConeChooser chooser(fs1, impl->location_node, frame, kind);
     VisibilityMesh::Scratch mesh_scratch;
@@ -385,7 +412,7 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
     };
     // (Local copies: the loop's stores through `row` would otherwise make the
     // compiler reload the vectors' data pointers at every cone.)
-    const std::int32_t* const new_of_old = new_node_of_old.data();
+    const std::uint32_t* const carry = carry_table.data();
     for (std::size_t u = t; u < n; u += stride) {
       const std::uint32_t loc = impl->node_location[u];
       const std::int32_t u0 = old_node_of_new[u];
@@ -422,16 +449,12 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
                      });
       }
       if (!sees_a_box) {
-        // Without branches per cone (an empty cone reads entry 0, unused):
-        // the row is rewritten below if a choice is gone.
-        bool all_kept = true;
-        for (std::size_t c = 0; c < m; ++c) {
-          const std::uint32_t w0 = old_row[c];
-          const bool empty = w0 == kNoConeNeighbor;
-          const std::int32_t w1 = new_of_old[empty ? 0 : w0];
-          row[c] = empty ? kNoConeNeighbor : static_cast<std::uint32_t>(w1);
-          all_kept &= empty || w1 >= 0;
-        }
+        // One table load per cone, no branch (carry_table); the row is
+        // rewritten below if a choice is gone.
+        const bool all_kept = m == 12   ? carry_row<12>(old_row, carry, row, m)
+                              : m == 8  ? carry_row<8>(old_row, carry, row, m)
+                              : m == 16 ? carry_row<16>(old_row, carry, row, m)
+                                        : carry_row<0>(old_row, carry, row, m);
         if (all_kept) {
           impl->cone_reach2[u] = reach0;  // the old choices
           continue;
@@ -568,7 +591,6 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
   auto mark = [&](std::uint32_t v) {
     if (v != kNoConeNeighbor) dirty[v] = 1;
   };
-  constexpr std::uint32_t kGone = kNoConeNeighbor - 1;  // an old choice that is no node any more
   for (std::size_t u = 0; u < n; ++u) {
     const std::uint32_t* row = choice.data() + u * m;
     if (how[u] == kNew) {
