@@ -642,14 +642,15 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
     const std::uint32_t* r = choice.data() + static_cast<std::size_t>(v) * m;
     return std::find(r, r + m, u) != r + m;
   };
-  std::vector<std::vector<std::uint32_t>> rows(n);
+  // The dirty rows, flat, in node order (no vector per node).
+  std::vector<std::uint32_t> dirty_entries, row;
   impl->offsets.assign(n + 1, 0);
   for (std::size_t u = 0; u < n; ++u) {
     std::size_t len;
     if (dirty[u]) {
       ++rep.rebuilt_rows;
       impl->rebuilt_rows.push_back(static_cast<std::uint32_t>(u));
-      auto& row = rows[u];
+      row.clear();
       for (std::size_t c = 0; c < m; ++c) {
         if (choice[u * m + c] != kNoConeNeighbor) row.push_back(choice[u * m + c]);
       }
@@ -669,6 +670,7 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
       row.erase(std::unique(row.begin(), row.end()), row.end());
       order_adjacency_row(locs1[impl->node_location[u]], impl->node_point, row);
       len = row.size();
+      dirty_entries.insert(dirty_entries.end(), row.begin(), row.end());
     } else {
       const auto u0 = static_cast<std::size_t>(old_node_of_new[u]);
       len = old.offsets[u0 + 1] - old.offsets[u0];
@@ -678,14 +680,15 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
   const std::size_t entries = impl->offsets[n];
   size_adjacency(impl.get(), entries, false);
   copy_kept_rows(old, new_node_of_old, old_node_of_new, dirty, false, impl.get());
-  for (std::size_t u = 0; u < n; ++u) {
-    if (!dirty[u]) continue;
-    const std::uint32_t b = impl->offsets[u];
-    const auto& row = rows[u];
-    for (std::size_t k = 0; k < row.size(); ++k) {
-      impl->targets[b + k] = row[k];
-      impl->lengths[b + k] = world_distance(impl->node_point[u], impl->node_point[row[k]]);
+  std::size_t at = 0;  // (rebuilt_rows lists the dirty rows in node order)
+  for (const std::uint32_t u : impl->rebuilt_rows) {
+    const std::uint32_t b = impl->offsets[u], len = impl->offsets[u + 1] - b;
+    for (std::uint32_t k = 0; k < len; ++k) {
+      const std::uint32_t v = dirty_entries[at + k];
+      impl->targets[b + k] = v;
+      impl->lengths[b + k] = world_distance(impl->node_point[u], impl->node_point[v]);
     }
+    at += len;
   }
   finish_carried_roadmap(std::move(impl), std::move(space), t0, t_rows, rep, report, out);
   return Status::success();
