@@ -79,7 +79,7 @@ class EdgeGrid {
   /// with its cell layout: old edge i is edge new_of_old[i] now (kNoIndex:
   /// gone), and `fresh` lists the edges that are new. False (nothing done)
   /// when a fresh edge leaves the old grid's extent.
-  bool patch(const EdgeGrid& old, std::span<const IPoint> points, std::span<const BoundaryEdge> edges,
+  bool patch(const EdgeGrid& old, std::span<const Location> locations, std::span<const BoundaryEdge> edges,
              std::span<const std::uint32_t> new_of_old, std::span<const std::uint32_t> fresh);
 
   /// Calls f(edge_index) for every edge registered in a cell the segment ab may

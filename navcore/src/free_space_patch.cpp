@@ -28,16 +28,17 @@
 
 namespace navcore::detail {
 
-bool EdgeGrid::patch(const EdgeGrid& old, std::span<const IPoint> points, std::span<const BoundaryEdge> edges,
-                     std::span<const std::uint32_t> new_of_old, std::span<const std::uint32_t> fresh) {
+bool EdgeGrid::patch(const EdgeGrid& old, std::span<const Location> locations,
+                     std::span<const BoundaryEdge> edges, std::span<const std::uint32_t> new_of_old,
+                     std::span<const std::uint32_t> fresh) {
   if (old.nx_ == 0) return false;
   // A fresh edge must lie where the old grid has cells (its walk drops what
   // lies outside).
   const double max_x = old.cell_ * (old.nx_ - 1), max_y = old.cell_ * (old.ny_ - 1);
   for (std::uint32_t e : fresh) {
     for (std::uint32_t v : {edges[e].a, edges[e].b}) {
-      const double x = static_cast<double>(points[v].x - old.origin_x_);
-      const double y = static_cast<double>(points[v].y - old.origin_y_);
+      const double x = static_cast<double>(locations[v].p.x - old.origin_x_);
+      const double y = static_cast<double>(locations[v].p.y - old.origin_y_);
       if (x < 0 || y < 0 || x > max_x || y > max_y) return false;
     }
   }
@@ -49,10 +50,10 @@ bool EdgeGrid::patch(const EdgeGrid& old, std::span<const IPoint> points, std::s
   ny_ = old.ny_;
   const std::size_t cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
   auto walk = [&](const BoundaryEdge& e, auto&& visit) {
-    for_cells_of_segment(static_cast<double>(points[e.a].x - origin_x_),
-                         static_cast<double>(points[e.a].y - origin_y_),
-                         static_cast<double>(points[e.b].x - origin_x_),
-                         static_cast<double>(points[e.b].y - origin_y_), visit);
+    for_cells_of_segment(static_cast<double>(locations[e.a].p.x - origin_x_),
+                         static_cast<double>(locations[e.a].p.y - origin_y_),
+                         static_cast<double>(locations[e.b].p.x - origin_x_),
+                         static_cast<double>(locations[e.b].p.y - origin_y_), visit);
   };
   offsets_.assign(cells + 1, 0);
   for (std::size_t c = 0; c < cells; ++c) {
@@ -329,6 +330,7 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
   }
 
   // 4. Locations: the old ones outside the box and the new points inside it.
+  patch_removed_.clear();
   const auto L0 = old.locations();
   std::vector<std::uint32_t> new_loc_of_old(L0.size(), kNoIndex);
   std::vector<std::uint32_t> old_loc_of_new;
@@ -350,6 +352,8 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
         new_loc_of_old[i] = next;
         old_loc_of_new.push_back(static_cast<std::uint32_t>(i));
         push_location(L0[i].p);
+      } else {
+        patch_removed_.push_back(static_cast<std::uint32_t>(i));  // gone (in order)
       }
       ++i;
     } else {
@@ -413,10 +417,12 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
   index_incidence();
   wedges_.clear();
   wedges_.reserve(edges_.size());
+  patch_changed_.clear();  // (the locations made again here: new, or with a changed incident edge)
   for (std::uint32_t l = 0; l < locations_.size(); ++l) {
     const std::uint32_t o = old_loc_of_new[l];
     if (o == kNoIndex || dirty[l]) {
       append_wedges(l);
+      patch_changed_.push_back(l);
       continue;
     }
     Location& L = locations_[l];
@@ -452,23 +458,17 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
   mesh_.reset();
 
   // 7. The edge grid, patched in its old layout when the new edges fit in it.
-  std::vector<IPoint> pts(locations_.size());
-  for (std::size_t l = 0; l < locations_.size(); ++l) pts[l] = locations_[l].p;
-  if (!grid_.patch(old.grid_, pts, edges_, new_edge_of_old, fresh)) grid_.build(pts, edges_);
+  if (!grid_.patch(old.grid_, locations_, edges_, new_edge_of_old, fresh)) {
+    std::vector<IPoint> pts(locations_.size());
+    for (std::size_t l = 0; l < locations_.size(); ++l) pts[l] = locations_[l].p;
+    grid_.build(pts, edges_);
+  }
   patched_ = true;
   // What changed, kept with the space (diff_free_spaces reads it) and given
   // to the caller.
   serial_ = next_serial();
   patched_from_ = old.serial_;
   patch_old_of_new_ = std::move(old_loc_of_new);
-  patch_changed_.clear();
-  patch_removed_.clear();
-  for (std::uint32_t l = 0; l < locations_.size(); ++l) {
-    if (dirty[l] || patch_old_of_new_[l] == kNoIndex) patch_changed_.push_back(l);
-  }
-  for (std::uint32_t i = 0; i < new_loc_of_old.size(); ++i) {
-    if (new_loc_of_old[i] == kNoIndex) patch_removed_.push_back(i);
-  }
   if (change) {
     change->valid = true;
     change->new_of_old = std::move(new_loc_of_old);
