@@ -218,7 +218,33 @@ void VisibilityMesh::index_vertices_after_patch(const VisibilityMesh& old, std::
   std::sort(hull_half_edges_.begin() + static_cast<std::ptrdiff_t>(kept), hull_half_edges_.end());
   std::inplace_merge(hull_half_edges_.begin(), hull_half_edges_.begin() + static_cast<std::ptrdiff_t>(kept),
                      hull_half_edges_.end());
-  index_hints(locs);
+  // Point-location hints: the old grid, not made again (a pass over every
+  // vertex), but made again every 32 patches. Any triangle is a correct
+  // start for the walk; a near one makes it short. A cell keeps its
+  // triangle where that id still holds it, or a new triangle of the same
+  // cavity (the first cavity slots get the new triangles, in place). A hole
+  // (a later cavity slot, given a triangle moved from the end) or an id past
+  // the end takes one of the new triangles.
+  const std::size_t Cn = cavity.size();
+  const std::size_t new_triangles = T >= T0 ? Cn + (T - T0) : Cn - (T0 - T);
+  if (old.hint_triangle_.empty() || T == 0 || old.hints_patched_ >= 31) {
+    index_hints(locs);
+    return;
+  }
+  hints_patched_ = old.hints_patched_ + 1;
+  hint_x0_ = old.hint_x0_;
+  hint_y0_ = old.hint_y0_;
+  hint_cell_ = old.hint_cell_;
+  hint_nx_ = old.hint_nx_;
+  hint_ny_ = old.hint_ny_;
+  hint_triangle_ = old.hint_triangle_;
+  const std::uint32_t replacement = Cn > 0 && new_triangles > 0 ? cavity[0] : T0 < T ? T0 : 0;
+  const auto holes = cavity.subspan(std::min(Cn, new_triangles));
+  for (std::uint32_t& t : hint_triangle_) {
+    if (t == kNoIndex) continue;
+    if (t >= T || (t < T0 && in_cavity[t] && std::binary_search(holes.begin(), holes.end(), t)))
+      t = replacement;
+  }
 }
 
 bool VisibilityMesh::vertex_index_is_fresh(std::span<const Location> locs) const {
@@ -230,6 +256,7 @@ bool VisibilityMesh::vertex_index_is_fresh(std::span<const Location> locs) const
 }
 
 void VisibilityMesh::index_hints(std::span<const Location> locs) {
+  hints_patched_ = 0;
   // Hint grid: about four vertices per cell, at most 512 cells a side.
   i64 x0 = locs[0].p.x, x1 = x0, y0 = locs[0].p.y, y1 = y0;
   for (const auto& l : locs) {

@@ -183,6 +183,13 @@ class VisibilityMesh {
   /// Tests: whether the vertex index and the hull's half-edges equal what
   /// index_vertices makes from the triangles.
   bool vertex_index_is_fresh(std::span<const Location> locs) const;
+  /// Tests: whether every point-location hint names a triangle of the mesh,
+  /// and how many patches ago the hints were made from the vertices.
+  bool hints_are_valid() const {
+    return std::all_of(hint_triangle_.begin(), hint_triangle_.end(),
+                       [&](std::uint32_t t) { return t == kNoIndex || t < tri_.triangle_count(); });
+  }
+  std::uint32_t hints_patched() const { return hints_patched_; }
 
  private:
   bool usable_ = false;
@@ -199,6 +206,7 @@ class VisibilityMesh {
   double hint_cell_ = 1.0;
   int hint_nx_ = 0, hint_ny_ = 0;
   std::vector<std::uint32_t> hint_triangle_;
+  std::uint32_t hints_patched_ = 0;  // patches since the hints were last made from the vertices
 };
 
 }  // namespace navcore::detail

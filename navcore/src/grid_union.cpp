@@ -347,9 +347,8 @@ void append_rings(const ClipperLib::Paths& paths, bool reverse, std::vector<std:
   for (const Path& path : paths) {
     if (used == out.size()) out.emplace_back();
     std::vector<IPoint>& ring = out[used++];
-    ring.clear();
-    ring.reserve(path.size());
-    for (const IntPoint& q : path) ring.push_back({q.X, q.Y});
+    ring.resize(path.size());  // (written in place: no capacity check per point)
+    for (std::size_t i = 0; i < path.size(); ++i) ring[i] = {path[i].X, path[i].Y};
     if (reverse) std::reverse(ring.begin(), ring.end());
   }
 }

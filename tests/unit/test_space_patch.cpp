@@ -120,7 +120,8 @@ struct EditCounts {
   int steps = 0;
   int patched_spaces = 0;
   int patched_meshes = 0;
-  int diffs_from_patch = 0;  // steps whose diff came from the patch's record
+  int diffs_from_patch = 0;             // steps whose diff came from the patch's record
+  std::uint32_t most_hint_patches = 0;  // the longest run of patches that carried the hints over
 };
 
 // One edit run in `world` (its grid / boundary set by the caller, applied
@@ -172,6 +173,10 @@ void edit_run(NavWorld& world, const Setup& setup, std::mt19937& rng, double ext
     // A patched mesh's vertex index is the one its triangles give.
     if (patched.mesh()) {
       ASSERT_TRUE(patched.mesh()->vertex_index_is_fresh(patched.locations())) << where;
+      // Its point-location hints, carried over, still name its triangles.
+      ASSERT_TRUE(patched.mesh()->hints_are_valid()) << where;
+      ASSERT_LE(patched.mesh()->hints_patched(), 31u) << where;  // made again every 32 patches
+      run->most_hint_patches = std::max(run->most_hint_patches, patched.mesh()->hints_patched());
     }
     // The diff an update reads from the patch equals the one by points.
     {
@@ -212,6 +217,7 @@ void grid_edit_runs(std::uint32_t seed, int grids, double density, double radius
   EXPECT_GT(run.patched_spaces, run.steps / 2) << run.steps;
   EXPECT_GT(run.patched_meshes, run.steps / 2) << run.steps;
   EXPECT_GT(run.diffs_from_patch, run.steps / 2) << run.steps;
+  EXPECT_GT(run.most_hint_patches, 3u);
   std::printf("%s runs: %d steps, %d spaces and %d meshes patched\n", name.c_str(), run.steps,
               run.patched_spaces, run.patched_meshes);
 }
