@@ -253,25 +253,36 @@ double node_reach2(const RegionTest& region, const Location& L, const std::uint3
 // box's centre angle and an upper bound of its angular half-width
 // (asin x <= x·π/2), widened by a whole cone on each side, so that
 // rounding cannot drop one.
+// A change box as any_cone_towards_box reads it: its centre and half its
+// diagonal, found once per box (not once per node).
+struct BoxShape {
+  double centre_x, centre_y, half_diagonal;
+  explicit BoxShape(const ChangeBox& box)
+      : centre_x(0.5 * (static_cast<double>(box.x0) + static_cast<double>(box.x1))),
+        centre_y(0.5 * (static_cast<double>(box.y0) + static_cast<double>(box.y1))) {
+    const double wx = static_cast<double>(box.x1 - box.x0), wy = static_cast<double>(box.y1 - box.y0);
+    half_diagonal = 0.5 * std::sqrt(wx * wx + wy * wy);
+  }
+};
+
 template <class Matters>
-bool any_cone_towards_box(IPoint q, const ChangeBox& box, std::size_t m, Matters&& matters) {
-  const double cx =
-      0.5 * (static_cast<double>(box.x0) + static_cast<double>(box.x1)) - static_cast<double>(q.x);
-  const double cy =
-      0.5 * (static_cast<double>(box.y0) + static_cast<double>(box.y1)) - static_cast<double>(q.y);
-  const double wx = static_cast<double>(box.x1 - box.x0), wy = static_cast<double>(box.y1 - box.y0);
-  const double half_diagonal = 0.5 * std::sqrt(wx * wx + wy * wy);
+bool any_cone_towards_box(IPoint q, const BoxShape& box, std::size_t m, Matters&& matters) {
+  const double cx = box.centre_x - static_cast<double>(q.x);
+  const double cy = box.centre_y - static_cast<double>(q.y);
   const double centre = std::sqrt(cx * cx + cy * cy);
-  if (!(centre > 2.0 * half_diagonal)) return true;  // near or around the box: the exact tests decide
-  const double cone_width = 2.0 * std::numbers::pi / static_cast<double>(m);
-  const double half_width = 0.5 * std::numbers::pi * half_diagonal / centre;
+  if (!(centre > 2.0 * box.half_diagonal)) return true;  // near or around the box: the exact tests decide
+  const double cones_per_radian = static_cast<double>(m) / (2.0 * std::numbers::pi);
+  const double half_width = 0.5 * std::numbers::pi * box.half_diagonal / centre;  // under π/4
   double angle = approximate_atan2(cy, cx);
   if (angle < 0.0) angle += 2.0 * std::numbers::pi;
-  const auto from = static_cast<long>(std::floor((angle - half_width) / cone_width)) - 1;
-  const auto to = static_cast<long>(std::floor((angle + half_width) / cone_width)) + 1;
+  const auto from = static_cast<long>(std::floor((angle - half_width) * cones_per_radian)) - 1;
+  const auto to = static_cast<long>(std::floor((angle + half_width) * cones_per_radian)) + 1;
   const long mm = static_cast<long>(m);
+  // With the angle in [0, 2π) and the half-width under π/4, from >= -M/8 - 1
+  // and to <= 9M/8 + 1: one wrap at most (no division).
   for (long c = from; c <= to && c - from < mm; ++c) {
-    if (matters(static_cast<std::size_t>(((c % mm) + mm) % mm))) return true;
+    const long i = c < 0 ? c + mm : c >= mm ? c - mm : c;
+    if (matters(static_cast<std::size_t>(i))) return true;
   }
   return false;
 }
@@ -394,6 +405,8 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
   carry_table[0] = kNoConeNeighbor;
   for (std::size_t w = 0; w < new_node_of_old.size(); ++w)
     carry_table[w + 1] = new_node_of_old[w] < 0 ? kGone : static_cast<std::uint32_t>(new_node_of_old[w]);
+  std::vector<BoxShape> box_shapes;
+  for (const ChangeBox& box : boxes) box_shapes.emplace_back(box);
   auto work = [&](unsigned t, unsigned stride) {
     ConeChooser chooser(fs1, impl->location_node, frame, kind);
     VisibilityMesh::Scratch mesh_scratch;
@@ -402,7 +415,7 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
     std::vector<std::uint8_t> mode(m);
     std::vector<ApexView> arcs;
     std::vector<double> cone_reach2(m);  // per cone of the node: the squared reach bound above
-    auto towards_cones_within_reach = [&](const Location& L, const ChangeBox& box, double box_d2) {
+    auto towards_cones_within_reach = [&](const Location& L, const BoxShape& box, double box_d2) {
       return any_cone_towards_box(L.p, box, m, [&](std::size_t cone) {
         if (box_d2 > cone_reach2[cone]) return false;
         // An empty cone no candidate can leave L in has no region beyond it.
@@ -441,7 +454,7 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
         const double box_d2 = box_distance2(L.p, boxes[b]);
         if (box_d2 > reach0) continue;
         sees_a_box = reach0 != kUnbounded || box_d2 == 0.0 ||
-                     any_cone_towards_box(L.p, boxes[b], m, [&](std::size_t c) {
+                     any_cone_towards_box(L.p, box_shapes[b], m, [&](std::size_t c) {
                        const std::uint32_t w0 = old_row[c];
                        if (w0 != kNoConeNeighbor)
                          return box_d2 <= distance2(L.p, old.node_point[w0]) * factor;
@@ -489,7 +502,7 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
         const ChangeBox& box = boxes[b];
         const double box_d2 = box_distance2(L.p, box);
         if (box_d2 > reach2) continue;
-        if (box_d2 > 0.0 && !towards_cones_within_reach(L, box, box_d2)) continue;
+        if (box_d2 > 0.0 && !towards_cones_within_reach(L, box_shapes[b], box_d2)) continue;
         const ApexView view = view_from(L.p, box);
         if (view.holds_apex) {
           std::fill(mode.begin(), mode.end(), kSearch);
