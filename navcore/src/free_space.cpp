@@ -287,6 +287,7 @@ void FreeSpace::build(std::vector<std::vector<IPoint>> rings, bool bounded) {
     for (std::size_t i = 0; i < n; ++i) edges_.push_back({locs[i], locs[(i + 1) % n]});
     ring_edge_offsets_.push_back(static_cast<std::uint32_t>(edges_.size()));
   }
+  set_ring_boxes();
   index_incidence();
   wedges_.clear();
   wedges_.reserve(edges_.size());
@@ -494,6 +495,34 @@ std::uint64_t FreeSpace::next_serial() {
   return next.fetch_add(1, std::memory_order_relaxed);
 }
 
+void FreeSpace::set_ring_boxes() {
+  ring_boxes_.resize(ring_count());
+  for (std::size_t r = 0; r < ring_boxes_.size(); ++r) {
+    const std::uint32_t first = ring_edge_offsets_[r];
+    const IPoint p0 = first < ring_edge_offsets_[r + 1] ? edge_from(first) : IPoint{};
+    RingBox b{p0.x, p0.y, p0.x, p0.y};
+    for (std::uint32_t e = first; e < ring_edge_offsets_[r + 1]; ++e) {
+      const IPoint p = edge_from(e);
+      b = {std::min(b.x0, p.x), std::min(b.y0, p.y), std::max(b.x1, p.x), std::max(b.y1, p.y)};
+    }
+    ring_boxes_[r] = b;
+  }
+}
+
+bool FreeSpace::ring_boxes_are_fresh() const {
+  FreeSpace copy;
+  copy.locations_ = locations_;
+  copy.edges_ = edges_;
+  copy.ring_edge_offsets_ = ring_edge_offsets_;
+  copy.set_ring_boxes();
+  if (copy.ring_boxes_.size() != ring_boxes_.size()) return false;
+  for (std::size_t r = 0; r < ring_boxes_.size(); ++r) {
+    const RingBox &a = ring_boxes_[r], &b = copy.ring_boxes_[r];
+    if (a.x0 != b.x0 || a.y0 != b.y0 || a.x1 != b.x1 || a.y1 != b.y1) return false;
+  }
+  return true;
+}
+
 std::vector<std::vector<IPoint>> FreeSpace::rings() const {
   std::vector<std::vector<IPoint>> out(ring_count());
   for (std::size_t r = 0; r < out.size(); ++r) {
@@ -508,7 +537,8 @@ std::size_t FreeSpace::memory_bytes() const {
       locations_.capacity() * sizeof(Location) + wedges_.capacity() * sizeof(Wedge) +
       edges_.capacity() * sizeof(BoundaryEdge) + incident_offsets_.capacity() * 4 + incident_.capacity() * 4 +
       grid_.memory_bytes() + ring_hash_index_.capacity() * 16 +
-      (ring_edge_offsets_.capacity() + ring_of_input_.capacity()) * 4 + edge_starts_inserted_.capacity() +
+      (ring_edge_offsets_.capacity() + ring_of_input_.capacity()) * 4 +
+      ring_boxes_.capacity() * sizeof(RingBox) + edge_starts_inserted_.capacity() +
       (patch_old_of_new_.capacity() + patch_changed_.capacity() + patch_removed_.capacity()) * 4;
   if (mesh_) bytes += mesh_->memory_bytes();
   return bytes;

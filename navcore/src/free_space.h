@@ -230,6 +230,8 @@ class FreeSpace {
   /// parity over the edge grid: classify's answer without a mesh, and the
   /// brute-force twin of the mesh's answer in the tests.
   bool point_blocked_by_parity(IPoint p) const;
+  /// Tests: whether the kept per-ring boxes are the rings' bounding boxes.
+  bool ring_boxes_are_fresh() const;
 
  private:
   bool edge_blocks_segment(std::uint32_t e, IPoint a, IPoint b) const;
@@ -237,6 +239,7 @@ class FreeSpace {
   void set_hull(Location& L) const;       // from L's wedges
   void index_incidence();                 // incident_offsets_ / incident_ from edges_
   void append_wedges(std::uint32_t loc);  // loc's wedges and hull, from its incident edges
+  void set_ring_boxes();                  // ring_boxes_ from the edges
   bool patch(const FreeSpace& previous, std::vector<std::vector<IPoint>>& rings, SpaceChange* change,
              const RingOrigins* origins);
 
@@ -258,6 +261,12 @@ class FreeSpace {
   std::vector<std::pair<std::uint64_t, std::uint32_t>> ring_hash_index_;  // (hash, ring), in hash order
   std::vector<std::uint32_t> ring_edge_offsets_;
   std::vector<std::uint8_t> edge_starts_inserted_;
+  // Per ring, its bounding box (a patch tells far rings without reading
+  // their vertices).
+  struct RingBox {
+    i64 x0, y0, x1, y1;
+  };
+  std::vector<RingBox> ring_boxes_;
   // The rings' maker's output this space was made from (RingOrigins::serial;
   // 0: unknown), and per ring of that output its ring here (kNoIndex: it
   // simplified to nothing).

@@ -230,8 +230,30 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
 
   // The new points inside the boxes: the vertices of the new rings there.
   std::vector<IPoint> box_points;
+  // Per kept ring, its old box (the split only inserts points on its edges);
+  // per new ring, its own.
+  const bool old_boxes = old.ring_boxes_.size() == R0;
+  std::vector<RingBox> boxes_of_rings(R);
+  for (std::uint32_t r = 0; r < R; ++r) {
+    const std::uint32_t o = old_ring_of[r];
+    if (o != kNoIndex && old_boxes) {
+      boxes_of_rings[r] = old.ring_boxes_[o];
+      continue;
+    }
+    bool first = true;
+    for_each_vertex(r, [&](IPoint p) {
+      if (first) boxes_of_rings[r] = {p.x, p.y, p.x, p.y};
+      first = false;
+      RingBox& b = boxes_of_rings[r];
+      b = {std::min(b.x0, p.x), std::min(b.y0, p.y), std::max(b.x1, p.x), std::max(b.y1, p.y)};
+    });
+  }
+  auto ring_meets = [](const RingBox& r, const ChangeBox& b) {
+    return r.x0 <= b.x1 && b.x0 <= r.x1 && r.y0 <= b.y1 && b.y0 <= r.y1;
+  };
   if (any_change) {
     for (std::uint32_t r = 0; r < R; ++r) {
+      if (!ring_meets(boxes_of_rings[r], hull)) continue;  // no vertex in a box
       for_each_vertex(r, [&](IPoint p) {
         if (in_boxes(p)) box_points.push_back(p);
       });
@@ -294,19 +316,16 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
       const std::size_t n = old.ring_edge_offsets_[o + 1] - off;
       auto split = [&](std::size_t i) { return old.edge_from(off + static_cast<std::uint32_t>(i)); };
       // A ring whose box misses every change box has no edge that touches
-      // one: copied whole (most rings).
-      ChangeBox ring_box{split(0).x, split(0).y, split(0).x, split(0).y};
-      for (std::size_t i = 1; i < n; ++i) ring_box.add(split(i));
-      const bool far = !any_change || std::none_of(boxes.begin(), boxes.end(),
-                                                   [&](const ChangeBox& x) { return x.overlaps(ring_box); });
+      // one: copied whole (most rings), by its old edges only (its points
+      // are never read: every vertex has its old edge).
+      const bool far = !any_change || std::none_of(boxes.begin(), boxes.end(), [&](const ChangeBox& x) {
+        return ring_meets(boxes_of_rings[r], x);
+      });
       if (far) {
         const std::size_t at = split_points.size();
         split_points.resize(at + n);
         old_edge_of_vertex.resize(at + n);
-        for (std::size_t t = 0; t < n; ++t) {
-          split_points[at + t] = split(t);
-          old_edge_of_vertex[at + t] = off + static_cast<std::uint32_t>(t);
-        }
+        for (std::size_t t = 0; t < n; ++t) old_edge_of_vertex[at + t] = off + static_cast<std::uint32_t>(t);
         inserted.insert(inserted.end(), old.edge_starts_inserted_.begin() + off,
                         old.edge_starts_inserted_.begin() + off + static_cast<std::ptrdiff_t>(n));
         split_offsets.push_back(static_cast<std::uint32_t>(split_points.size()));
@@ -385,6 +404,7 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
       edges_.push_back({vertex_locs[v], vertex_locs[v + 1 < end ? v + 1 : first]});
     ring_edge_offsets_.push_back(end);
   }
+  ring_boxes_ = std::move(boxes_of_rings);
   std::vector<std::uint32_t> new_edge_of_old(old.edges_.size(), kNoIndex);
   std::vector<std::uint32_t> fresh;
   std::vector<std::uint8_t> dirty(locations_.size(), 0);
