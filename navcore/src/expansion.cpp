@@ -224,7 +224,7 @@ void VisibilityMesh::index_vertices_after_patch(const VisibilityMesh& old, std::
   // triangle where that id still holds it, or a new triangle of the same
   // cavity (the first cavity slots get the new triangles, in place). A hole
   // (a later cavity slot, given a triangle moved from the end) or an id past
-  // the end takes one of the new triangles.
+  // the end takes one of the new triangles (triangle 0 when there is none).
   const std::size_t Cn = cavity.size();
   const std::size_t new_triangles = T >= T0 ? Cn + (T - T0) : Cn - (T0 - T);
   if (old.hint_triangle_.empty() || T == 0 || old.hints_patched_ >= 31) {

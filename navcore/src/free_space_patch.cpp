@@ -100,9 +100,11 @@ void FreeSpace::build_reusing(std::vector<std::vector<IPoint>>& rings, bool boun
       return;
     }
   }
-  // A patch that gave up late has simplified the rings and dropped the empty
-  // ones already (ring_of_input_ says where each went); the build drops no
-  // more, and its map is composed with that one.
+  // A patch that gave up late has simplified the rings it was not told
+  // about and dropped the empty ones already (ring_of_input_ says where
+  // each went); the build simplifies the rest, drops no more (those it was
+  // told about simplified to something before), and its map is composed
+  // with that one.
   std::vector<std::uint32_t> dropped = std::move(ring_of_input_);
   build(std::move(rings), bounded);
   if (!dropped.empty()) {

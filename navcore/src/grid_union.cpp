@@ -575,6 +575,9 @@ bool PolygonUnion::update_groups(std::span<const Obstacle> inputs, const Path* o
 
   // 3. The new group list: the unchanged groups in their order, then the
   // formed ones (one with exactly the members of a last group is that group).
+  // From here on the kept state is rebuilt; should anything throw, the
+  // next call starts over (remember_inputs sets it valid again).
+  last_valid_ = false;
   std::vector<Group> groups;
   groups.reserve(G0 + formed.size());
   std::vector<std::uint8_t> kept;

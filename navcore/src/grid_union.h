@@ -154,7 +154,8 @@ class PolygonUnion {
                                           double chord_tolerance, const ClipperLib::Path* outline);
 
   /// Per ring of the last call's output: its position in the output of the
-  /// call before (same content, as given out), or kNoIndex when it is new.
+  /// call before (same content, as given out), or kNoIndex when the union
+  /// does not know it there (new, or from a group it formed again).
   std::span<const std::uint32_t> previous_positions() const { return previous_position_; }
   /// Numbers the calls' outputs: the last call's, and the one before it.
   std::uint64_t serial() const { return serial_; }
@@ -169,7 +170,7 @@ class PolygonUnion {
     ClipperLib::Paths output;  // unioned, inflated
     std::int8_t inside = -1;   // off the outline's edges: inside the walkable region (-1: not asked)
     bool at_border = false;    // its grown box meets an outline edge's box: in the difference
-    ClipBox box{};             // the union of its members' grown boxes
+    ClipBox box{};             // the bounding box of its members' grown boxes
     std::uint32_t members = 0;
     std::uint32_t first_ring = 0, ring_count = 0;  // its rings' positions in the last output
   };

@@ -399,6 +399,7 @@ std::vector<std::uint32_t> edges_not_in(const FreeSpace& fs1, const FreeSpace& f
 // their common interval is found by bisection and only its edges are tested.
 bool row_touches_box(const Roadmap::Impl& old, std::uint32_t u0, IPoint p, const ChangeBox& box) {
   const std::uint32_t begin = old.offsets[u0], end = old.offsets[u0 + 1];
+  if (begin == end) return false;  // (an empty row: nothing below may read its first entry)
   auto touches = [&](std::uint32_t k) { return segment_touches_box(p, old.node_point[old.targets[k]], box); };
   auto test_all = [&](std::uint32_t lo, std::uint32_t hi) {
     for (std::uint32_t k = lo; k < hi; ++k) {

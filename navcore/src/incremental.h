@@ -66,7 +66,8 @@ std::vector<ChangeBox> merge_overlapping_boxes(std::vector<ChangeBox> boxes);
 class BoxSight {
  public:
   /// `max_steps`: per box, give up (every location may see it) beyond that
-  /// many triangle steps of the search, where looking at every node is cheaper.
+  /// many triangle steps of the search, where looking at every node is
+  /// cheaper; 0: no search at all (every location may see every box).
   BoxSight(const FreeSpace& fs0, const FreeSpace& fs1, const std::vector<ChangeBox>& boxes,
            std::size_t max_steps = SIZE_MAX);
   /// May the location loc1 of the new space, which was location loc0 of the

@@ -247,12 +247,6 @@ double node_reach2(const RegionTest& region, const Location& L, const std::uint3
   return reach2;
 }
 
-// Whether matters(c) holds for one of the cones c around q that the box's
-// directions may meet, or q is near or around the box. Only those cones
-// count (the exact tests decide within them): found in doubles from the
-// box's centre angle and an upper bound of its angular half-width
-// (asin x <= x·π/2), widened by a whole cone on each side, so that
-// rounding cannot drop one.
 // A change box as any_cone_towards_box reads it: its centre and half its
 // diagonal, found once per box (not once per node).
 struct BoxShape {
@@ -265,6 +259,12 @@ struct BoxShape {
   }
 };
 
+// Whether matters(c) holds for one of the cones c around q that the box's
+// directions may meet, or q is near or around the box. Only those cones
+// count (the exact tests decide within them): found in doubles from the
+// box's centre angle and an upper bound of its angular half-width
+// (asin x <= x·π/2), widened by a whole cone on each side, so that
+// rounding cannot drop one.
 template <class Matters>
 bool any_cone_towards_box(IPoint q, const BoxShape& box, std::size_t m, Matters&& matters) {
   const double cx = box.centre_x - static_cast<double>(q.x);
@@ -278,8 +278,9 @@ bool any_cone_towards_box(IPoint q, const BoxShape& box, std::size_t m, Matters&
   const auto from = static_cast<long>(std::floor((angle - half_width) * cones_per_radian)) - 1;
   const auto to = static_cast<long>(std::floor((angle + half_width) * cones_per_radian)) + 1;
   const long mm = static_cast<long>(m);
-  // With the angle in [0, 2π) and the half-width under π/4, from >= -M/8 - 1
-  // and to <= 9M/8 + 1: one wrap at most (no division).
+  // With the angle in [0, 2π) and the half-width under π/4, from >=
+  // floor(-M/8) - 1 and to <= floor(9M/8) + 1, so c lies in [-M, 2M) for
+  // M >= 2: one wrap at most (no division).
   for (long c = from; c <= to && c - from < mm; ++c) {
     const long i = c < 0 ? c + mm : c >= mm ? c - mm : c;
     if (matters(static_cast<std::size_t>(i))) return true;
