@@ -116,7 +116,9 @@ void FreeSpace::build_reusing(std::vector<std::vector<IPoint>>& rings, bool boun
 
 bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& rings, SpaceChange* change,
                       const RingOrigins* origins) {
-  if (old.grid_.empty() || old.ring_hash_index_.size() != old.ring_count()) return false;
+  if (old.grid_.empty() || old.ring_hash_index_.size() != old.ring_count() ||
+      old.ring_boxes_.size() != old.ring_count())
+    return false;
   const std::size_t R0 = old.ring_count();
   // 0. A ring the maker says `old` was made from too (its position in the
   // output `old` came from) is the old ring that one became, simplified
@@ -206,12 +208,20 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
       for (const IPoint& p : rings[r]) f(p);
     }
   };
+  // Per ring, its box: a kept ring's is its old one (the split only inserts
+  // points on its edges), a new ring's its own.
+  std::vector<RingBox> boxes_of_rings(R);
   for (std::uint32_t r = 0; r < R; ++r) {
     const std::uint32_t o = old_ring_of[r];
     total_vertices +=
         o != kNoIndex ? old.ring_edge_offsets_[o + 1] - old.ring_edge_offsets_[o] : rings[r].size();
-    if (o != kNoIndex) continue;
-    ring_boxes.push_back(box_of_ring(rings[r]));
+    if (o != kNoIndex) {
+      boxes_of_rings[r] = old.ring_boxes_[o];
+      continue;
+    }
+    const ChangeBox b = box_of_ring(rings[r]);
+    boxes_of_rings[r] = {b.x0, b.y0, b.x1, b.y1};
+    ring_boxes.push_back(b);
     changed_vertices += rings[r].size();
   }
   // A change of a quarter of everything: build.
@@ -232,24 +242,6 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
 
   // The new points inside the boxes: the vertices of the new rings there.
   std::vector<IPoint> box_points;
-  // Per kept ring, its old box (the split only inserts points on its edges);
-  // per new ring, its own.
-  const bool old_boxes = old.ring_boxes_.size() == R0;
-  std::vector<RingBox> boxes_of_rings(R);
-  for (std::uint32_t r = 0; r < R; ++r) {
-    const std::uint32_t o = old_ring_of[r];
-    if (o != kNoIndex && old_boxes) {
-      boxes_of_rings[r] = old.ring_boxes_[o];
-      continue;
-    }
-    bool first = true;
-    for_each_vertex(r, [&](IPoint p) {
-      if (first) boxes_of_rings[r] = {p.x, p.y, p.x, p.y};
-      first = false;
-      RingBox& b = boxes_of_rings[r];
-      b = {std::min(b.x0, p.x), std::min(b.y0, p.y), std::max(b.x1, p.x), std::max(b.y1, p.y)};
-    });
-  }
   auto ring_meets = [](const RingBox& r, const ChangeBox& b) {
     return r.x0 <= b.x1 && b.x0 <= r.x1 && r.y0 <= b.y1 && b.y0 <= r.y1;
   };

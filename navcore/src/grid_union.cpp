@@ -449,8 +449,7 @@ std::atomic<std::uint64_t> union_output_serial{0};
 
 }  // namespace
 
-std::size_t PolygonUnion::write_rings(bool has_outline, std::span<const std::uint8_t> kept,
-                                      bool border_kept) {
+void PolygonUnion::write_rings(bool has_outline, std::span<const std::uint8_t> kept, bool border_kept) {
   std::size_t used = 0;
   previous_position_.clear();
   auto put = [&](const Paths& paths, bool reverse, bool same, std::uint32_t old_first) {
@@ -477,13 +476,12 @@ std::size_t PolygonUnion::write_rings(bool has_outline, std::span<const std::uin
     border_count_ = static_cast<std::uint32_t>(used) - first;
   }
   out_.resize(used);
-  return used;
 }
 
-void PolygonUnion::remember_inputs(std::span<const Obstacle> inputs, std::vector<ClipBox> boxes,
-                                   std::vector<std::uint32_t> group_of) {
+void PolygonUnion::remember_inputs(std::span<const Obstacle> inputs, bool inputs_keyed,
+                                   std::vector<ClipBox> boxes, std::vector<std::uint32_t> group_of) {
   const std::size_t k = inputs.size();
-  last_valid_ = keyed(inputs);
+  last_valid_ = inputs_keyed;
   if (!last_valid_) return;
   last_keys_.resize(k);
   last_revisions_.resize(k);
@@ -619,7 +617,7 @@ bool PolygonUnion::update_groups(std::span<const Obstacle> inputs, const Path* o
       group_of[i] = group_of_last[last_group_of_[j]];
   }
   previous_ = std::move(groups);
-  remember_inputs(inputs, std::move(boxes), std::move(group_of));
+  remember_inputs(inputs, true, std::move(boxes), std::move(group_of));
   write_rings(outline != nullptr, kept, true);
   return true;
 }
@@ -774,7 +772,7 @@ std::vector<std::vector<IPoint>>& PolygonUnion::rings(std::span<const Obstacle> 
   write_rings(outline != nullptr, kept, border_kept);
 
   // 4. What the next call's shortcut starts from.
-  remember_inputs(inputs, std::move(boxes), std::move(group_of));
+  remember_inputs(inputs, keyed(inputs), std::move(boxes), std::move(group_of));
   return out_;
 }
 

@@ -181,10 +181,11 @@ class PolygonUnion {
   bool update_groups(std::span<const Obstacle> inputs, const ClipperLib::Path* outline);
   // Writes the groups' rings (and the border difference's) into out_, with
   // their positions; kept[g]: group g's rings are those of the last output.
-  std::size_t write_rings(bool has_outline, std::span<const std::uint8_t> kept, bool border_kept);
+  void write_rings(bool has_outline, std::span<const std::uint8_t> kept, bool border_kept);
   // Keeps the inputs' keys, revisions, grown boxes and groups for the next
-  // call (when every input has a key and a revision, in key order).
-  void remember_inputs(std::span<const Obstacle> inputs, std::vector<ClipBox> boxes,
+  // call, when `inputs_keyed` (keyed(): every input has a revision, in key
+  // order; the shortcut has checked it already).
+  void remember_inputs(std::span<const Obstacle> inputs, bool inputs_keyed, std::vector<ClipBox> boxes,
                        std::vector<std::uint32_t> group_of);
 
   std::vector<Group> previous_;  // the last call's groups, in the order of its output
