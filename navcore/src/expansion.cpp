@@ -304,11 +304,16 @@ std::uint32_t VisibilityMesh::hint_for(IPoint q) const {
   return 0;
 }
 
-int VisibilityMesh::blocked_at(IPoint q) const {
+int VisibilityMesh::blocked_at(IPoint q, std::uint32_t* triangle) const {
+  if (triangle) *triangle = kNoIndex;
   if (!usable_ || !exact_as_double(q)) return -1;
   const TriangleLocation where = locate_point(tri_, to_world(q), hint_for(q));
-  if (where.kind == TriangleLocation::Kind::inside) return free_[where.triangle] ? 0 : 1;
+  if (where.kind == TriangleLocation::Kind::inside) {
+    if (triangle) *triangle = where.triangle;
+    return free_[where.triangle] ? 0 : 1;
+  }
   if (where.kind == TriangleLocation::Kind::on_edge && !tri_.constrained[where.edge]) {
+    if (triangle) *triangle = where.edge / 3;
     // Labels spread across unconstrained edges, so both sides agree; check anyway.
     const std::uint32_t twin = tri_.twins[where.edge];
     if (twin == kNoIndex || free_[twin / 3] != free_[where.edge / 3]) return -1;
@@ -389,10 +394,11 @@ void VisibilityMesh::visible_nodes(const FreeSpace& fs, IPoint q, Scratch& scrat
 
 void VisibilityMesh::visible_nodes_to_join(const FreeSpace& fs, IPoint q,
                                            std::span<const std::int32_t> location_node, Scratch& scratch,
-                                           std::vector<std::uint32_t>& out) const {
+                                           std::vector<std::uint32_t>& out,
+                                           std::uint32_t near_triangle) const {
   if (!exact_as_double(q)) return visible_nodes(fs, q, scratch, out);
   CollectJoinNodes collect{{fs.locations(), out}, location_node};
-  expand<false>(fs, q, scratch, collect);
+  expand<false>(fs, q, scratch, collect, nullptr, kNoIndex, near_triangle);
 }
 
 namespace {
@@ -704,7 +710,7 @@ bool VisibilityMesh::mark_locations_seeing_box(const FreeSpace& fs, IPoint lo, I
 
 template <bool kBestFirst, class Visitor>
 void VisibilityMesh::expand(const FreeSpace& fs, IPoint q, Scratch& scratch, Visitor& visitor,
-                            const Cone* cone, std::uint32_t at_vertex) const {
+                            const Cone* cone, std::uint32_t at_vertex, std::uint32_t near_triangle) const {
   const auto locs = fs.locations();
   if (scratch.stamp.size() < locs.size()) scratch.stamp.assign(locs.size(), 0);
   if (++scratch.current == 0) {
@@ -781,7 +787,8 @@ void VisibilityMesh::expand(const FreeSpace& fs, IPoint q, Scratch& scratch, Vis
     where.kind = TriangleLocation::Kind::on_vertex;
     where.vertex = at_vertex;
   } else {
-    where = locate_point(tri_, to_world(q), hint_for(q));
+    const std::uint32_t start = near_triangle < tri_.triangle_count() ? near_triangle : hint_for(q);
+    where = locate_point(tri_, to_world(q), start);
   }
   switch (where.kind) {
     case TriangleLocation::Kind::inside: {
@@ -856,28 +863,56 @@ void VisibilityMesh::expand(const FreeSpace& fs, IPoint q, Scratch& scratch, Vis
       item = stack.back();
       stack.pop_back();
     }
-    const std::uint32_t h = item.half_edge;  // x -> y; q looks from its right, y first
-    const std::uint32_t c = vertex(prev_half_edge(h));
-    const IPoint dc = sub(locs[c].p, q);
-    const int sr = cross_sign(item.right, dc), sl = cross_sign(dc, item.left);
-    const std::uint32_t right_edge = next_half_edge(h);  // y -> c
-    const std::uint32_t left_edge = prev_half_edge(h);   // c -> x
-    auto push_across = [&](std::uint32_t edge, IPoint right, IPoint left) {
-      const std::uint32_t twin = tri_.twins[edge];
-      if (twin == kNoIndex || tri_.constrained[edge]) return;
-      push({twin, right, left});
-    };
-    if (sr > 0 && sl > 0) {
-      // Strictly inside the window: seen through triangle interiors and
-      // unconstrained edges only.
-      seen(c);
-      push_across(right_edge, item.right, dc);
-      push_across(left_edge, dc, item.left);
-    } else if (sr <= 0 && sl > 0) {
-      // c on or right of the window's right ray: the whole window looks through c -> x.
-      push_across(left_edge, item.right, item.left);
-    } else if (sl <= 0 && sr > 0) {
-      push_across(right_edge, item.right, item.left);
+    // Looks through item's window, then on through the window it leads to
+    // where that is the one the stack would give next (depth first without
+    // a cone: the last one pushed), without the push and the pop; any other
+    // window goes on the stack. The order of the windows is the stack's.
+    while (true) {
+      const std::uint32_t h = item.half_edge;  // x -> y; q looks from its right, y first
+      const std::uint32_t c = vertex(prev_half_edge(h));
+      const IPoint dc = sub(locs[c].p, q);
+      const int sr = cross_sign(item.right, dc), sl = cross_sign(dc, item.left);
+      const std::uint32_t right_edge = next_half_edge(h);  // y -> c
+      const std::uint32_t left_edge = prev_half_edge(h);   // c -> x
+      auto across = [&](std::uint32_t edge) {
+        return tri_.constrained[edge] ? kNoIndex : tri_.twins[edge];  // kNoIndex: blocked beyond
+      };
+      std::uint32_t next = kNoIndex;  // the window to look through next, without the stack
+      if (sr > 0 && sl > 0) {
+        // Strictly inside the window: seen through triangle interiors and
+        // unconstrained edges only.
+        seen(c);
+        const std::uint32_t right_twin = across(right_edge), left_twin = across(left_edge);
+        if constexpr (kBestFirst) {
+          if (right_twin != kNoIndex) push({right_twin, item.right, dc});
+          if (left_twin != kNoIndex) push({left_twin, dc, item.left});
+        } else {
+          if (cone != nullptr) {
+            if (right_twin != kNoIndex) push({right_twin, item.right, dc});
+            if (left_twin != kNoIndex) push({left_twin, dc, item.left});
+          } else if (left_twin != kNoIndex) {
+            if (right_twin != kNoIndex) push({right_twin, item.right, dc});
+            next = left_twin;
+            item.right = dc;
+          } else if (right_twin != kNoIndex) {
+            next = right_twin;
+            item.left = dc;
+          }
+        }
+      } else if ((sr <= 0 && sl > 0) || (sl <= 0 && sr > 0)) {
+        // c on or right of the window's right ray: the whole window looks
+        // through c -> x; on or left of its left ray: through y -> c.
+        const std::uint32_t twin = across(sl > 0 ? left_edge : right_edge);
+        if (twin != kNoIndex) {
+          if (kBestFirst || cone != nullptr) {
+            push({twin, item.right, item.left});
+          } else {
+            next = twin;
+          }
+        }
+      }
+      if (next == kNoIndex) break;
+      item.half_edge = next;
     }
   }
 }

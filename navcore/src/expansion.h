@@ -92,8 +92,11 @@ class VisibilityMesh {
   ///   and the point none of w's.
   /// On grid maps, where corners line up, those walks were about 40 % of
   /// the join.
+  /// `near_triangle`: a triangle at or near q where its point location
+  /// starts (PointContext::mesh_triangle), kNoIndex for the hint grid's.
   void visible_nodes_to_join(const FreeSpace& fs, IPoint q, std::span<const std::int32_t> location_node,
-                             Scratch& scratch, std::vector<std::uint32_t>& out) const;
+                             Scratch& scratch, std::vector<std::uint32_t>& out,
+                             std::uint32_t near_triangle = kNoIndex) const;
 
   /// The same expansion from location `v` (a vertex of the mesh: no point
   /// location), nearest windows first and only through the windows the
@@ -117,8 +120,9 @@ class VisibilityMesh {
   /// Whether q, a point on no location and no boundary edge, lies in the
   /// blocked region (1) or not (0), read off the triangle containing it (exact
   /// point location); -1 when the mesh cannot tell (outside its hull, beyond
-  /// 2^53), and the caller falls back to ray-crossing parity.
-  int blocked_at(IPoint q) const;
+  /// 2^53), and the caller falls back to ray-crossing parity. `triangle`,
+  /// when given, receives the triangle that holds q (kNoIndex when none).
+  int blocked_at(IPoint q, std::uint32_t* triangle = nullptr) const;
 
   /// Scratch of taut_path.
   struct FunnelScratch {
@@ -156,10 +160,11 @@ class VisibilityMesh {
   // With `cone`, every window is cut down to it and only vertices strictly
   // inside it are reported directly (depth-first expansion only).
   // `at_vertex`: q is that location's point (a mesh vertex), so the walk
-  // that locates q is skipped; kNoIndex: q is located.
+  // that locates q is skipped; kNoIndex: q is located, the walk starting at
+  // `near_triangle` (kNoIndex: at the hint grid's triangle).
   template <bool kBestFirst, class Visitor>
   void expand(const FreeSpace& fs, IPoint q, Scratch& scratch, Visitor& visitor, const Cone* cone = nullptr,
-              std::uint32_t at_vertex = kNoIndex) const;
+              std::uint32_t at_vertex = kNoIndex, std::uint32_t near_triangle = kNoIndex) const;
 
   template <class Report>
   void walk_ray(const FreeSpace& fs, IPoint q, std::uint32_t v, Report&& report) const;

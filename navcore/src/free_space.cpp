@@ -388,7 +388,7 @@ PointContext FreeSpace::classify(IPoint p) const {
   if (found) return ctx;
   // Inside: the triangle containing p says, when there is one (a point
   // location walk, cheaper than counting crossings); else parity.
-  const int blocked = mesh_ ? mesh_->blocked_at(p) : -1;
+  const int blocked = mesh_ ? mesh_->blocked_at(p, &ctx.mesh_triangle) : -1;
   if (blocked >= 0) {
     ctx.kind = blocked ? PointContext::Kind::blocked : PointContext::Kind::free;
     return ctx;

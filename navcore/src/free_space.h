@@ -119,6 +119,10 @@ struct PointContext {
   enum class Kind : std::uint8_t { free, blocked, on_location, on_edge } kind = Kind::free;
   std::uint32_t index = 0;  ///< location or edge index
   IPoint p;
+  /// A triangle of the free space's mesh that holds p (free or blocked), when
+  /// classify found one: a later point location at p starts there and ends
+  /// at once. kNoIndex: not known. Only a hint: any triangle is a correct start.
+  std::uint32_t mesh_triangle = 0xFFFFFFFFu;
 };
 
 /// What a free space patched from a previous one changed (FreeSpace::build

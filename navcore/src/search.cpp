@@ -206,10 +206,10 @@ void SlicedSearch::begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspac
   // The nodes a point sees: by triangular expansion when the free space has
   // its triangulation (cost of the visible region; not past a node a sight
   // line grazes, expansion.h says why that loses nothing), else by the sweep.
-  auto visible_from = [&](IPoint q) {
+  auto visible_from = [&](IPoint q, const PointContext& cq) {
     ws.visible.clear();
     if (const VisibilityMesh* mesh = fs.mesh()) {
-      mesh->visible_nodes_to_join(fs, q, rm_->location_node, ws.expansion, ws.visible);
+      mesh->visible_nodes_to_join(fs, q, rm_->location_node, ws.expansion, ws.visible, cq.mesh_triangle);
     } else {
       sweep_visible_nodes(fs, q, ws.sweep, ws.visible);
     }
@@ -231,7 +231,7 @@ void SlicedSearch::begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspac
   // query's own path (by the induction of cone_roadmap.h). Its first leg is
   // also the best over every node the start sees, which the smoothing then
   // has less to mend.
-  visible_from(s_);
+  visible_from(s_, cs);
   for (std::uint32_t loc : ws.visible) {
     const IPoint d = sub(locs[loc].p, s_);
     if (!fs.direction_free(cs, d) || rm_->location_node[loc] < 0 || !joinable(loc, IPoint{-d.x, -d.y}))
@@ -241,7 +241,7 @@ void SlicedSearch::begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspac
   }
   // Join the goal the same way, as a per-node edge table.
   std::size_t goal_links = 0;
-  visible_from(t_);
+  visible_from(t_, ct);
   const LandmarkTable* alt = astar_ && !links_ ? rm_->landmarks.get() : nullptr;
   double alt_goal[kMaxLandmarks];
   if (alt) std::fill(alt_goal, alt_goal + alt->count, std::numeric_limits<double>::infinity());
