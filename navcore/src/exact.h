@@ -33,7 +33,11 @@ inline IPoint to_fixed(Vec2 p) { return {to_fixed(p.x), to_fixed(p.y)}; }
 inline double to_world(i64 v) { return static_cast<double>(v) / kFixedPointScale; }
 inline Vec2 to_world(IPoint p) { return {to_world(p.x), to_world(p.y)}; }
 
-inline int sign(i128 v) { return (v > 0) - (v < 0); }
+// Branch-free: -1 from the high word's sign bit, else whether any bit is set.
+inline int sign(i128 v) {
+  const auto high = static_cast<i64>(v >> 64);
+  return static_cast<int>(high >> 63) | static_cast<int>(v != 0);
+}
 
 /// Cross product of the vectors a and b (exact).
 inline i128 cross(i64 ax, i64 ay, i64 bx, i64 by) {

@@ -231,11 +231,13 @@ void SlicedSearch::begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspac
   // query's own path (by the induction of cone_roadmap.h). Its first leg is
   // also the best over every node the start sees, which the smoothing then
   // has less to mend.
+  // (An end in the open leaves in every direction: no test then.)
+  const bool start_in_open = cs.kind == PointContext::Kind::free;
   visible_from(s_, cs);
   for (std::uint32_t loc : ws.visible) {
+    if (rm_->location_node[loc] < 0) continue;
     const IPoint d = sub(locs[loc].p, s_);
-    if (!fs.direction_free(cs, d) || rm_->location_node[loc] < 0 || !joinable(loc, IPoint{-d.x, -d.y}))
-      continue;
+    if ((!start_in_open && !fs.direction_free(cs, d)) || !joinable(loc, IPoint{-d.x, -d.y})) continue;
     ws.start_edges.emplace_back(static_cast<std::uint32_t>(rm_->location_node[loc]),
                                 world_distance(s_, locs[loc].p));
   }
@@ -245,9 +247,11 @@ void SlicedSearch::begin(const Roadmap& roadmap, SearchWorkspace::Impl& workspac
   const LandmarkTable* alt = astar_ && !links_ ? rm_->landmarks.get() : nullptr;
   double alt_goal[kMaxLandmarks];
   if (alt) std::fill(alt_goal, alt_goal + alt->count, std::numeric_limits<double>::infinity());
+  const bool goal_in_open = ct.kind == PointContext::Kind::free;
   for (std::uint32_t loc : ws.visible) {
+    if (rm_->location_node[loc] < 0) continue;
     const IPoint d = sub(locs[loc].p, t_);
-    if (!fs.direction_free(ct, d) || rm_->location_node[loc] < 0) continue;
+    if (!goal_in_open && !fs.direction_free(ct, d)) continue;
     const auto node = static_cast<std::uint32_t>(rm_->location_node[loc]);
     const bool joined = joinable(loc, IPoint{-d.x, -d.y});
     if (joined) {
@@ -306,7 +310,11 @@ void SlicedSearch::queue_push(const SearchWorkspace::Impl::HeapItem& item) {
   // every waiting one); NaN-free: keys are finite sums of finite lengths.
   const double at = (item.f - ws.bucket_base) * ws.bucket_scale;
   const std::size_t last = ws.bucket_head.size() - 1;
-  const std::size_t k = at <= 0.0 ? 0 : at >= static_cast<double>(last) ? last : static_cast<std::size_t>(at);
+  // (Through int64: a conversion to unsigned costs a branch and a second one.)
+  const std::size_t k = at <= 0.0 ? 0
+                        : at >= static_cast<double>(last)
+                            ? last
+                            : static_cast<std::size_t>(static_cast<std::int64_t>(at));
   if (k <= ws.bucket_now) {
     ws.heap.push_back(item);
     std::push_heap(ws.heap.begin(), ws.heap.end(), HeapGreater{});
@@ -337,7 +345,8 @@ SearchWorkspace::Impl::HeapItem SlicedSearch::queue_pop() {
 
 double SlicedSearch::heuristic(std::uint32_t v) const {
   if (!astar_ || v == G_ || v == S_) return 0.0;  // S is expanded first, G last
-  const Vec2 p = vertex_world(v);
+  // (A roadmap node's point without a call.)
+  const Vec2 p = v < S_ ? rm_->node_world[v] : vertex_world(v);
   // sqrt of the sum of squares, not hypot: a tenth of the query time on the
   // maps, and no overflow is possible below |coordinate| = 1e9.
   auto distance = [](Vec2 a, Vec2 b) {
@@ -439,7 +448,8 @@ std::uint64_t SlicedSearch::step(std::uint64_t max_expansions) {
     }
     // Taut successors only (taut_successors in roadmap_impl.h says why).
     std::uint32_t b = 0, e = 0;
-    taut_successors(rm, u, vertex_point(us.parent), us.arrive_side, &b, &e);
+    taut_successors(rm, u, us.parent < S_ ? rm.node_point[us.parent] : vertex_point(us.parent),
+                    us.arrive_side, &b, &e);
     for (std::uint32_t k = b; k < e; ++k) relax(u, rm.targets[k], rm.lengths[k], rm.arrive_side[k]);
     if (ws.goal_stamp[u] == stamp_) relax(u, G_, ws.goal_length[u], 0);
     if (links_) relax_node_ends(u);
