@@ -257,7 +257,8 @@ bool VisibilityMesh::vertex_index_is_fresh(std::span<const Location> locs) const
 
 void VisibilityMesh::index_hints(std::span<const Location> locs) {
   hints_patched_ = 0;
-  // Hint grid: about four vertices per cell, at most 512 cells a side.
+  // Hint grid: about one vertex per cell (four per cell made the locating
+  // walks of the query joins a quarter longer), at most 512 cells a side.
   i64 x0 = locs[0].p.x, x1 = x0, y0 = locs[0].p.y, y1 = y0;
   for (const auto& l : locs) {
     x0 = std::min(x0, l.p.x);
@@ -266,7 +267,7 @@ void VisibilityMesh::index_hints(std::span<const Location> locs) {
     y1 = std::max(y1, l.p.y);
   }
   const double w = static_cast<double>(x1 - x0) + 1.0, h = static_cast<double>(y1 - y0) + 1.0;
-  const double cells = std::clamp(static_cast<double>(locs.size()) / 4.0, 1.0, 512.0 * 512.0);
+  const double cells = std::clamp(static_cast<double>(locs.size()) / 1.0, 1.0, 512.0 * 512.0);
   hint_cell_ = std::max({std::sqrt(w * h / cells), w / 512.0, h / 512.0, 1.0});
   hint_x0_ = x0;
   hint_y0_ = y0;

@@ -209,6 +209,7 @@ void recycle_adjacency(Roadmap::Impl& impl) {
   give_to_pool(std::move(impl.lengths));
   give_to_pool(std::move(impl.depart_side));
   give_to_pool(std::move(impl.arrive_side));
+  give_to_pool(std::move(impl.cone_choice));
 }
 
 std::size_t roadmap_memory_bytes(const Roadmap::Impl& impl) {

@@ -134,8 +134,8 @@ void copy_kept_rows(const Roadmap::Impl& old, const std::vector<std::int32_t>& n
                     const std::vector<std::int32_t>& old_node_of_new,
                     const std::vector<std::uint8_t>& rebuilt, bool sides, Roadmap::Impl* impl);
 
-/// Gives the adjacency arrays of a roadmap being dropped (Roadmap's
-/// destructor) to the array pool, for the next size_adjacency.
+/// Gives the adjacency arrays and the cone choices of a roadmap being
+/// dropped (Roadmap's destructor) to the array pool, for the next update.
 void recycle_adjacency(Roadmap::Impl& impl);
 
 /// The bytes a roadmap holds (as build_roadmap counts them).

@@ -64,6 +64,7 @@
 #include <numbers>
 #include <span>
 
+#include "array_pool.h"
 #include "cone_roadmap.h"
 #include "incremental.h"
 #include "parallel.h"
@@ -359,7 +360,9 @@ Status update_cone_roadmap(const Roadmap::Impl& old, std::shared_ptr<const FreeS
   // towards the boxes; or the cone is searched whole.
   enum : std::uint8_t { kUntouched = 0, kTowardsBoxes = 1, kSearch = 2 };
   std::vector<std::uint32_t>& choice = impl->cone_choice;
-  choice.assign(n * m, kNoConeNeighbor);
+  // Every row is written below (carried, searched or new), so the array
+  // comes from the pool unfilled (an old roadmap's choices, given back).
+  resize_from_pool(choice, n * m);
   std::vector<std::uint8_t> how(n, kCarried);
   const RegionTest region(frame, kind);
   // After additions only, visibility is only lost and unchanged locations
