@@ -323,6 +323,17 @@ int VisibilityMesh::blocked_at(IPoint q, std::uint32_t* triangle) const {
   return -1;
 }
 
+bool VisibilityMesh::triangle_holds(std::uint32_t t, IPoint q) const {
+  if (t >= tri_.triangle_count()) return false;
+  for (std::uint32_t k = 0; k < 3; ++k) {
+    // (The mesh's points are the locations', exact as doubles.)
+    const IPoint a = to_fixed(tri_.points[tri_.triangles[3 * t + k]]);
+    const IPoint b = to_fixed(tri_.points[tri_.triangles[3 * t + (k + 1) % 3]]);
+    if (orient(a, b, q) < 0) return false;  // counter-clockwise: q strictly right of a side
+  }
+  return true;
+}
+
 std::size_t VisibilityMesh::memory_bytes() const {
   return tri_.points.capacity() * sizeof(Vec2) + tri_.triangles.capacity() * 4 + tri_.twins.capacity() * 4 +
          tri_.hull.capacity() * 4 + tri_.constrained.capacity() + tri_.inside.capacity() + free_.capacity() +

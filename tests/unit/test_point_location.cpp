@@ -1,7 +1,9 @@
 // test_point_location.cpp: classify() reads blocked / free off the mesh's
 // triangle when the free space has one; it must agree with ray-crossing
 // parity everywhere (lattice points, points on triangle edges, random points,
-// grid maps and polygon scenes, bounded and not).
+// grid maps and polygon scenes, bounded and not), and the triangle it names
+// (PointContext::mesh_triangle, where a join's point location starts) holds
+// the point.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -20,7 +22,7 @@ void expect_mesh_agrees_with_parity(const detail::FreeSpace& fs, std::mt19937& r
   ASSERT_NE(fs.mesh(), nullptr) << where;
   std::uniform_real_distribution<double> any(-1.0, extent + 1.0);
   std::uniform_int_distribution<int> lattice(-1, static_cast<int>(extent) + 1);
-  int inside = 0;
+  int inside = 0, located = 0;
   for (int i = 0; i < 3000; ++i) {
     Vec2 p;
     switch (i % 3) {
@@ -40,8 +42,18 @@ void expect_mesh_agrees_with_parity(const detail::FreeSpace& fs, std::mt19937& r
     const bool blocked = fs.point_blocked_by_parity(q);
     EXPECT_EQ(c.kind == detail::PointContext::Kind::blocked, blocked)
         << where << " at (" << p.x << ", " << p.y << ")";
+    // The triangle classify names (where a later point location starts,
+    // the query joins') holds the point.
+    if (c.mesh_triangle != kNoIndex) {
+      ++located;
+      EXPECT_TRUE(fs.mesh()->triangle_holds(c.mesh_triangle, q))
+          << where << ": triangle " << c.mesh_triangle << " at (" << p.x << ", " << p.y << ")";
+    }
   }
   EXPECT_GT(inside, 1000) << where;
+  // (Points outside the mesh's hull, in scenes without an outer boundary,
+  // get no triangle; the others must have been checked above.)
+  EXPECT_GT(located, 200) << where;
 }
 
 TEST(PointLocation, MeshAnswerEqualsParityOnGrids) {
