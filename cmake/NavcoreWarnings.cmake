@@ -8,7 +8,11 @@ function(navcore_target_warnings target)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
   if(NAVCORE_SANITIZE)
-    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+    # libstdc++'s own checks too (operator[] and front/back within size):
+    # ASan cannot see a read past a vector's size that stays inside its
+    # capacity. ABI-compatible, unlike _GLIBCXX_DEBUG.
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+      -D_GLIBCXX_ASSERTIONS)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
 endfunction()

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite, from a fresh machine: install what is missing, then
 #  1. release build with -Werror, every test (ctest);
-#  2. AddressSanitizer + UndefinedBehaviorSanitizer build, every test;
+#  2. AddressSanitizer + UndefinedBehaviorSanitizer build (with _GLIBCXX_ASSERTIONS), every test;
 #  3. each parser's libFuzzer target for a short while (FUZZ_SECONDS, default 20);
 #  4. another CMake project using navcore via find_package (install tree) and add_subdirectory;
 #  5. clang-format check of every source file.
