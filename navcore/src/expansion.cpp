@@ -284,6 +284,31 @@ void VisibilityMesh::index_hints(std::span<const Location> locs) {
                                 static_cast<std::size_t>(cx)];
     if (slot == kNoIndex) slot = vertex_triangles_[vertex_offsets_[v]] / 3;
   }
+  // A cell without a vertex takes the triangle of the nearest cell that has
+  // one (breadth first over the grid), so no walk starts far away: on open
+  // maps, with empty cells all around, a walk from triangle 0 crossed the map
+  // (Aurora: 14,000 instructions per point location, a sixth of the join).
+  std::vector<std::uint32_t> frontier, next;
+  for (std::uint32_t c = 0; c < hint_triangle_.size(); ++c) {
+    if (hint_triangle_[c] != kNoIndex) frontier.push_back(c);
+  }
+  const auto nx = static_cast<std::uint32_t>(hint_nx_), ny = static_cast<std::uint32_t>(hint_ny_);
+  while (!frontier.empty()) {
+    next.clear();
+    for (const std::uint32_t c : frontier) {
+      const std::uint32_t x = c % nx, y = c / nx, t = hint_triangle_[c];
+      auto reach = [&](std::uint32_t n) {
+        if (hint_triangle_[n] != kNoIndex) return;
+        hint_triangle_[n] = t;
+        next.push_back(n);
+      };
+      if (x > 0) reach(c - 1);
+      if (x + 1 < nx) reach(c + 1);
+      if (y > 0) reach(c - nx);
+      if (y + 1 < ny) reach(c + nx);
+    }
+    frontier.swap(next);
+  }
 }
 
 std::uint32_t VisibilityMesh::hint_for(IPoint q) const {
