@@ -516,13 +516,18 @@ void SlicedSearch::smooth_path() {
   // Greedy farthest-first shortcuts, keeping both bends of each valid. After
   // the funnel they can still help: a shortcut may pass an obstacle on its
   // other side, which no path in the corridor does. True when one was taken.
+  // A shortcut reaches at most kShortcutReach points ahead: over the whole
+  // path the tests were quadratic in its length (a third of a Θ_12 query on
+  // brc202d), and after the funnel a longer shortcut is rare (the smoothed
+  // p99 stretch moves by under 0.0005 on the Moving AI maps, docs/benchmarks.md).
+  constexpr std::size_t kShortcutReach = 8;
   auto shortcut = [&]() {
     const std::size_t last = pts.size() - 1;
     std::vector<std::size_t> kept{0};
     std::size_t i = 0;
     while (i < last) {
       std::size_t next = i + 1;
-      for (std::size_t j = last; j > i + 1; --j) {
+      for (std::size_t j = std::min(last, i + kShortcutReach); j > i + 1; --j) {
         if (kept.size() >= 2 && !bend_valid(fs, pts[kept[kept.size() - 2]], at[i], pts[j])) continue;
         if (j < last && !bend_valid(fs, pts[i], at[j], pts[j + 1])) continue;
         if (!fs.segment_valid(at[i], at[j])) continue;
