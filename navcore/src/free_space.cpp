@@ -63,10 +63,19 @@ std::uint64_t ring_hash(std::span<const IPoint> ring) {
 }
 
 bool strictly_inside_wedge(IPoint d, IPoint r1, IPoint r2) {
-  if (same_direction(d, r1) || same_direction(d, r2)) return false;
-  if (same_direction(r1, r2)) return false;
-  // d is inside iff, going counter-clockwise from r1, we meet d before r2.
-  return angle_less_from(r1, d, r2);
+  // d is inside iff, going counter-clockwise from r1, we meet d (strictly
+  // after r1) before r2 (strictly). Three signs decide it:
+  // - a wedge under half a turn: d strictly left of r1 and strictly right of r2;
+  // - over half a turn: the complement of the closed wedge from r2 to r1,
+  //   which is under half a turn: d strictly left of r1 or strictly right of r2;
+  // - exactly half a turn (r2 = -r1): d strictly left of r1; an empty
+  //   wedge (r2 along r1): nothing.
+  // (The same answer as angle_less_from(r1, d, r2) with d, r2 off r1's and
+  // r2's directions: Wedges.StrictlyInsideAgreesWithTheAngleOrder.)
+  const int turn = cross_sign(r1, r2), left_of_r1 = cross_sign(r1, d), right_of_r2 = cross_sign(d, r2);
+  if (turn > 0) return left_of_r1 > 0 && right_of_r2 > 0;
+  if (turn < 0) return left_of_r1 > 0 || right_of_r2 > 0;
+  return dot(r1.x, r1.y, r2.x, r2.y) < 0 && left_of_r1 > 0;
 }
 
 BendSides free_sides_of_bend(const FreeSpace& fs, const PointContext& at, IPoint back, IPoint ahead) {

@@ -10,6 +10,7 @@
 #include <random>
 #include <vector>
 
+#include "free_space.h"
 #include "robust_predicates.h"
 
 namespace {
@@ -202,3 +203,34 @@ TEST(RobustPredicates, SignConventions) {
 }
 
 }  // namespace
+
+// strictly_inside_wedge (free_space.cpp) decides by three signs; its
+// definition is the angle order: d meets r1 and r2 in no direction, the
+// wedge is not empty, and counter-clockwise from r1 d comes before r2.
+TEST(Wedges, StrictlyInsideAgreesWithTheAngleOrder) {
+  using navcore::detail::IPoint;
+  auto by_angle = [](IPoint d, IPoint r1, IPoint r2) {
+    using navcore::detail::same_direction;
+    if (same_direction(d, r1) || same_direction(d, r2) || same_direction(r1, r2)) return false;
+    return navcore::detail::angle_less_from(r1, d, r2);
+  };
+  std::mt19937 rng(8);
+  // Small coordinates: many collinear, opposite and equal directions.
+  std::uniform_int_distribution<int> small(-3, 3);
+  std::uniform_int_distribution<std::int64_t> large(-(std::int64_t{1} << 61), std::int64_t{1} << 61);
+  int inside = 0, outside = 0;
+  for (int i = 0; i < 200000; ++i) {
+    IPoint v[3];
+    for (IPoint& p : v) {
+      p = i % 2 ? IPoint{small(rng), small(rng)} : IPoint{large(rng), large(rng)};
+      if (p.x == 0 && p.y == 0) p.x = 1;  // directions are never zero
+    }
+    const bool expected = by_angle(v[0], v[1], v[2]);
+    ASSERT_EQ(navcore::detail::strictly_inside_wedge(v[0], v[1], v[2]), expected)
+        << "d (" << v[0].x << ", " << v[0].y << "), r1 (" << v[1].x << ", " << v[1].y << "), r2 (" << v[2].x
+        << ", " << v[2].y << ")";
+    (expected ? inside : outside)++;
+  }
+  EXPECT_GT(inside, 50000);
+  EXPECT_GT(outside, 50000);
+}
