@@ -386,11 +386,13 @@ void VisibilityMesh::walk_ray(const FreeSpace& fs, IPoint q, std::uint32_t v, Re
       const std::uint32_t h = vertex_triangles_[k];  // v -> u in triangle (v, u, w)
       const std::uint32_t u = tri_.triangles[next_half_edge(h)], w = tri_.triangles[prev_half_edge(h)];
       const IPoint du = sub(locs[u].p, pv), dw = sub(locs[w].p, pv);
-      if (same_direction(d, du)) {
+      // (Each side's sign once: along it when zero and pointing the same way.)
+      const int from_u = cross_sign(du, d), to_w = cross_sign(d, dw);
+      if (from_u == 0 && dot(d.x, d.y, du.x, du.y) > 0) {
         next_vertex = u;  // along a triangle edge (a wall or not): nothing is crossed
-      } else if (same_direction(d, dw)) {
+      } else if (to_w == 0 && dot(d.x, d.y, dw.x, dw.y) > 0) {
         next_vertex = w;  // (a hull edge is listed in one triangle only, so look both ways)
-      } else if (cross_sign(du, d) > 0 && cross_sign(d, dw) > 0) {
+      } else if (from_u > 0 && to_w > 0) {
         if (!free_[h / 3]) return;
         through = next_half_edge(h);  // u -> w, opposite v
       }

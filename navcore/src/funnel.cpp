@@ -110,11 +110,13 @@ bool VisibilityMesh::taut_path(const FreeSpace& fs, std::span<const IPoint> path
           const std::uint32_t h = vertex_triangles_[k];  // v -> u in triangle (v, u, w)
           const std::uint32_t u = vertex(next_half_edge(h)), w = vertex(prev_half_edge(h));
           const IPoint du = sub(point(u), pv), dw = sub(point(w), pv);
-          if (same_direction(d, du)) {
+          // (Each side's sign once: along it when zero and pointing the same way.)
+          const int from_u = cross_sign(du, d), to_w = cross_sign(d, dw);
+          if (from_u == 0 && dot(d.x, d.y, du.x, du.y) > 0) {
             next_vertex = u;
-          } else if (same_direction(d, dw)) {
+          } else if (to_w == 0 && dot(d.x, d.y, dw.x, dw.y) > 0) {
             next_vertex = w;
-          } else if (cross_sign(du, d) > 0 && cross_sign(d, dw) > 0) {
+          } else if (from_u > 0 && to_w > 0) {
             if (!free_[h / 3]) return false;
             if (in_closed_triangle(h / 3, b)) return true;
             const std::uint32_t cross = next_half_edge(h);  // u -> w: u right, w left
