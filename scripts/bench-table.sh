@@ -5,7 +5,10 @@
 # maps below (every scenario, lattice convention; navcore visibility and
 # theta:8/12/16, Detour findPath and any-angle), writes the per-query CSV and
 # the Markdown, and puts the Markdown into README.md, the summary against
-# issue 8's targets first. About two minutes on a quiet 2-core machine.
+# issue 8's targets first. Every query is timed in NAVCORE_BENCH_PASSES
+# passes (default 3) and keeps its least time, navcore's and Detour's alike,
+# so that the machine's slow phases miss most of each row. About three
+# minutes on a 2-core machine.
 #
 #   bash scripts/bench-table.sh            # then review and commit README.md
 #
@@ -22,6 +25,7 @@ build=${NAVCORE_BENCH_BUILD:-build/release}
 out=${NAVCORE_BENCH_OUT:-build/bench}
 maps=${NAVCORE_BENCH_MAPS:-dao/arena,dao/arena2,dao/den520d,dao/hrt201n,dao/lak303d,dao/brc202d,dao/orz100d,bgmaps/AR0011SR,rooms/32room_000,sc1/Caldera,sc1/Aurora}
 movingai=${NAVCORE_MOVINGAI_DIR:-../shared/movingai}
+passes=${NAVCORE_BENCH_PASSES:-3}
 jobs=${NAVCORE_JOBS:-2}
 readme=README.md
 begin_marker='<!-- bench-table:begin -->'
@@ -53,7 +57,7 @@ raw=$out/bench.md
 load_before=$(cut -d' ' -f1-3 /proc/loadavg)
 started=$(date +%s)
 echo "bench-table: $bench on $maps (progress in $out/bench.log)" >&2
-"$bench" --movingai "$movingai" --maps "$maps" --csv "$out/results.csv" >"$raw" 2>"$out/bench.log" ||
+"$bench" --movingai "$movingai" --maps "$maps" --passes "$passes" --csv "$out/results.csv" >"$raw" 2>"$out/bench.log" ||
   fail "the bench failed (exit $?): see $out/bench.log; $readme is unchanged"
 seconds=$(($(date +%s) - started))
 load_after=$(cut -d' ' -f1-3 /proc/loadavg)

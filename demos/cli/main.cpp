@@ -6,7 +6,7 @@
 // prints one JSON object a line, one per query, in input order.
 //
 //   navcore bench [--movingai DIR] [--maps dao/arena2,...] [--systems navcore,theta:12]
-//                 [--max-queries N] [--csv FILE] [--threads T]
+//                 [--max-queries N] [--csv FILE] [--threads T] [--passes P]
 //
 // prints the Moving AI benchmark tables (docs/benchmarks.md) in Markdown.
 //
@@ -377,6 +377,7 @@ struct BenchOptions {
   std::size_t max_queries = static_cast<std::size_t>(-1);
   std::string csv;
   unsigned threads = 1;
+  unsigned passes = 1;
 };
 
 CLI::App* add_bench_command(CLI::App& app, BenchOptions* o) {
@@ -394,6 +395,10 @@ CLI::App* add_bench_command(CLI::App& app, BenchOptions* o) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--csv", o->csv, "Write one line per query to this file");
   cmd->add_option("--threads", o->threads, "Roadmap build threads (0: all cores)")->capture_default_str();
+  cmd->add_option("--passes", o->passes,
+                  "Time every query this many times and keep its least time (results must agree)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   return cmd;
 }
 
@@ -427,12 +432,12 @@ int run_bench(const BenchOptions& o) {
     mb::write_csv_header(csv);
   }
   mb::Report report(stdout);
-  report.print_preamble();
+  report.print_preamble(o.passes);
   report.print_header();
   std::vector<std::string> problems;
   for (mb::MapCase& mc : maps) {
     std::vector<mb::SystemRun> runs;
-    mb::run_navcore_systems(mc, systems, o.threads, nullptr, &runs);
+    mb::run_navcore_systems(mc, systems, o.threads, o.passes, nullptr, &runs);
     for (std::string& p : mb::record_map(report, csv.is_open() ? &csv : nullptr, mc, runs)) {
       problems.push_back(std::move(p));
     }

@@ -138,7 +138,8 @@ void take_lengths(const PathResult& res, bool smoothed, Outcome* o) {
 }  // namespace
 
 Status run_navcore(const GridMap& grid, const std::vector<Query>& queries, const GraphSpec& graph,
-                   unsigned threads, SystemRun* out) {
+                   unsigned threads, unsigned passes, SystemRun* out) {
+  passes = std::max(1u, passes);
   SystemRun& r = *out;
   r = SystemRun{};
   r.system = system_name(graph);
@@ -164,23 +165,37 @@ Status run_navcore(const GridMap& grid, const std::vector<Query>& queries, const
   const bool smooth = uses_cones(graph.kind);
   SearchWorkspace ws;
   r.outcomes.reserve(queries.size());
-  for (const Query& q : queries) {
-    PathQuery pq{q.start, q.goal};
-    pq.smooth = smooth;
-    const Stopwatch qw;
-    const PathResult res = find_path(*rm, ws, pq);
-    Outcome o;
-    o.cpu_us = qw.cpu_us();
-    o.wall_us = qw.wall_us();
-    take_lengths(res, smooth, &o);
-    r.outcomes.push_back(std::move(o));
+  // Each pass runs every query once; a query keeps its least time over the
+  // passes (the machine's slow phases then miss most of them), and every
+  // later pass must give the first one's result.
+  for (unsigned pass = 0; pass < passes; ++pass) {
+    for (std::size_t i = 0; i < queries.size(); ++i) {
+      PathQuery pq{queries[i].start, queries[i].goal};
+      pq.smooth = smooth;
+      const Stopwatch qw;
+      const PathResult res = find_path(*rm, ws, pq);
+      Outcome o;
+      o.cpu_us = qw.cpu_us();
+      o.wall_us = qw.wall_us();
+      take_lengths(res, smooth, &o);
+      if (pass == 0) {
+        r.outcomes.push_back(std::move(o));
+        continue;
+      }
+      Outcome& first = r.outcomes[i];
+      if (o.status != first.status || o.length != first.length || o.smoothed_length != first.smoothed_length)
+        ++r.split_mismatches;
+      first.cpu_us = std::min(first.cpu_us, o.cpu_us);
+      first.wall_us = std::min(first.wall_us, o.wall_us);
+    }
   }
 
   // The same queries again, begin() (checks, point location, start and goal
   // joins) and the step() loop (A*, path reading, smoothing) timed apart with
   // one CPU clock read between them. find_path is exactly this loop, so the
   // results must be equal to the last bit.
-  for (std::size_t i = 0; i < queries.size(); ++i) {
+  for (std::size_t k = 0; k < passes * queries.size(); ++k) {
+    const std::size_t i = k % queries.size();
     PathQuery pq{queries[i].start, queries[i].goal};
     pq.smooth = smooth;
     detail::SlicedSearch search;
@@ -190,8 +205,8 @@ Status run_navcore(const GridMap& grid, const std::vector<Query>& queries, const
     while (!search.finished()) search.step(std::numeric_limits<std::uint64_t>::max());
     const double t2 = cpu_micros_now();
     Outcome& o = r.outcomes[i];
-    o.join_us = t1 - t0;
-    o.search_us = t2 - t1;
+    o.join_us = k < queries.size() ? t1 - t0 : std::min(o.join_us, t1 - t0);
+    o.search_us = k < queries.size() ? t2 - t1 : std::min(o.search_us, t2 - t1);
     Outcome sliced;
     take_lengths(search.result(), smooth, &sliced);
     const bool same_smoothed = !smooth || sliced.smoothed_length == o.smoothed_length;
@@ -200,12 +215,14 @@ Status run_navcore(const GridMap& grid, const std::vector<Query>& queries, const
 
   // Spanners: the query once more without smoothing, to show what smoothing
   // costs. The roadmap path is the same one.
-  for (std::size_t i = 0; smooth && i < queries.size(); ++i) {
+  for (std::size_t k = 0; smooth && k < passes * queries.size(); ++k) {
+    const std::size_t i = k % queries.size();
     const PathQuery pq{queries[i].start, queries[i].goal};
     const double t0 = cpu_micros_now();
     const PathResult res = find_path(*rm, ws, pq);
     Outcome& o = r.outcomes[i];
-    o.raw_us = cpu_micros_now() - t0;
+    const double raw = cpu_micros_now() - t0;
+    o.raw_us = k < queries.size() ? raw : std::min(o.raw_us, raw);
     if (to_string(res.status) != o.status || res.length != o.length) ++r.split_mismatches;
   }
   return Status::success();
@@ -228,10 +245,10 @@ Status parse_systems(const std::string& list, std::vector<GraphSpec>* navcore,
 }
 
 void run_navcore_systems(const MapCase& map, const std::vector<GraphSpec>& systems, unsigned threads,
-                         std::FILE* log, std::vector<SystemRun>* runs) {
+                         unsigned passes, std::FILE* log, std::vector<SystemRun>* runs) {
   for (const GraphSpec& spec : systems) {
     SystemRun r;
-    const Status st = run_navcore(map.grid, map.queries, spec, threads, &r);
+    const Status st = run_navcore(map.grid, map.queries, spec, threads, passes, &r);
     if (!st) r.note = st.message;
     if (log && st) std::fprintf(log, "  %s: %s, %.1f ms\n", r.system.c_str(), r.size.c_str(), r.prep_wall_ms);
     if (log && !st) std::fprintf(log, "  %s: %s\n", r.system.c_str(), st.message.c_str());
@@ -343,11 +360,13 @@ constexpr const char* kTargetSpanner = "theta:12";
 
 }  // namespace
 
-void Report::print_preamble() {
+void Report::print_preamble(unsigned passes) {
   std::fprintf(out_,
                "Lattice convention; times are process CPU time (wall median separate), one thread; "
-               "timer overhead %.2f us per query.\n\n",
+               "timer overhead %.2f us per query",
                timer_overhead_us());
+  if (passes > 1) std::fprintf(out_, "; every query timed in %u passes, its least time kept", passes);
+  std::fprintf(out_, ".\n\n");
 }
 
 void Report::print_header() {

@@ -135,10 +135,12 @@ bool is_navcore_system(const std::string& name);
 /// the result's). A second pass drives detail::SlicedSearch by hand, timing
 /// begin() (joins) and the step() loop (search) apart, and checks that it
 /// gives the same result. Spanner queries run a third time without smoothing
-/// (`raw_us`; the same roadmap path). A failed build gives a row with built =
-/// false and the status.
+/// (`raw_us`; the same roadmap path). With `passes` > 1 each of these loops
+/// runs that many times and every query keeps its least time (later passes
+/// must give the same results, counted in split_mismatches otherwise). A
+/// failed build gives a row with built = false and the status.
 Status run_navcore(const GridMap& grid, const std::vector<Query>& queries, const GraphSpec& graph,
-                   unsigned threads, SystemRun* out);
+                   unsigned threads, unsigned passes, SystemRun* out);
 
 /// Splits a --systems list into navcore systems (in the order given) and the
 /// other names, left to the caller.
@@ -149,7 +151,7 @@ Status parse_systems(const std::string& list, std::vector<GraphSpec>* navcore,
 /// is a row with built = false and the status in `note`. `log` gets one
 /// progress line per system (null: none).
 void run_navcore_systems(const MapCase& map, const std::vector<GraphSpec>& systems, unsigned threads,
-                         std::FILE* log, std::vector<SystemRun>* runs);
+                         unsigned passes, std::FILE* log, std::vector<SystemRun>* runs);
 
 // ---------------------------------------------------------------- report
 
@@ -183,7 +185,8 @@ std::vector<std::string> record_map(Report& report, std::ostream* csv, const Map
 class Report {
  public:
   explicit Report(std::FILE* out) : out_(out) {}
-  void print_preamble();
+  /// The conventions line; `passes`: how many times each query was timed (run_navcore).
+  void print_preamble(unsigned passes = 1);
   void print_header();
   /// Prints the run's row and keeps its summary for the later tables.
   Summary add(const std::string& map, const SystemRun& run, const std::vector<Query>& queries);

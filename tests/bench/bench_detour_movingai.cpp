@@ -57,7 +57,7 @@
 //
 //   bench_detour_movingai [--movingai DIR] [--maps dao/arena2,...] [--max-queries N]
 //                         [--systems navcore,theta:8,theta:12,theta:16,detour,detour-anyangle]
-//                         [--csv FILE] [--threads T]
+//                         [--csv FILE] [--threads T] [--passes P]
 //                         [--tile N,M,...] [--spans-per-cell K] [--partition watershed|monotone|layers]
 //
 // --csv rows: map,system,index,status,length,reference,micros (CPU),wall_micros,
@@ -531,7 +531,7 @@ const char* to_string(Partition p) {
 }
 
 void run_detour(const GridMap& grid, const RecastSettings& settings, const std::vector<Query>& queries,
-                bool want_plain, bool want_any, std::vector<SystemRun>* runs) {
+                bool want_plain, bool want_any, unsigned passes, std::vector<SystemRun>* runs) {
   DetourMesh mesh;
   double prep[2] = {0, 0};
   SystemRun base;
@@ -563,6 +563,14 @@ void run_detour(const GridMap& grid, const RecastSettings& settings, const std::
     r.system = any ? "detour-anyangle" : "detour";
     r.outcomes.reserve(queries.size());
     for (const Query& q : queries) r.outcomes.push_back(runner.run(q, any));
+    // Later passes as navcore's (run_navcore): each query keeps its least time.
+    for (unsigned again_pass = 1; again_pass < passes; ++again_pass) {
+      for (std::size_t i = 0; i < queries.size(); ++i) {
+        const Outcome again = runner.run(queries[i], any);
+        r.outcomes[i].cpu_us = std::min(r.outcomes[i].cpu_us, again.cpu_us);
+        r.outcomes[i].wall_us = std::min(r.outcomes[i].wall_us, again.wall_us);
+      }
+    }
     runs->push_back(std::move(r));
   }
 }
@@ -577,6 +585,7 @@ int main(int argc, char** argv) {
   std::size_t max_queries = static_cast<std::size_t>(-1);
   std::string csv_path;
   unsigned threads = 1;
+  unsigned passes = 1;
   RecastSettings settings;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -593,6 +602,8 @@ int main(int argc, char** argv) {
       csv_path = next();
     } else if (a == "--threads") {
       threads = static_cast<unsigned>(std::stoul(next()));
+    } else if (a == "--passes") {
+      passes = std::max(1u, static_cast<unsigned>(std::stoul(next())));
     } else if (a == "--tile") {
       settings.tile_sizes.clear();
       for (const std::string& t : mb::split_list(next())) settings.tile_sizes.push_back(std::stoi(t));
@@ -615,7 +626,8 @@ int main(int argc, char** argv) {
     } else {
       std::fprintf(stderr,
                    "usage: %s [--movingai DIR] [--maps a,b] [--max-queries N] [--systems "
-                   "navcore,theta:M,...,detour,detour-anyangle] [--csv FILE] [--threads T] [--tile N,M,...] "
+                   "navcore,theta:M,...,detour,detour-anyangle] [--csv FILE] [--threads T] [--passes P] "
+                   "[--tile N,M,...] "
                    "[--spans-per-cell K] [--partition "
                    "watershed|monotone|layers]\n",
                    argv[0]);
@@ -649,7 +661,7 @@ int main(int argc, char** argv) {
     mb::write_csv_header(csv);
   }
   mb::Report report(stdout);
-  report.print_preamble();
+  report.print_preamble(passes);
   report.print_header();
   int exit_code = 0;
   std::vector<std::string> notes;  // one line per map: how the navmesh came out
@@ -664,8 +676,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s: %dx%d, %zu queries\n", name.c_str(), mc.grid.width, mc.grid.height,
                  mc.queries.size());
     std::vector<SystemRun> runs;
-    mb::run_navcore_systems(mc, navcore_systems, threads, stderr, &runs);
-    if (want_detour || want_any) run_detour(mc.grid, settings, mc.queries, want_detour, want_any, &runs);
+    mb::run_navcore_systems(mc, navcore_systems, threads, passes, stderr, &runs);
+    if (want_detour || want_any)
+      run_detour(mc.grid, settings, mc.queries, want_detour, want_any, passes, &runs);
     for (const std::string& problem : mb::record_map(report, csv.is_open() ? &csv : nullptr, mc, runs)) {
       std::fprintf(stderr, "%s\n", problem.c_str());
       exit_code = 1;
