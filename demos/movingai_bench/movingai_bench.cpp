@@ -183,7 +183,8 @@ Status run_navcore(const GridMap& grid, const std::vector<Query>& queries, const
         continue;
       }
       Outcome& first = r.outcomes[i];
-      if (o.status != first.status || o.length != first.length || o.smoothed_length != first.smoothed_length)
+      if (o.status != first.status || o.length != first.length ||
+          (smooth && o.smoothed_length != first.smoothed_length))  // (unsmoothed: NaN, never equal)
         ++r.split_mismatches;
       first.cpu_us = std::min(first.cpu_us, o.cpu_us);
       first.wall_us = std::min(first.wall_us, o.wall_us);
