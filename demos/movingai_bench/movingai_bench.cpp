@@ -263,8 +263,13 @@ std::vector<std::string> record_map(Report& report, std::ostream* csv, const Map
   for (const SystemRun& r : runs) {
     const Summary s = report.add(map.name, r, map.queries);
     if (csv) write_csv_rows(*csv, map.name, r, map.queries);
-    if (!is_navcore_system(r.system)) continue;
     const std::string what = map.name + " " + r.system + ": ";
+    // Any system's later timing passes (--passes) must repeat the first.
+    if (!is_navcore_system(r.system)) {
+      if (r.split_mismatches != 0)
+        problems.push_back(what + std::to_string(r.split_mismatches) + " later passes differ from the first");
+      continue;
+    }
     if (!r.built) problems.push_back(what + "no roadmap: " + r.note);
     if (r.split_mismatches != 0)
       problems.push_back(what + std::to_string(r.split_mismatches) +

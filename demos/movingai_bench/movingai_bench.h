@@ -116,8 +116,9 @@ struct SystemRun {
   double prep_cpu_ms = 0, prep_wall_ms = 0;
   std::size_t memory_bytes = 0;
   std::vector<Outcome> outcomes;
-  /// navcore: queries whose sliced (join / search) run did not give
-  /// find_path's status and lengths. Must be 0.
+  /// Runs that did not give the first find_path's status and lengths: for
+  /// navcore the sliced (join / search) and unsmoothed runs and the later
+  /// timing passes, for the others their later timing passes. Must be 0.
   std::size_t split_mismatches = 0;
 };
 

@@ -267,7 +267,7 @@ void VisibilityMesh::index_hints(std::span<const Location> locs) {
     y1 = std::max(y1, l.p.y);
   }
   const double w = static_cast<double>(x1 - x0) + 1.0, h = static_cast<double>(y1 - y0) + 1.0;
-  const double cells = std::clamp(static_cast<double>(locs.size()) / 1.0, 1.0, 512.0 * 512.0);
+  const double cells = std::clamp(static_cast<double>(locs.size()), 1.0, 512.0 * 512.0);
   hint_cell_ = std::max({std::sqrt(w * h / cells), w / 512.0, h / 512.0, 1.0});
   hint_x0_ = x0;
   hint_y0_ = y0;
@@ -312,22 +312,17 @@ void VisibilityMesh::index_hints(std::span<const Location> locs) {
 }
 
 std::uint32_t VisibilityMesh::hint_for(IPoint q) const {
-  // Any triangle is a correct start (the walk always ends); a near one is a short walk.
+  // Any triangle is a correct start (the walk always ends); a near one is a
+  // short walk. Every cell holds one (index_hints fills the empty ones), but
+  // a mesh without vertices in its grid.
+  if (hint_triangle_.empty()) return 0;
   const double fx = static_cast<double>(q.x - hint_x0_) / hint_cell_,
                fy = static_cast<double>(q.y - hint_y0_) / hint_cell_;
   const int cx = static_cast<int>(std::clamp(fx, 0.0, static_cast<double>(hint_nx_ - 1)));
   const int cy = static_cast<int>(std::clamp(fy, 0.0, static_cast<double>(hint_ny_ - 1)));
-  for (int r = 0; r <= 2; ++r) {
-    for (int y = std::max(0, cy - r); y <= std::min(hint_ny_ - 1, cy + r); ++y) {
-      for (int x = std::max(0, cx - r); x <= std::min(hint_nx_ - 1, cx + r); ++x) {
-        const std::uint32_t t =
-            hint_triangle_[static_cast<std::size_t>(y) * static_cast<std::size_t>(hint_nx_) +
-                           static_cast<std::size_t>(x)];
-        if (t != kNoIndex) return t;
-      }
-    }
-  }
-  return 0;
+  const std::uint32_t t = hint_triangle_[static_cast<std::size_t>(cy) * static_cast<std::size_t>(hint_nx_) +
+                                         static_cast<std::size_t>(cx)];
+  return t != kNoIndex ? t : 0;
 }
 
 int VisibilityMesh::blocked_at(IPoint q, std::uint32_t* triangle) const {

@@ -72,6 +72,9 @@ bool strictly_inside_wedge(IPoint d, IPoint r1, IPoint r2) {
   //   wedge (r2 along r1): nothing.
   // (The same answer as angle_less_from(r1, d, r2) with d, r2 off r1's and
   // r2's directions: Wedges.StrictlyInsideAgreesWithTheAngleOrder.)
+  // (A zero ray is no direction; the angle order answered for it as below.)
+  if (r1.x == 0 && r1.y == 0) return cross_sign(d, r2) > 0;
+  if (r2.x == 0 && r2.y == 0) return cross_sign(r1, d) > 0;
   const int turn = cross_sign(r1, r2), left_of_r1 = cross_sign(r1, d), right_of_r2 = cross_sign(d, r2);
   if (turn > 0) return left_of_r1 > 0 && right_of_r2 > 0;
   if (turn < 0) return left_of_r1 > 0 || right_of_r2 > 0;

@@ -122,7 +122,7 @@ struct PointContext {
   /// A triangle of the free space's mesh that holds p (free or blocked), when
   /// classify found one: a later point location at p starts there and ends
   /// at once. kNoIndex: not known. Only a hint: any triangle is a correct start.
-  std::uint32_t mesh_triangle = 0xFFFFFFFFu;
+  std::uint32_t mesh_triangle = kNoIndex;
 };
 
 /// What a free space patched from a previous one changed (FreeSpace::build

@@ -466,7 +466,7 @@ void SlicedSearch::finish_found() {
 }
 
 // Greedy shortcutting: from each kept point, jump to the farthest later point
-// whose straight piece is valid and keeps both bends valid (the one at the
+// (at most kShortcutReach ahead) whose straight piece is valid and keeps both bends valid (the one at the
 // kept point, arriving from the previous kept point, and the one at the
 // target, leaving along the original path). The original next point always
 // qualifies (the path so far ends with a validated bend there), so the

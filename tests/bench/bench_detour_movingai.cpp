@@ -567,6 +567,8 @@ void run_detour(const GridMap& grid, const RecastSettings& settings, const std::
     for (unsigned again_pass = 1; again_pass < passes; ++again_pass) {
       for (std::size_t i = 0; i < queries.size(); ++i) {
         const Outcome again = runner.run(queries[i], any);
+        if (again.status != r.outcomes[i].status || again.length != r.outcomes[i].length)
+          ++r.split_mismatches;
         r.outcomes[i].cpu_us = std::min(r.outcomes[i].cpu_us, again.cpu_us);
         r.outcomes[i].wall_us = std::min(r.outcomes[i].wall_us, again.wall_us);
       }
@@ -603,7 +605,7 @@ int main(int argc, char** argv) {
     } else if (a == "--threads") {
       threads = static_cast<unsigned>(std::stoul(next()));
     } else if (a == "--passes") {
-      passes = std::max(1u, static_cast<unsigned>(std::stoul(next())));
+      passes = static_cast<unsigned>(std::max(1, std::stoi(next())));
     } else if (a == "--tile") {
       settings.tile_sizes.clear();
       for (const std::string& t : mb::split_list(next())) settings.tile_sizes.push_back(std::stoi(t));

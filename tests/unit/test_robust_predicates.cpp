@@ -222,8 +222,8 @@ TEST(Wedges, StrictlyInsideAgreesWithTheAngleOrder) {
   for (int i = 0; i < 200000; ++i) {
     IPoint v[3];
     for (IPoint& p : v) {
+      // (Zero vectors too: the small coordinates give one in 49.)
       p = i % 2 ? IPoint{small(rng), small(rng)} : IPoint{large(rng), large(rng)};
-      if (p.x == 0 && p.y == 0) p.x = 1;  // directions are never zero
     }
     const bool expected = by_angle(v[0], v[1], v[2]);
     ASSERT_EQ(navcore::detail::strictly_inside_wedge(v[0], v[1], v[2]), expected)
