@@ -343,12 +343,11 @@ int VisibilityMesh::blocked_at(IPoint q, std::uint32_t* triangle) const {
   return -1;
 }
 
-bool VisibilityMesh::triangle_holds(std::uint32_t t, IPoint q) const {
+bool VisibilityMesh::triangle_holds(const FreeSpace& fs, std::uint32_t t, IPoint q) const {
   if (t >= tri_.triangle_count()) return false;
+  const auto locs = fs.locations();
   for (std::uint32_t k = 0; k < 3; ++k) {
-    // (The mesh's points are the locations', exact as doubles.)
-    const IPoint a = to_fixed(tri_.points[tri_.triangles[3 * t + k]]);
-    const IPoint b = to_fixed(tri_.points[tri_.triangles[3 * t + (k + 1) % 3]]);
+    const IPoint a = locs[tri_.triangles[3 * t + k]].p, b = locs[tri_.triangles[3 * t + (k + 1) % 3]].p;
     if (orient(a, b, q) < 0) return false;  // counter-clockwise: q strictly right of a side
   }
   return true;
@@ -917,21 +916,16 @@ void VisibilityMesh::expand(const FreeSpace& fs, IPoint q, Scratch& scratch, Vis
         // unconstrained edges only.
         seen(c);
         const std::uint32_t right_twin = across(right_edge), left_twin = across(left_edge);
-        if constexpr (kBestFirst) {
+        if (kBestFirst || cone != nullptr) {  // their order is not the plain stack's: push both
           if (right_twin != kNoIndex) push({right_twin, item.right, dc});
           if (left_twin != kNoIndex) push({left_twin, dc, item.left});
-        } else {
-          if (cone != nullptr) {
-            if (right_twin != kNoIndex) push({right_twin, item.right, dc});
-            if (left_twin != kNoIndex) push({left_twin, dc, item.left});
-          } else if (left_twin != kNoIndex) {
-            if (right_twin != kNoIndex) push({right_twin, item.right, dc});
-            next = left_twin;
-            item.right = dc;
-          } else if (right_twin != kNoIndex) {
-            next = right_twin;
-            item.left = dc;
-          }
+        } else if (left_twin != kNoIndex) {
+          if (right_twin != kNoIndex) push({right_twin, item.right, dc});
+          next = left_twin;
+          item.right = dc;
+        } else if (right_twin != kNoIndex) {
+          next = right_twin;
+          item.left = dc;
         }
       } else if ((sr <= 0 && sl > 0) || (sl <= 0 && sr > 0)) {
         // c on or right of the window's right ray: the whole window looks

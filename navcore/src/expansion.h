@@ -195,9 +195,9 @@ class VisibilityMesh {
                        [&](std::uint32_t t) { return t == kNoIndex || t < tri_.triangle_count(); });
   }
   std::uint32_t hints_patched() const { return hints_patched_; }
-  /// Tests: whether triangle t (an index of the mesh) holds q, its closed
-  /// area (boundary included).
-  bool triangle_holds(std::uint32_t t, IPoint q) const;
+  /// Whether triangle t (an index of the mesh) holds q in its closed area
+  /// (boundary included), exactly; false for an index out of range.
+  bool triangle_holds(const FreeSpace& fs, std::uint32_t t, IPoint q) const;
 
  private:
   bool usable_ = false;

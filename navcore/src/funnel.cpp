@@ -88,12 +88,7 @@ bool VisibilityMesh::taut_path(const FreeSpace& fs, std::span<const IPoint> path
   // `inside` holding a). Appends the crossed edges as portals; at a vertex
   // strictly inside the segment it adds that vertex's fan. Returns false on a
   // case it does not handle (the caller then shortcuts instead).
-  auto in_closed_triangle = [&](std::uint32_t t, IPoint p) {
-    for (std::uint32_t k = 0; k < 3; ++k) {
-      if (orient(point(vertex(3 * t + k)), point(vertex(3 * t + (k + 1) % 3)), p) < 0) return false;
-    }
-    return true;
-  };
+  auto in_closed_triangle = [&](std::uint32_t t, IPoint p) { return triangle_holds(fs, t, p); };
   auto trace = [&](IPoint a, std::uint32_t at_vertex, std::uint32_t inside, IPoint b) {
     const IPoint d = sub(b, a);
     std::uint32_t entered = kNoIndex;  // half-edge x -> y just crossed (x left, y right)

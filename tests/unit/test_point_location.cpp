@@ -46,7 +46,7 @@ void expect_mesh_agrees_with_parity(const detail::FreeSpace& fs, std::mt19937& r
     // the query joins') holds the point.
     if (c.mesh_triangle != kNoIndex) {
       ++located;
-      EXPECT_TRUE(fs.mesh()->triangle_holds(c.mesh_triangle, q))
+      EXPECT_TRUE(fs.mesh()->triangle_holds(fs, c.mesh_triangle, q))
           << where << ": triangle " << c.mesh_triangle << " at (" << p.x << ", " << p.y << ")";
     }
   }
