@@ -29,8 +29,8 @@ double cpu_micros_now() {
 double timer_overhead_us() {
   std::vector<double> v;
   for (int i = 0; i < 1001; ++i) {
-    const Stopwatch w;
-    v.push_back(w.cpu_us());
+    const double t0 = monotonic_micros_now();
+    v.push_back(monotonic_micros_now() - t0);
   }
   return percentile(std::move(v), 0.5);
 }
@@ -168,15 +168,15 @@ Status run_navcore(const GridMap& grid, const std::vector<Query>& queries, const
   // Each pass runs every query once; a query keeps its least time over the
   // passes (the machine's slow phases then miss most of them), and every
   // later pass must give the first one's result.
+  const Stopwatch passes_watch;
   for (unsigned pass = 0; pass < passes; ++pass) {
     for (std::size_t i = 0; i < queries.size(); ++i) {
       PathQuery pq{queries[i].start, queries[i].goal};
       pq.smooth = smooth;
-      const Stopwatch qw;
+      const double t0 = monotonic_micros_now();
       const PathResult res = find_path(*rm, ws, pq);
       Outcome o;
-      o.cpu_us = qw.cpu_us();
-      o.wall_us = qw.wall_us();
+      o.us = monotonic_micros_now() - t0;
       take_lengths(res, smooth, &o);
       if (pass == 0) {
         r.outcomes.push_back(std::move(o));
@@ -186,25 +186,25 @@ Status run_navcore(const GridMap& grid, const std::vector<Query>& queries, const
       if (o.status != first.status || o.length != first.length ||
           (smooth && o.smoothed_length != first.smoothed_length))  // (unsmoothed: NaN, never equal)
         ++r.split_mismatches;
-      first.cpu_us = std::min(first.cpu_us, o.cpu_us);
-      first.wall_us = std::min(first.wall_us, o.wall_us);
+      first.us = std::min(first.us, o.us);
     }
   }
+  r.cpu_per_wall = passes_watch.cpu_us() / passes_watch.wall_us();
 
   // The same queries again, begin() (checks, point location, start and goal
   // joins) and the step() loop (A*, path reading, smoothing) timed apart with
-  // one CPU clock read between them. find_path is exactly this loop, so the
+  // one clock read between them. find_path is exactly this loop, so the
   // results must be equal to the last bit.
   for (std::size_t k = 0; k < passes * queries.size(); ++k) {
     const std::size_t i = k % queries.size();
     PathQuery pq{queries[i].start, queries[i].goal};
     pq.smooth = smooth;
     detail::SlicedSearch search;
-    const double t0 = cpu_micros_now();
+    const double t0 = monotonic_micros_now();
     search.begin(*rm, ws.impl(), pq);
-    const double t1 = cpu_micros_now();
+    const double t1 = monotonic_micros_now();
     while (!search.finished()) search.step(std::numeric_limits<std::uint64_t>::max());
-    const double t2 = cpu_micros_now();
+    const double t2 = monotonic_micros_now();
     Outcome& o = r.outcomes[i];
     o.join_us = k < queries.size() ? t1 - t0 : std::min(o.join_us, t1 - t0);
     o.search_us = k < queries.size() ? t2 - t1 : std::min(o.search_us, t2 - t1);
@@ -219,10 +219,10 @@ Status run_navcore(const GridMap& grid, const std::vector<Query>& queries, const
   for (std::size_t k = 0; smooth && k < passes * queries.size(); ++k) {
     const std::size_t i = k % queries.size();
     const PathQuery pq{queries[i].start, queries[i].goal};
-    const double t0 = cpu_micros_now();
+    const double t0 = monotonic_micros_now();
     const PathResult res = find_path(*rm, ws, pq);
+    const double raw = monotonic_micros_now() - t0;
     Outcome& o = r.outcomes[i];
-    const double raw = cpu_micros_now() - t0;
     o.raw_us = k < queries.size() ? raw : std::min(o.raw_us, raw);
     if (to_string(res.status) != o.status || res.length != o.length) ++r.split_mismatches;
   }
@@ -287,15 +287,14 @@ std::vector<std::string> record_map(Report& report, std::ostream* csv, const Map
 
 Summary summarize(const std::string& map, const SystemRun& run, const std::vector<Query>& queries) {
   Summary s;
-  std::vector<double> cpu, wall, join, search, raw_cpu, ratios, smoothed;
+  std::vector<double> times, join, search, raw_times, ratios, smoothed;
   std::vector<std::pair<std::string, std::size_t>> fails;
   for (std::size_t i = 0; i < run.outcomes.size(); ++i) {
     const Outcome& o = run.outcomes[i];
-    cpu.push_back(o.cpu_us);
-    wall.push_back(o.wall_us);
+    times.push_back(o.us);
     if (!std::isnan(o.join_us)) join.push_back(o.join_us);
     if (!std::isnan(o.search_us)) search.push_back(o.search_us);
-    if (!std::isnan(o.raw_us)) raw_cpu.push_back(o.raw_us);
+    if (!std::isnan(o.raw_us)) raw_times.push_back(o.raw_us);
     if (o.status != "found") {
       auto it = std::find_if(fails.begin(), fails.end(), [&](const auto& f) { return f.first == o.status; });
       if (it == fails.end())
@@ -315,13 +314,13 @@ Summary summarize(const std::string& map, const SystemRun& run, const std::vecto
     else if (std::fabs(o.length - ref) > tol)
       ++s.differ;
   }
-  s.mean = mean(cpu);
-  s.median = percentile(cpu, 0.5);
-  s.p99 = percentile(cpu, 0.99);
-  s.wall_median = percentile(wall, 0.5);
+  s.mean = mean(times);
+  s.median = percentile(times, 0.5);
+  s.p99 = percentile(times, 0.99);
+  s.cpu_per_wall = run.cpu_per_wall;
   if (!join.empty()) s.join_mean = mean(join), s.join_median = percentile(join, 0.5);
   if (!search.empty()) s.search_mean = mean(search), s.search_median = percentile(search, 0.5);
-  if (!raw_cpu.empty()) s.raw_query_median = percentile(raw_cpu, 0.5);
+  if (!raw_times.empty()) s.raw_query_median = percentile(raw_times, 0.5);
   s.ratio_mean = mean(ratios);
   s.ratio_max = ratios.empty() ? 0 : *std::max_element(ratios.begin(), ratios.end());
   s.raw_mean = s.ratio_mean;
@@ -368,18 +367,19 @@ constexpr const char* kTargetSpanner = "theta:12";
 
 void Report::print_preamble(unsigned passes) {
   std::fprintf(out_,
-               "Lattice convention; times are process CPU time (wall median separate), one thread; "
-               "timer overhead %.2f us per query",
+               "Lattice convention; one thread; query times on the monotonic clock (read without a system "
+               "call), timer overhead %.2f us per query",
                timer_overhead_us());
   if (passes > 1) std::fprintf(out_, "; every query timed in %u passes, its least time kept", passes);
   std::fprintf(out_, ".\n\n");
 }
 
 void Report::print_header() {
-  std::fprintf(out_,
-               "| map | system | size | prep ms | memory KiB | queries | mean us | median us | p99 us | wall "
-               "median us | join mean us | join median us | search mean us | search median us | ratio mean | "
-               "ratio max | > 1e-6 | ref not optimal | failures |\n");
+  std::fprintf(
+      out_,
+      "| map | system | size | prep ms | memory KiB | queries | mean us | median us | p99 us | cpu / "
+      "wall | join mean us | join median us | search mean us | search median us | ratio mean | "
+      "ratio max | > 1e-6 | ref not optimal | failures |\n");
   std::fprintf(out_, "|---|---|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|---|\n");
 }
 
@@ -392,15 +392,15 @@ Summary Report::add(const std::string& map, const SystemRun& run, const std::vec
                  run.system.c_str());
   } else {
     const Summary& s = row.summary;
-    std::fprintf(
-        out_,
-        "| %s | %s | %s | %.1f | %.0f | %zu | %.1f | %.1f | %.1f | %.1f | %s | %s | %s | %s | %.6f | "
-        "%.6f | %zu | %zu | %s |\n",
-        map.c_str(), run.system.c_str(), run.size.c_str(), run.prep_cpu_ms,
-        static_cast<double>(run.memory_bytes) / 1024.0, run.outcomes.size(), s.mean, s.median, s.p99,
-        s.wall_median, cell(s.join_mean, 1).c_str(), cell(s.join_median, 1).c_str(),
-        cell(s.search_mean, 1).c_str(), cell(s.search_median, 1).c_str(), s.ratio_mean, s.ratio_max, s.differ,
-        s.ref_not_optimal, s.failures.c_str());
+    std::fprintf(out_,
+                 "| %s | %s | %s | %.1f | %.0f | %zu | %.1f | %.1f | %.1f | %s | %s | %s | %s | %s | %.6f | "
+                 "%.6f | %zu | %zu | %s |\n",
+                 map.c_str(), run.system.c_str(), run.size.c_str(), run.prep_cpu_ms,
+                 static_cast<double>(run.memory_bytes) / 1024.0, run.outcomes.size(), s.mean, s.median, s.p99,
+                 cell(s.cpu_per_wall, 2).c_str(), cell(s.join_mean, 1).c_str(),
+                 cell(s.join_median, 1).c_str(), cell(s.search_mean, 1).c_str(),
+                 cell(s.search_median, 1).c_str(), s.ratio_mean, s.ratio_max, s.differ, s.ref_not_optimal,
+                 s.failures.c_str());
   }
   std::fflush(out_);
   rows_.push_back(std::move(row));
@@ -442,7 +442,7 @@ void Report::print_stretch_table() {
 void Report::print_targets_table() {
   std::fprintf(
       out_,
-      "\nAgainst issue 8's targets (medians, CPU time): navcore `visibility` against the target and "
+      "\nAgainst issue 8's targets (medians): navcore `visibility` against the target and "
       "against Detour findPath + findStraightPath (whose mean / max length ratio says how much longer "
       "its paths are), %s against `visibility` and its smoothed p99 stretch (target %.2f):\n\n",
       kTargetSpanner, kSmoothedP99Target);
@@ -480,7 +480,7 @@ void Report::print_targets_table() {
 }
 
 void write_csv_header(std::ostream& csv) {
-  csv << "map,system,index,status,length,reference,micros,wall_micros,smoothed_length,join_micros,"
+  csv << "map,system,index,status,length,reference,micros,smoothed_length,join_micros,"
          "search_micros,raw_micros\n";
   csv.precision(17);
 }
@@ -494,7 +494,7 @@ void write_csv_rows(std::ostream& csv, const std::string& map, const SystemRun& 
   for (std::size_t i = 0; i < run.outcomes.size(); ++i) {
     const Outcome& o = run.outcomes[i];
     csv << map << ',' << run.system << ',' << i << ',' << o.status << ',' << o.length << ','
-        << queries[i].reference << ',' << o.cpu_us << ',' << o.wall_us;
+        << queries[i].reference << ',' << o.us;
     optional(o.smoothed_length);
     optional(o.join_us);
     optional(o.search_us);

@@ -45,8 +45,20 @@ struct Stopwatch {
   }
 };
 
-/// Median cost of one empty Stopwatch interval (both clocks read), in CPU µs:
-/// what every per-query time includes on top of the query.
+/// The monotonic clock in microseconds. Queries are timed with it alone: on
+/// Linux it is read in user space (vDSO), while the process CPU clock is a
+/// system call, whose entry and exit cost 0.3 to 1 µs and leave the caches
+/// and branch predictors colder for the query timed after it (1.2 to 2 µs
+/// per query in all, docs/benchmarks.md). Each query keeps its least time
+/// over the passes, so time taken by other processes drops out; the run's
+/// CPU / wall ratio (SystemRun::cpu_per_wall) shows how much there was.
+inline double monotonic_micros_now() {
+  return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+/// Median cost of one empty monotonic-clock interval, in µs: what every
+/// per-query time includes on top of the query.
 double timer_overhead_us();
 
 /// The q-quantile (0 <= q <= 1) by nearest rank; 0 for no values.
@@ -100,11 +112,10 @@ struct Outcome {
   std::string status = "found";
   double length = 0;                      ///< the roadmap's (or navmesh's) path, before any smoothing
   double smoothed_length = kNotMeasured;  ///< theta:M: after PathQuery::smooth
-  double cpu_us = 0;                      ///< the query, CPU time
-  double wall_us = 0;                     ///< the query, wall time
-  double join_us = kNotMeasured;          ///< navcore: SlicedSearch::begin (point location + joins), CPU
-  double search_us = kNotMeasured;        ///< navcore: SlicedSearch::step until finished (A*), CPU
-  double raw_us = kNotMeasured;           ///< theta:M: the query without smoothing, CPU
+  double us = 0;                          ///< the query, monotonic clock (least over the passes)
+  double join_us = kNotMeasured;          ///< navcore: SlicedSearch::begin (point location + joins)
+  double search_us = kNotMeasured;        ///< navcore: SlicedSearch::step until finished (A*)
+  double raw_us = kNotMeasured;           ///< theta:M: the query without smoothing
 };
 
 /// One table row: one system on one map.
@@ -116,6 +127,9 @@ struct SystemRun {
   double prep_cpu_ms = 0, prep_wall_ms = 0;
   std::size_t memory_bytes = 0;
   std::vector<Outcome> outcomes;
+  /// Process CPU time over wall time of the timed passes of find_path (1:
+  /// the process never waited; below 1: other processes took the cores).
+  double cpu_per_wall = kNotMeasured;
   /// Runs that did not give the first find_path's status and lengths: for
   /// navcore the sliced (join / search) and unsmoothed runs and the later
   /// timing passes, for the others their later timing passes. Must be 0.
@@ -158,7 +172,7 @@ void run_navcore_systems(const MapCase& map, const std::vector<GraphSpec>& syste
 
 /// Per-row figures of the main table.
 struct Summary {
-  double mean = 0, median = 0, p99 = 0, wall_median = 0;
+  double mean = 0, median = 0, p99 = 0, cpu_per_wall = kNotMeasured;
   double join_mean = kNotMeasured, join_median = kNotMeasured;
   double search_mean = kNotMeasured, search_median = kNotMeasured;
   double ratio_mean = 0, ratio_max = 0;  ///< length / reference over found queries
@@ -207,7 +221,7 @@ class Report {
 };
 
 /// The per-query CSV: header, then one line per query of a run. Columns:
-/// map,system,index,status,length,reference,micros,wall_micros,
+/// map,system,index,status,length,reference,micros (monotonic clock),
 /// smoothed_length,join_micros,search_micros,raw_micros (the last four empty
 /// where not measured).
 void write_csv_header(std::ostream& csv);

@@ -50,9 +50,10 @@
 // join / search split and the CSV come from demos/movingai_bench, shared with
 // `navcore bench`; this file adds the Detour rows.
 //
-// Timing: process CPU time (fair on a shared machine; every system runs on one
-// thread, navcore's build too unless --threads says otherwise) and wall time,
-// per query around the query alone, point location included. Lengths are
+// Timing: the monotonic clock (read without a system call, movingai_bench.h),
+// per query around the query alone, point location included, the least time
+// over the passes; every system runs on one thread, navcore's build too unless
+// --threads says otherwise. Preprocessing: process CPU time. Lengths are
 // compared to reference/polyanya-lengths/MAP.csv (the exact Euclidean optimum).
 //
 //   bench_detour_movingai [--movingai DIR] [--maps dao/arena2,...] [--max-queries N]
@@ -60,7 +61,7 @@
 //                         [--csv FILE] [--threads T] [--passes P]
 //                         [--tile N,M,...] [--spans-per-cell K] [--partition watershed|monotone|layers]
 //
-// --csv rows: map,system,index,status,length,reference,micros (CPU),wall_micros,
+// --csv rows: map,system,index,status,length,reference,micros,
 // smoothed_length,join_micros,search_micros (the last three navcore only).
 // Detour statuses other than "found": no_poly, snapped, find_failed, partial
 // (DT_PARTIAL_RESULT: goal not reached), path_buffer, straight_failed,
@@ -461,7 +462,7 @@ class DetourRunner {
     int npath = 0, nstraight = 0;
     dtStatus find = 0, straight = 0;
 
-    const Stopwatch watch;
+    const double t0 = movingai_bench::monotonic_micros_now();
     query_->findNearestPoly(start, half, &filter_, &sref, spt);
     query_->findNearestPoly(goal, half, &filter_, &gref, gpt);
     if (sref && gref) {
@@ -481,8 +482,7 @@ class DetourRunner {
       }
     }
     Outcome o;
-    o.cpu_us = watch.cpu_us();
-    o.wall_us = watch.wall_us();
+    o.us = movingai_bench::monotonic_micros_now() - t0;
 
     auto snapped = [](const float* want, const float* got) {
       return std::fabs(want[0] - got[0]) > 1e-4f || std::fabs(want[2] - got[2]) > 1e-4f;
@@ -562,6 +562,7 @@ void run_detour(const GridMap& grid, const RecastSettings& settings, const std::
     SystemRun r = base;
     r.system = any ? "detour-anyangle" : "detour";
     r.outcomes.reserve(queries.size());
+    const Stopwatch passes_watch;
     for (const Query& q : queries) r.outcomes.push_back(runner.run(q, any));
     // Later passes as navcore's (run_navcore): each query keeps its least time.
     for (unsigned again_pass = 1; again_pass < passes; ++again_pass) {
@@ -569,10 +570,10 @@ void run_detour(const GridMap& grid, const RecastSettings& settings, const std::
         const Outcome again = runner.run(queries[i], any);
         if (again.status != r.outcomes[i].status || again.length != r.outcomes[i].length)
           ++r.split_mismatches;
-        r.outcomes[i].cpu_us = std::min(r.outcomes[i].cpu_us, again.cpu_us);
-        r.outcomes[i].wall_us = std::min(r.outcomes[i].wall_us, again.wall_us);
+        r.outcomes[i].us = std::min(r.outcomes[i].us, again.us);
       }
     }
+    r.cpu_per_wall = passes_watch.cpu_us() / passes_watch.wall_us();
     runs->push_back(std::move(r));
   }
 }
