@@ -123,6 +123,10 @@ bool VisibilityMesh::taut_path(const FreeSpace& fs, std::span<const IPoint> path
         }
         if (next_vertex != kNoIndex) {
           if (point(next_vertex) == b) return true;
+          // b on the edge short of its far end (a path end that is no mesh
+          // vertex, on an edge): reached along the edge.
+          const IPoint beyond = sub(point(next_vertex), b);
+          if (dot(d.x, d.y, beyond.x, beyond.y) > 0) return true;
           // Along an edge to a vertex strictly inside the segment: pass it on its free side.
           if (!fan(next_vertex, IPoint{-d.x, -d.y}, d)) return false;
           at_vertex = next_vertex;
@@ -179,6 +183,10 @@ bool VisibilityMesh::taut_path(const FreeSpace& fs, std::span<const IPoint> path
   // Where the path starts: a vertex, or strictly inside a triangle.
   const std::size_t last = path.size() - 1;
   std::uint32_t start_vertex = kNoIndex, start_triangle = kNoIndex;
+  // A start on a triangle edge whose first piece runs along that edge: the
+  // edge's end it heads to (path[1] is a corner, so a mesh vertex: that end
+  // or beyond it along the same line).
+  std::uint32_t start_along_to = kNoIndex;
   {
     const std::int64_t loc = fs.find_location(path[0]);
     if (loc >= 0) {
@@ -192,12 +200,16 @@ bool VisibilityMesh::taut_path(const FreeSpace& fs, std::span<const IPoint> path
         // triangle on the side the path heads into (each half-edge has its
         // triangle on its left).
         const std::uint32_t e = where.edge;
-        const int side =
-            cross_sign(sub(point(vertex(next_half_edge(e))), point(vertex(e))), sub(path[1], path[0]));
-        if (side == 0) return false;  // along the edge
-        const std::uint32_t h = side > 0 ? e : tri_.twins[e];
-        if (h == kNoIndex) return false;
-        start_triangle = h / 3;
+        const IPoint along = sub(point(vertex(next_half_edge(e))), point(vertex(e)));
+        const IPoint d = sub(path[1], path[0]);
+        const int side = cross_sign(along, d);
+        if (side == 0) {
+          start_along_to = dot(along.x, along.y, d.x, d.y) > 0 ? vertex(next_half_edge(e)) : vertex(e);
+        } else {
+          const std::uint32_t h = side > 0 ? e : tri_.twins[e];
+          if (h == kNoIndex) return false;
+          start_triangle = h / 3;
+        }
       } else {
         return false;
       }
@@ -211,6 +223,15 @@ bool VisibilityMesh::taut_path(const FreeSpace& fs, std::span<const IPoint> path
       if (loc < 0) return false;  // interior path points are corners
       from_vertex = static_cast<std::uint32_t>(loc);
       if (!fan(from_vertex, sub(path[i - 1], path[i]), sub(path[i + 1], path[i]))) return false;
+    }
+    if (i == 0 && start_along_to != kNoIndex) {
+      // Along the start's edge to its end v, no edge crossed on the way; past
+      // v (strictly inside the piece) on v's free side, then on from v.
+      if (point(start_along_to) == path[1]) continue;
+      const IPoint d = sub(path[1], path[0]);
+      if (!fan(start_along_to, IPoint{-d.x, -d.y}, d)) return false;
+      if (!trace(point(start_along_to), start_along_to, kNoIndex, path[1])) return false;
+      continue;
     }
     if (!trace(path[i], from_vertex, start_triangle, path[i + 1])) return false;
   }

@@ -1,7 +1,7 @@
 // test_funnel.cpp: the funnel (VisibilityMesh::taut_path, funnel.cpp) against
 // exact answers. A shortest path is taut, so pulling it changes nothing; a
 // spanner path pulled taut is valid, no longer than it was and no shorter
-// than the optimum; and smoothing uses it often on lattice maps.
+// than the optimum; and on lattice maps it pulls every path.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -78,9 +78,12 @@ TEST(Funnel, ShortestPathsStayAndSpannerPathsTighten) {
       EXPECT_GE(smooth.length, best.length * (1 - 1e-12)) << where;
     }
   }
+  // Every path is pulled: lattice ends often lie on a triangle edge, with the
+  // first piece along that edge or the goal inside the last edge walked
+  // (a fifth of these paths until the funnel handled both).
   EXPECT_GT(bent, 300);
-  EXPECT_GT(pulled_shortest, bent * 3 / 4);
-  EXPECT_GT(pulled_spanner, bent / 2);
+  EXPECT_EQ(pulled_shortest, bent);
+  EXPECT_EQ(pulled_spanner, bent);
 }
 
 }  // namespace
