@@ -521,6 +521,17 @@ void FreeSpace::set_ring_boxes() {
   }
 }
 
+std::size_t FreeSpace::ring_boxes_at(std::uint32_t loc, std::span<PointBox> out) const {
+  const auto edges = incident_edges(loc);
+  for (std::size_t k = 0; k < edges.size() && k < out.size(); ++k) {
+    // The ring of the edge: edges are laid out ring by ring.
+    const auto after = std::upper_bound(ring_edge_offsets_.begin(), ring_edge_offsets_.end(), edges[k]);
+    const RingBox& b = ring_boxes_[static_cast<std::size_t>(after - ring_edge_offsets_.begin()) - 1];
+    out[k] = {{b.x0, b.y0}, {b.x1, b.y1}};
+  }
+  return edges.size();
+}
+
 bool FreeSpace::ring_boxes_are_fresh() const {
   FreeSpace copy;
   copy.locations_ = locations_;

@@ -63,6 +63,14 @@ struct Location {
   std::uint32_t wedge_count = 0;
 };
 
+/// A closed axis-aligned box [lo, hi].
+struct PointBox {
+  IPoint lo, hi;
+  bool within(IPoint box_lo, IPoint box_hi) const {
+    return lo.x >= box_lo.x && lo.y >= box_lo.y && hi.x <= box_hi.x && hi.y <= box_hi.y;
+  }
+};
+
 /// A boundary edge between two locations; the blocked side is on the left of a -> b.
 struct BoundaryEdge {
   std::uint32_t a;
@@ -192,6 +200,11 @@ class FreeSpace {
   /// vertex i is where edge ring_edge_offsets_[r] + i starts.
   std::vector<std::vector<IPoint>> rings() const;
   std::size_t ring_count() const { return ring_edge_offsets_.empty() ? 0 : ring_edge_offsets_.size() - 1; }
+  /// The bounding boxes of the boundary rings through location `loc`, the
+  /// first out.size() of them into `out` (one per incident edge, repeats
+  /// kept); returns how many incident edges there are (path smoothing's
+  /// test of which shortcuts can pass an island).
+  std::size_t ring_boxes_at(std::uint32_t loc, std::span<PointBox> out) const;
   IPoint edge_from(std::uint32_t e) const { return locations_[edges_[e].a].p; }
   IPoint edge_to(std::uint32_t e) const { return locations_[edges_[e].b].p; }
 

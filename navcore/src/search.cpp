@@ -6,6 +6,7 @@
 #include "search.h"
 
 #include <algorithm>
+#include <array>
 
 #include <cmath>
 #include <limits>
@@ -499,6 +500,7 @@ void SlicedSearch::smooth_path() {
   const VisibilityMesh* mesh = fs.mesh();
   std::vector<IPoint> taut;
   std::vector<PointContext> taut_at;
+  bool taut_now = false;  // pts is the funnel's taut path
   auto pull = [&]() {
     if (!mesh || pts.size() < 3 || !mesh->taut_path(fs, pts, ws_->funnel, taut)) return;
     if (!(taut.front() == s_) || !(taut.back() == t_)) return;
@@ -511,6 +513,7 @@ void SlicedSearch::smooth_path() {
     if (length_of(taut) <= length_of(pts)) {
       pts.swap(taut);
       at.swap(taut_at);
+      taut_now = true;
     }
   };
   // Greedy farthest-first shortcuts, keeping both bends of each valid. After
@@ -520,14 +523,55 @@ void SlicedSearch::smooth_path() {
   // path the tests were quadratic in its length (a third of a Θ_12 query on
   // brc202d), and after the funnel a longer shortcut is rare (the smoothed
   // p99 stretch moves by under 0.0005 on the Moving AI maps, docs/benchmarks.md).
+  // On a taut path a valid shortcut i -> j is not homotopic to the path
+  // between (that is already the shortest such), so an obstacle lies between
+  // the two: one the path wraps at a skipped bend (a taut path touches what
+  // holds it), which can cross neither the path nor the chord, so it lies
+  // inside the box of pts[i..j]. When no skipped bend has a ring that fits
+  // that box, the shortcut is ruled out before any exact test (most bends
+  // are on walls).
   constexpr std::size_t kShortcutReach = 8;
+  // Per point, whether it may hold an island as far as this test knows (not
+  // a corner the path bends at, or where more than two boundary edges
+  // meet), else the boxes of the rings of its two edges.
+  std::vector<std::uint8_t> may_hold;
+  std::vector<std::array<PointBox, 2>> holds;
   auto shortcut = [&]() {
     const std::size_t last = pts.size() - 1;
+    if (taut_now) {
+      may_hold.assign(pts.size(), 1);
+      holds.resize(pts.size());
+      for (std::size_t k = 1; k < last; ++k) {
+        // (A point the path runs straight through holds nothing: it counts
+        // as one that may, and the exact tests decide.)
+        if (at[k].kind != PointContext::Kind::on_location ||
+            cross_sign(sub(pts[k], pts[k - 1]), sub(pts[k + 1], pts[k])) == 0)
+          continue;
+        may_hold[k] = fs.ring_boxes_at(at[k].index, holds[k]) != holds[k].size();  // a pinch point: unknown
+      }
+    }
     std::vector<std::size_t> kept{0};
     std::size_t i = 0;
+    IPoint lo[kShortcutReach + 1], hi[kShortcutReach + 1];  // box of pts[i..i+k]
     while (i < last) {
       std::size_t next = i + 1;
-      for (std::size_t j = std::min(last, i + kShortcutReach); j > i + 1; --j) {
+      const std::size_t reach = std::min(last, i + kShortcutReach);
+      if (taut_now) {
+        lo[0] = hi[0] = pts[i];
+        for (std::size_t k = 1; k <= reach - i; ++k) {
+          const IPoint p = pts[i + k];
+          lo[k] = {std::min(lo[k - 1].x, p.x), std::min(lo[k - 1].y, p.y)};
+          hi[k] = {std::max(hi[k - 1].x, p.x), std::max(hi[k - 1].y, p.y)};
+        }
+      }
+      for (std::size_t j = reach; j > i + 1; --j) {
+        if (taut_now) {
+          bool island = false;
+          for (std::size_t k = i + 1; k < j && !island; ++k)
+            island = may_hold[k] || holds[k][0].within(lo[j - i], hi[j - i]) ||
+                     holds[k][1].within(lo[j - i], hi[j - i]);
+          if (!island) continue;
+        }
         if (kept.size() >= 2 && !bend_valid(fs, pts[kept[kept.size() - 2]], at[i], pts[j])) continue;
         if (j < last && !bend_valid(fs, pts[i], at[j], pts[j + 1])) continue;
         if (!fs.segment_valid(at[i], at[j])) continue;
