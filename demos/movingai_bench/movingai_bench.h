@@ -48,8 +48,8 @@ struct Stopwatch {
 /// The monotonic clock in microseconds. Queries are timed with it alone: on
 /// Linux it is read in user space (vDSO), while the process CPU clock is a
 /// system call, whose entry and exit cost 0.3 to 1 µs and leave the caches
-/// and branch predictors colder for the query timed after it (1.2 to 2 µs
-/// per query in all, docs/benchmarks.md). Each query keeps its least time
+/// and branch predictors colder for the query timed after it (2 to 2.4 µs
+/// of a den520d query in all, docs/benchmarks.md). Each query keeps its least time
 /// over the passes, so time taken by other processes drops out; the run's
 /// CPU / wall ratio (SystemRun::cpu_per_wall) shows how much there was.
 inline double monotonic_micros_now() {

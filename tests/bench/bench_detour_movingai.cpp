@@ -62,7 +62,7 @@
 //                         [--tile N,M,...] [--spans-per-cell K] [--partition watershed|monotone|layers]
 //
 // --csv rows: map,system,index,status,length,reference,micros,
-// smoothed_length,join_micros,search_micros (the last three navcore only).
+// smoothed_length,join_micros,search_micros,raw_micros (the last four navcore only).
 // Detour statuses other than "found": no_poly, snapped, find_failed, partial
 // (DT_PARTIAL_RESULT: goal not reached), path_buffer, straight_failed,
 // straight_partial (findStraightPath stopped early: with any-angle corridors

@@ -1,7 +1,7 @@
 // test_funnel.cpp: the funnel (VisibilityMesh::taut_path, funnel.cpp) against
 // exact answers. A shortest path is taut, so pulling it changes nothing; a
 // spanner path pulled taut is valid, no longer than it was and no shorter
-// than the optimum; and on lattice maps it pulls every path.
+// than the optimum; and it pulls every path of these lattice maps.
 #include <gtest/gtest.h>
 
 #include <algorithm>
