@@ -61,17 +61,23 @@ TEST(Funnel, ShortestPathsStayAndSpannerPathsTighten) {
       if (fs.mesh()->taut_path(fs, shortest, scratch, taut)) {
         ++pulled_shortest;
         EXPECT_NEAR(length_of(taut), best.length, 1e-9 * (1 + best.length)) << where;
+      } else {
+        ADD_FAILURE() << "the funnel refused the shortest path, " << where;
       }
       const PathResult raw = world.find_path(query, theta);
       ASSERT_EQ(raw.status, StatusCode::ok) << where;
       const auto spanner = fixed_points(raw.path);
-      if (spanner.size() >= 3 && fs.mesh()->taut_path(fs, spanner, scratch, taut)) {
+      const bool spanner_pulled = spanner.size() >= 3 && fs.mesh()->taut_path(fs, spanner, scratch, taut);
+      if (spanner.size() >= 3 && !spanner_pulled)
+        ADD_FAILURE() << "the funnel refused the spanner path, " << where;
+      if (spanner_pulled) {
         bool valid = true;
         for (std::size_t k = 0; valid && k + 1 < taut.size(); ++k) {
           valid = fs.segment_valid(taut[k], taut[k + 1]) &&
                   (k == 0 || detail::bend_valid(fs, taut[k - 1], taut[k], taut[k + 1]));
         }
-        if (!valid) continue;  // the search then falls back to shortcutting
+        EXPECT_TRUE(valid) << "the funnel's path is not valid, " << where;
+        if (!valid) continue;  // (the search would fall back to shortcutting)
         ++pulled_spanner;
         EXPECT_EQ(taut.front(), spanner.front()) << where;
         EXPECT_EQ(taut.back(), spanner.back()) << where;
