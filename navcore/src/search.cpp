@@ -531,23 +531,28 @@ void SlicedSearch::smooth_path() {
   // that box, the shortcut is ruled out before any exact test (most bends
   // are on walls).
   constexpr std::size_t kShortcutReach = 8;
-  // Per point, whether it may hold an island as far as this test knows (not
-  // a corner the path bends at, or where more than two boundary edges
-  // meet), else the boxes of the rings of its two edges.
-  std::vector<std::uint8_t> may_hold;
-  std::vector<std::array<PointBox, 2>> holds;
+  // Per point of a taut path, what it may hold: unknown where the test does
+  // not decide (not a corner the path bends at, or where more than two
+  // boundary edges meet), else the boxes of the rings of its two edges.
+  struct Hold {
+    bool unknown = true;
+    std::array<PointBox, 2> rings;
+    bool fits(IPoint lo, IPoint hi) const {
+      return unknown || rings[0].within(lo, hi) || rings[1].within(lo, hi);
+    }
+  };
+  std::vector<Hold> holds;
   auto shortcut = [&]() {
     const std::size_t last = pts.size() - 1;
     if (taut_now) {
-      may_hold.assign(pts.size(), 1);
-      holds.resize(pts.size());
+      holds.assign(pts.size(), Hold{});
       for (std::size_t k = 1; k < last; ++k) {
-        // (A point the path runs straight through holds nothing: it counts
-        // as one that may, and the exact tests decide.)
+        // (A point the path runs straight through holds nothing the test
+        // knows of: it stays unknown, and the exact tests decide.)
         if (at[k].kind != PointContext::Kind::on_location ||
             cross_sign(sub(pts[k], pts[k - 1]), sub(pts[k + 1], pts[k])) == 0)
           continue;
-        may_hold[k] = fs.ring_boxes_at(at[k].index, holds[k]) != holds[k].size();  // a pinch point: unknown
+        holds[k].unknown = fs.ring_boxes_at(at[k].index, holds[k].rings) != holds[k].rings.size();
       }
     }
     std::vector<std::size_t> kept{0};
@@ -567,9 +572,7 @@ void SlicedSearch::smooth_path() {
       for (std::size_t j = reach; j > i + 1; --j) {
         if (taut_now) {
           bool island = false;
-          for (std::size_t k = i + 1; k < j && !island; ++k)
-            island = may_hold[k] || holds[k][0].within(lo[j - i], hi[j - i]) ||
-                     holds[k][1].within(lo[j - i], hi[j - i]);
+          for (std::size_t k = i + 1; k < j && !island; ++k) island = holds[k].fits(lo[j - i], hi[j - i]);
           if (!island) continue;
         }
         if (kept.size() >= 2 && !bend_valid(fs, pts[kept[kept.size() - 2]], at[i], pts[j])) continue;
