@@ -15,7 +15,7 @@ jobs=${FUZZ_BUILD_JOBS:-2}
 movingai=${NAVCORE_MOVINGAI_DIR:-$root/../shared/movingai}
 build=$root/build/fuzz
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(fuzz_scene_json fuzz_movingai_map fuzz_movingai_scen fuzz_script_json fuzz_rube_json)
+[ ${#targets[@]} -gt 0 ] || targets=(fuzz_scene_json fuzz_movingai_map fuzz_movingai_scen fuzz_script_json fuzz_rube_json fuzz_world)
 
 cd "$root"
 cmake --preset fuzz >/dev/null
@@ -24,12 +24,18 @@ cmake --build --preset fuzz --parallel "$jobs" --target "${targets[@]}"
 # Seeds: copies of small files only (large maps slow libFuzzer down).
 seed_dir=$build/seeds
 rm -rf "$seed_dir"
-mkdir -p "$seed_dir"/{fuzz_scene_json,fuzz_movingai_map,fuzz_movingai_scen,fuzz_script_json,fuzz_rube_json}
+mkdir -p "$seed_dir"/{fuzz_scene_json,fuzz_movingai_map,fuzz_movingai_scen,fuzz_script_json,fuzz_rube_json,fuzz_world}
 cp "$root"/assets/scenes/*.json "$root"/tests/cli/data/*.json "$seed_dir/fuzz_scene_json/"
 cp "$root"/assets/scripts/*.json "$seed_dir/fuzz_script_json/"
 cp "$root"/assets/levels/*.json "$root"/tests/fuzz/rube/*.json "$seed_dir/fuzz_rube_json/"
 cp "$root"/tests/cli/data/*.map "$seed_dir/fuzz_movingai_map/"
 cp "$root"/tests/cli/data/*.scen "$seed_dir/fuzz_movingai_scen/"
+# fuzz_world reads bytes, not text: eight fixed pseudo-random 400-byte seeds
+# (awk's generator, seeded 1..8), each a full world with queries and an edit.
+for i in 1 2 3 4 5 6 7 8; do
+  awk -v seed="$i" 'BEGIN { srand(seed); for (k = 0; k < 400; k++) printf "%c", int(rand() * 256) }' \
+    >"$seed_dir/fuzz_world/seed$i"
+done
 if [ -d "$movingai" ]; then
   find "$movingai" -name '*.map' -size -16k -exec cp {} "$seed_dir/fuzz_movingai_map/" \;
   # The first lines of a few scenario files are enough.
@@ -48,10 +54,17 @@ for t in "${targets[@]}"; do
   case $t in
     fuzz_scene_json | fuzz_script_json) dict=$root/tests/fuzz/scene_json.dict ;;
     fuzz_rube_json) dict=$root/tests/fuzz/rube_json.dict ;;
+    fuzz_world) dict= ;;  # binary input: FuzzedDataProvider, no tokens
     *) dict=$root/tests/fuzz/movingai.dict ;;
   esac
+  # A world reads a few hundred bytes at most; the rest of a longer input is unused.
+  # (-len_control=0: full-length inputs from the start, not after a warm-up.)
+  length_flags=(-max_len=65536)
+  [ "$t" = fuzz_world ] && length_flags=(-max_len=1024 -len_control=0)
+  dict_flag=()
+  [ -n "$dict" ] && dict_flag=(-dict="$dict")
   echo "== $t: ${seconds}s"
-  if ! "$build/tests/fuzz/$t" "$corpus" "$seed_dir/$t" -dict="$dict" -max_total_time="$seconds" -max_len=65536 \
+  if ! "$build/tests/fuzz/$t" "$corpus" "$seed_dir/$t" "${dict_flag[@]}" -max_total_time="$seconds" "${length_flags[@]}" \
       -timeout=10 -rss_limit_mb=2048 -artifact_prefix="$artifacts/" -print_final_stats=1 2>"$build/$t.log"; then
     echo "fuzz.sh: $t found a problem; see $build/$t.log and $artifacts/" >&2
     tail -n 40 "$build/$t.log" >&2

@@ -200,6 +200,12 @@ struct NavWorld::Impl {
   std::uint64_t growth_forgotten = 0;  // the newest version dropped from the log
   // Records the footprint of the slot's shape, freed by the change of version version + 1.
   void note_freed(const Slot& s) {
+    // A shape that blocked nothing (a zero-radius circle, a ring its hole
+    // fills) frees nothing: no box (its footprint would be an inverted one
+    // at the ends of the coordinate range).
+    const bool blocked_nothing =
+        std::all_of(s.paths.begin(), s.paths.end(), [](const ClipperLib::Path& p) { return p.empty(); });
+    if (blocked_nothing) return;
     if (growth_log.size() >= kGrowthKept) {
       const std::size_t drop = growth_log.size() / 2;
       growth_forgotten = growth_log[drop - 1].first;

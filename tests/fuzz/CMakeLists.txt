@@ -1,6 +1,7 @@
-# libFuzzer targets, one per parser (NAVCORE_BUILD_FUZZ=ON, clang; preset
-# `fuzz`). The libraries under test are instrumented too (fuzzer-no-link), so
-# the fuzzer sees coverage inside them. Run them with scripts/fuzz.sh.
+# libFuzzer targets, one per parser and one for the geometry behind a query
+# (fuzz_world) (NAVCORE_BUILD_FUZZ=ON, clang; preset `fuzz`). The libraries
+# under test are instrumented too (fuzzer-no-link), so the fuzzer sees
+# coverage inside them. Run them with scripts/fuzz.sh.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "NAVCORE_BUILD_FUZZ needs clang (libFuzzer); configure with the `fuzz` preset")
 endif()
@@ -10,7 +11,7 @@ foreach(lib navcore navcore_io)
   target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link ${navcore_fuzz_sanitizers})
 endforeach()
 
-foreach(name fuzz_scene_json fuzz_movingai_map fuzz_movingai_scen fuzz_script_json)
+foreach(name fuzz_scene_json fuzz_movingai_map fuzz_movingai_scen fuzz_script_json fuzz_world)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE navcore::io)
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer ${navcore_fuzz_sanitizers})

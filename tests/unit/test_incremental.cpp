@@ -286,6 +286,30 @@ TEST(Incremental, EditsBetweenRoadmapsEqualRebuilds) {
   }
 }
 
+// An obstacle that blocks nothing (a square whose hole is all of it), moved
+// away, frees nothing. It used to leave an inverted box at the ends of the
+// coordinate range in the world's growth log, and the update's cone towards
+// it overflowed for nodes at negative coordinates (found by fuzz_world; the
+// sanitizer build of this test stops on the overflow).
+TEST(Incremental, MovingAnObstacleThatBlocksNothingEqualsRebuild) {
+  for (const char* graph : {"visibility", "theta:8"}) {
+    ::Setup setup;
+    setup.graph = graph;
+    NavWorld world;
+    ASSERT_TRUE(
+        world.add_obstacle(ObstacleDef::make_polygon("wall", {{-5, -3}, {-1, -3}, {-1, -2}, {-5, -2}})));
+    ObstacleDef nothing = ObstacleDef::make_polygon("nothing", {{2, 2}, {4, 2}, {4, 4}, {2, 4}});
+    nothing.holes.push_back({{2, 2}, {2, 4}, {4, 4}, {4, 2}});
+    ObstacleId id;
+    ASSERT_TRUE(world.add_obstacle(nothing, &id));
+    check_step(world, setup, std::nullopt, false, std::string(graph) + " before");
+    if (::testing::Test::HasFatalFailure()) return;
+    ASSERT_TRUE(world.move_obstacle(id, ObstacleDef::make_circle("disc", {3, 3}, 1.0)));
+    check_step(world, setup, std::nullopt, true, std::string(graph) + " after the move");
+    if (::testing::Test::HasFatalFailure()) return;
+  }
+}
+
 // The world remembers where obstacles freed space for a bounded number of
 // changes: a wall moved away, then more than that many small moves, and the
 // next roadmap must still see through where the wall was.
