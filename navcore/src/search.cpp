@@ -445,6 +445,7 @@ std::uint64_t SlicedSearch::step(std::uint64_t max_expansions) {
       for (std::uint32_t k = rm.offsets[u]; k < rm.offsets[u + 1]; ++k)
         relax(u, rm.targets[k], rm.lengths[k], 0);
       if (ws.goal_stamp[u] == stamp_) relax(u, G_, ws.goal_length[u], 0);
+      if (links_) relax_node_ends(u);
       continue;
     }
     // Taut successors only (taut_successors in roadmap_impl.h says why).
@@ -462,7 +463,10 @@ void SlicedSearch::finish_found() {
   read_path(G_);
   result_.length = ws_->state[G_].g;
   result_.unsmoothed_length = result_.length;
-  if (smooth_ && result_.path.size() > 2) smooth_path();
+  // (A path that takes an off-mesh link keeps its bends: smoothing works on
+  // one walked stretch from start to goal, and a link's cost is not its
+  // length.)
+  if (smooth_ && result_.path.size() > 2 && result_.links.empty()) smooth_path();
   finish(StatusCode::ok, nullptr);
 }
 

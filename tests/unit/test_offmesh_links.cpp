@@ -310,6 +310,46 @@ namespace {
 // outside the node hulls, point-node roadmaps (clearance, waypoint graphs)
 // by their own segment-tested joins; every answer is valid and the shared
 // tree's length equals the request's own search on the same roadmap.
+// A spanner search reaches a link from the nodes, not only from the start
+// (it used to relax node -> link end on the visibility graph alone, so a
+// Θ / Yao path took a link only when the start saw its end), and a smoothed
+// path that takes a link keeps the link's cost in its length.
+TEST(OffMeshLinks, SpannerSearchesReachLinksFromNodes) {
+  NavWorld world;
+  ASSERT_TRUE(world.add_obstacle(
+      ObstacleDef::make_polygon("wall", {{-20, -0.5}, {20, -0.5}, {20, 0.5}, {-20, 0.5}})));
+  // Posts between the start and the door, so that the start does not see it.
+  for (int i = 0; i < 6; ++i) {
+    const double x = -8.0 + 3 * i;
+    ASSERT_TRUE(
+        world.add_obstacle(ObstacleDef::make_polygon("post", {{x, 3}, {x + 1, 3}, {x + 1, 4}, {x, 4}})));
+    ASSERT_TRUE(
+        world.add_obstacle(ObstacleDef::make_polygon("post", {{x, -4}, {x + 1, -4}, {x + 1, -3}, {x, -3}})));
+  }
+  OffMeshLinkDef door;
+  door.a = {0, 1.5};
+  door.b = {0, -1.5};
+  door.cost = 5;
+  ASSERT_TRUE(world.add_offmesh_link(door));
+  const PathQuery query{{-9, 6}, {9, -6}};
+  for (const char* spec : {"visibility", "theta:12", "yao:8"}) {
+    RoadmapOptions options;
+    ASSERT_TRUE(parse_graph_spec(spec, &options.graph));
+    std::shared_ptr<const Roadmap> rm;
+    ASSERT_TRUE(world.roadmap(options, &rm));
+    for (bool smooth : {false, true}) {
+      PathQuery q = query;
+      q.smooth = smooth;
+      const PathResult r = world.find_path(q, options);
+      ASSERT_EQ(r.status, StatusCode::ok) << spec;
+      ASSERT_EQ(r.links.size(), 1u) << spec << (smooth ? " smoothed" : "");
+      EXPECT_NEAR(recomputed_length(world, r), r.length, 1e-9) << spec << (smooth ? " smoothed" : "");
+      EXPECT_LT(r.length, 30.0) << spec;  // through the door 25.2, round the wall 42.9
+      expect_walks_valid(*rm, r);
+    }
+  }
+}
+
 TEST(OffMeshLinks, EveryRoadmapKindJoinsLinksAndSharedTrees) {
   NavWorld world;
   ASSERT_TRUE(world.set_boundary({{0, 0}, {40, 0}, {40, 20}, {0, 20}}).is_ok());

@@ -163,7 +163,8 @@ struct PathQuery {
   /// Shortcut bends of the found path where the straight piece is valid
   /// (greedy, farthest first; every bend kept valid). Shortest paths on the
   /// visibility graph are already taut, so this serves the spanners (theta,
-  /// yao). Off by default; the length before smoothing is reported.
+  /// yao). Off by default; the length before smoothing is reported. A path
+  /// that takes an off-mesh link is returned as the roadmap found it.
   bool smooth = false;
   /// When the goal cannot be reached, or the search hits `max_expansions`,
   /// answer `partial` with the path to the reached point closest to the goal
