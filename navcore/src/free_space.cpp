@@ -300,6 +300,7 @@ void FreeSpace::build(std::vector<std::vector<IPoint>> rings, bool bounded) {
     ring_edge_offsets_.push_back(static_cast<std::uint32_t>(edges_.size()));
   }
   set_ring_boxes();
+  set_ring_hulls();
   index_incidence();
   wedges_.clear();
   wedges_.reserve(edges_.size());
@@ -521,22 +522,71 @@ void FreeSpace::set_ring_boxes() {
   }
 }
 
+void append_convex_hull(std::vector<IPoint>& points, std::vector<IPoint>& out) {
+  std::sort(points.begin(), points.end(),
+            [](IPoint a, IPoint b) { return a.x != b.x ? a.x < b.x : a.y < b.y; });
+  points.erase(std::unique(points.begin(), points.end()), points.end());
+  if (points.size() < 3) {
+    out.insert(out.end(), points.begin(), points.end());
+    return;
+  }
+  // The lower chain left to right, then the upper one back; a point that
+  // does not turn strictly left is popped, so collinear ones go too.
+  const std::size_t base = out.size();
+  for (int pass = 0; pass < 2; ++pass) {
+    const std::size_t chain = out.size();
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const IPoint p = pass == 0 ? points[i] : points[points.size() - 1 - i];
+      while (out.size() >= chain + 2 && orient(out[out.size() - 2], out.back(), p) <= 0) out.pop_back();
+      out.push_back(p);
+    }
+    out.pop_back();  // the chain's last point starts the other chain
+  }
+  if (out.size() - base < 3) {  // all in line: the two ends
+    out.resize(base);
+    out.push_back(points.front());
+    out.push_back(points.back());
+  }
+}
+
+void FreeSpace::set_ring_hulls() {
+  ring_hull_offsets_.assign(1, 0);
+  ring_hull_points_.clear();
+  std::vector<IPoint> points;
+  for (std::size_t r = 0; r < ring_count(); ++r) {
+    points.clear();
+    for (std::uint32_t e = ring_edge_offsets_[r]; e < ring_edge_offsets_[r + 1]; ++e)
+      points.push_back(edge_from(e));
+    append_convex_hull(points, ring_hull_points_);
+    ring_hull_offsets_.push_back(static_cast<std::uint32_t>(ring_hull_points_.size()));
+  }
+}
+
+FreeSpace FreeSpace::rings_only() const {
+  FreeSpace copy;
+  copy.locations_ = locations_;
+  copy.edges_ = edges_;
+  copy.ring_edge_offsets_ = ring_edge_offsets_;
+  return copy;
+}
+
+bool FreeSpace::ring_hulls_are_fresh() const {
+  FreeSpace copy = rings_only();
+  copy.set_ring_hulls();
+  return copy.ring_hull_offsets_ == ring_hull_offsets_ && copy.ring_hull_points_ == ring_hull_points_;
+}
+
 std::size_t FreeSpace::ring_boxes_at(std::uint32_t loc, std::span<PointBox> out) const {
   const auto edges = incident_edges(loc);
   for (std::size_t k = 0; k < edges.size() && k < out.size(); ++k) {
-    // The ring of the edge: edges are laid out ring by ring.
-    const auto after = std::upper_bound(ring_edge_offsets_.begin(), ring_edge_offsets_.end(), edges[k]);
-    const RingBox& b = ring_boxes_[static_cast<std::size_t>(after - ring_edge_offsets_.begin()) - 1];
+    const RingBox& b = ring_boxes_[ring_of_edge(edges[k])];
     out[k] = {{b.x0, b.y0}, {b.x1, b.y1}};
   }
   return edges.size();
 }
 
 bool FreeSpace::ring_boxes_are_fresh() const {
-  FreeSpace copy;
-  copy.locations_ = locations_;
-  copy.edges_ = edges_;
-  copy.ring_edge_offsets_ = ring_edge_offsets_;
+  FreeSpace copy = rings_only();
   copy.set_ring_boxes();
   if (copy.ring_boxes_.size() != ring_boxes_.size()) return false;
   for (std::size_t r = 0; r < ring_boxes_.size(); ++r) {
@@ -561,7 +611,8 @@ std::size_t FreeSpace::memory_bytes() const {
       edges_.capacity() * sizeof(BoundaryEdge) + incident_offsets_.capacity() * 4 + incident_.capacity() * 4 +
       grid_.memory_bytes() + ring_hash_index_.capacity() * 16 +
       (ring_edge_offsets_.capacity() + ring_of_input_.capacity()) * 4 +
-      ring_boxes_.capacity() * sizeof(RingBox) + edge_starts_inserted_.capacity() +
+      ring_boxes_.capacity() * sizeof(RingBox) + ring_hull_offsets_.capacity() * 4 +
+      ring_hull_points_.capacity() * sizeof(IPoint) + edge_starts_inserted_.capacity() +
       (patch_old_of_new_.capacity() + patch_changed_.capacity() + patch_removed_.capacity()) * 4;
   if (mesh_) bytes += mesh_->memory_bytes();
   return bytes;

@@ -38,6 +38,12 @@ class VisibilityMesh;
 /// Removes repeated points, straight-through vertices and zero-width spikes
 /// (a ring left with fewer than 3 vertices is cleared).
 void simplify_ring(std::vector<IPoint>& ring);
+
+/// Appends the convex hull of `points` to `out`: counter-clockwise from the
+/// lowest-leftmost point, strictly convex corners only (fewer than three
+/// points when they are all in line). Sorts `points` (Andrew's monotone chain,
+/// exact orientation tests).
+void append_convex_hull(std::vector<IPoint>& points, std::vector<IPoint>& out);
 /// A hash of a ring's vertex sequence.
 std::uint64_t ring_hash(std::span<const IPoint> ring);
 
@@ -205,6 +211,24 @@ class FreeSpace {
   /// kept); returns how many incident edges there are (path smoothing's
   /// test of which shortcuts can pass an island).
   std::size_t ring_boxes_at(std::uint32_t loc, std::span<PointBox> out) const;
+  /// The ring boundary edge e belongs to (edges are laid out ring by ring).
+  std::uint32_t ring_of_edge(std::uint32_t e) const {
+    return static_cast<std::uint32_t>(
+               std::upper_bound(ring_edge_offsets_.begin(), ring_edge_offsets_.end(), e) -
+               ring_edge_offsets_.begin()) -
+           1;
+  }
+  /// Ring r's edges, [first, end): edge first + i leaves the ring's vertex i.
+  std::pair<std::uint32_t, std::uint32_t> ring_edge_range(std::uint32_t r) const {
+    return {ring_edge_offsets_[r], ring_edge_offsets_[r + 1]};
+  }
+  /// The convex hull of ring r's vertices, counter-clockwise, strictly convex
+  /// corners only (no three in line): what a path passing the ring on one
+  /// side can do no better than wrap, whatever else is in the way.
+  std::span<const IPoint> ring_hull(std::uint32_t r) const {
+    return {ring_hull_points_.data() + ring_hull_offsets_[r],
+            ring_hull_points_.data() + ring_hull_offsets_[r + 1]};
+  }
   IPoint edge_from(std::uint32_t e) const { return locations_[edges_[e].a].p; }
   IPoint edge_to(std::uint32_t e) const { return locations_[edges_[e].b].p; }
 
@@ -249,6 +273,8 @@ class FreeSpace {
   bool point_blocked_by_parity(IPoint p) const;
   /// Tests: whether the kept per-ring boxes are the rings' bounding boxes.
   bool ring_boxes_are_fresh() const;
+  /// Tests: whether the kept per-ring hulls are the rings' convex hulls.
+  bool ring_hulls_are_fresh() const;
 
  private:
   bool edge_blocks_segment(std::uint32_t e, IPoint a, IPoint b) const;
@@ -257,6 +283,8 @@ class FreeSpace {
   void index_incidence();                 // incident_offsets_ / incident_ from edges_
   void append_wedges(std::uint32_t loc);  // loc's wedges and hull, from its incident edges
   void set_ring_boxes();                  // ring_boxes_ from the edges
+  void set_ring_hulls();                  // ring_hull_* from the edges
+  FreeSpace rings_only() const;           // a copy of the locations, edges and rings only (the fresh tests)
   bool patch(const FreeSpace& previous, std::vector<std::vector<IPoint>>& rings, SpaceChange* change,
              const RingOrigins* origins);
 
@@ -284,6 +312,11 @@ class FreeSpace {
     i64 x0, y0, x1, y1;
   };
   std::vector<RingBox> ring_boxes_;
+  // Per ring, its convex hull (ring_hull): points ring_hull_offsets_[r] up to
+  // ring_hull_offsets_[r + 1] of ring_hull_points_. A patch keeps a kept
+  // ring's hull (the split only inserts points on its edges).
+  std::vector<std::uint32_t> ring_hull_offsets_;
+  std::vector<IPoint> ring_hull_points_;
   // The rings' maker's output this space was made from (RingOrigins::serial;
   // 0: unknown), and per ring of that output its ring here (kNoIndex: it
   // simplified to nothing).

@@ -117,7 +117,7 @@ void FreeSpace::build_reusing(std::vector<std::vector<IPoint>>& rings, bool boun
 bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& rings, SpaceChange* change,
                       const RingOrigins* origins) {
   if (old.grid_.empty() || old.ring_hash_index_.size() != old.ring_count() ||
-      old.ring_boxes_.size() != old.ring_count())
+      old.ring_boxes_.size() != old.ring_count() || old.ring_hull_offsets_.size() != old.ring_count() + 1)
     return false;
   const std::size_t R0 = old.ring_count();
   // 0. A ring the maker says `old` was made from too (its position in the
@@ -399,6 +399,21 @@ bool FreeSpace::patch(const FreeSpace& old, std::vector<std::vector<IPoint>>& ri
     ring_edge_offsets_.push_back(end);
   }
   ring_boxes_ = std::move(boxes_of_rings);
+  // Hulls: a kept ring's is its old one (the points the split inserts lie on
+  // its edges, and a hull keeps no point in line), a new ring's its own.
+  ring_hull_offsets_.assign(1, 0);
+  ring_hull_points_.clear();
+  std::vector<IPoint> hull_scratch;
+  for (std::uint32_t r = 0; r < R; ++r) {
+    if (const std::uint32_t o = old_ring_of[r]; o != kNoIndex) {
+      const auto old_hull = old.ring_hull(o);
+      ring_hull_points_.insert(ring_hull_points_.end(), old_hull.begin(), old_hull.end());
+    } else {
+      hull_scratch.assign(rings[r].begin(), rings[r].end());
+      append_convex_hull(hull_scratch, ring_hull_points_);
+    }
+    ring_hull_offsets_.push_back(static_cast<std::uint32_t>(ring_hull_points_.size()));
+  }
   std::vector<std::uint32_t> new_edge_of_old(old.edges_.size(), kNoIndex);
   std::vector<std::uint32_t> fresh;
   std::vector<std::uint8_t> dirty(locations_.size(), 0);

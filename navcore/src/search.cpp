@@ -601,7 +601,146 @@ void SlicedSearch::smooth_path() {
     at.swap(cut_at);
     return true;
   };
+  // Other sides. The funnel keeps the path's homotopy, and a shortcut only
+  // crosses to the other side of an obstacle it can pass in one straight
+  // piece: where the search went round an island on one side and the other
+  // side is shorter (a spanner's detours can make the wrong side the cheaper
+  // one in the graph), neither finds it. So for each ring the taut path
+  // wraps (bends at its corners, all turning one way), between A, the point
+  // before its first such bend, and B, the one after its last:
+  //  - the other side costs at least the shortest way from A to B with the
+  //    ring's convex hull on that side: the chain of hull(ring + A + B) from
+  //    A to B on that side (further obstacles only add). Unless that is
+  //    shorter than the path from A to B, the side is kept (most rings: a
+  //    wall, or an island wrapped the short way);
+  //  - else the path is walked round the ring's other side along its
+  //    boundary (valid: every piece runs on a boundary edge, every bend has
+  //    the ring on one side) and pulled taut through that corridor, which
+  //    finds the way past whatever else is there; kept when valid and shorter.
+  // At most kOtherSideRounds replacements (each one restarts the scan).
+  constexpr int kOtherSideRounds = 4;
+  constexpr std::uint32_t kMaxRingWalk = 4096;  // boundary vertices walked at most
+  std::vector<IPoint> hull, walk, pulled;
+  std::vector<PointContext> pulled_at;
+  std::vector<std::uint32_t> rings_tried, bend_ring;
+  std::vector<std::int8_t> bend_turn;
+  auto pass_other_side = [&]() {
+    if (!mesh || pts.size() < 3) return false;
+    const std::size_t last = pts.size() - 1;
+    // Per point, the ring whose corner it is and the path's turn there: a
+    // bend at a location with two boundary edges, both of one ring (else
+    // kNoIndex).
+    bend_ring.assign(pts.size(), kNoIndex);
+    bend_turn.assign(pts.size(), 0);
+    for (std::size_t k = 1; k < last; ++k) {
+      if (at[k].kind != PointContext::Kind::on_location) continue;
+      const auto edges = fs.incident_edges(at[k].index);
+      if (edges.size() != 2) continue;
+      const std::uint32_t r = fs.ring_of_edge(edges[0]);
+      const int turn = cross_sign(sub(pts[k], pts[k - 1]), sub(pts[k + 1], pts[k]));
+      if (fs.ring_of_edge(edges[1]) != r || turn == 0) continue;
+      bend_ring[k] = r;
+      bend_turn[k] = static_cast<std::int8_t>(turn);
+    }
+    rings_tried.clear();
+    for (std::size_t first = 1; first < last; ++first) {
+      const std::uint32_t r = bend_ring[first];
+      const int turn = bend_turn[first];
+      if (r == kNoIndex || std::find(rings_tried.begin(), rings_tried.end(), r) != rings_tried.end())
+        continue;
+      rings_tried.push_back(r);
+      std::size_t final = first;
+      bool one_way = true;
+      for (std::size_t k = first + 1; k < last; ++k) {
+        if (bend_ring[k] != r) continue;
+        one_way = one_way && bend_turn[k] == turn;
+        final = k;
+      }
+      if (!one_way) continue;
+      const std::size_t a = first - 1, b = final + 1;
+      // The lower bound. Turning left (turn > 0) the path has the ring on its
+      // left; the other side has it on the right, so the chain runs from A to
+      // B clockwise round hull(ring + A + B), i.e. backwards in its
+      // counter-clockwise order (forwards when turn < 0).
+      const auto ring_hull = fs.ring_hull(r);
+      hull.assign(ring_hull.begin(), ring_hull.end());
+      hull.push_back(pts[a]);
+      hull.push_back(pts[b]);
+      std::vector<IPoint>& chain = walk;  // (scratch: the walk below is made after)
+      chain.clear();
+      append_convex_hull(hull, chain);
+      const auto ia = std::find(chain.begin(), chain.end(), pts[a]);
+      const auto ib = std::find(chain.begin(), chain.end(), pts[b]);
+      if (ia == chain.end() || ib == chain.end() || ia == ib) continue;  // A or B inside the hull
+      const std::size_t h = chain.size();
+      double bound = 0.0;
+      for (std::size_t i = static_cast<std::size_t>(ia - chain.begin()); chain[i] != pts[b];) {
+        const std::size_t next = turn > 0 ? (i + h - 1) % h : (i + 1) % h;
+        bound += world_distance(chain[i], chain[next]);
+        i = next;
+      }
+      double now = 0.0;
+      for (std::size_t k = a + 1; k <= b; ++k) now += world_distance(pts[k - 1], pts[k]);
+      if (!(bound < now)) continue;
+      // The walk: pts[first] and pts[final] are vertices of ring r; edge
+      // e0 + i leaves its vertex i, with the blocked side on its left, so
+      // the ring's edge order keeps it on the left (the side a path turning
+      // left has it on): the other side walks against that order.
+      const std::uint32_t e0 = fs.ring_edge_range(r).first, e1 = fs.ring_edge_range(r).second;
+      auto vertex_of = [&](std::size_t k) {
+        for (std::uint32_t e : fs.incident_edges(at[k].index))
+          if (fs.edges()[e].a == at[k].index) return e - e0;
+        return std::uint32_t{0};  // (unreached: one of the two edges leaves the corner)
+      };
+      const std::uint32_t n = e1 - e0, from = vertex_of(first), to = vertex_of(final);
+      const bool forward = turn < 0;
+      // (One corner: the other side is the whole ring, round to it again.)
+      const std::uint32_t arc = forward ? (to + n - from) % n : (from + n - to) % n;
+      const std::uint32_t steps = arc == 0 ? n : arc;
+      if (steps > kMaxRingWalk) continue;
+      // Pulled between the points around A and B (pts[lo], pts[hi]), so that
+      // the funnel also moves A and B; the rest of the path stays as it is.
+      const std::size_t lo = a > 0 ? a - 1 : 0, hi = b < last ? b + 1 : last;
+      walk.assign(pts.begin() + static_cast<std::ptrdiff_t>(lo),
+                  pts.begin() + static_cast<std::ptrdiff_t>(first));
+      for (std::uint32_t step = 0; step <= steps; ++step)
+        walk.push_back(fs.edge_from(e0 + (forward ? (from + step) % n : (from + n - step) % n)));
+      walk.insert(walk.end(), pts.begin() + static_cast<std::ptrdiff_t>(b),
+                  pts.begin() + static_cast<std::ptrdiff_t>(hi) + 1);
+      if (!mesh->taut_path(fs, walk, ws_->funnel, pulled) || !(pulled.front() == pts[lo]) ||
+          !(pulled.back() == pts[hi]))
+        continue;
+      double before = 0.0;
+      for (std::size_t k = lo + 1; k <= hi; ++k) before += world_distance(pts[k - 1], pts[k]);
+      if (!(length_of(pulled) < before)) continue;
+      pulled_at.resize(pulled.size());
+      pulled_at.front() = at[lo];
+      pulled_at.back() = at[hi];
+      for (std::size_t k = 1; k + 1 < pulled.size(); ++k) pulled_at[k] = fs.classify(pulled[k]);
+      bool valid = (lo == 0 || bend_valid(fs, pts[lo - 1], at[lo], pulled[1])) &&
+                   (hi == last || bend_valid(fs, pulled[pulled.size() - 2], at[hi], pts[hi + 1]));
+      for (std::size_t k = 0; k + 1 < pulled.size() && valid; ++k) {
+        valid = fs.segment_valid(pulled_at[k], pulled_at[k + 1]) &&
+                (k == 0 || bend_valid(fs, pulled[k - 1], pulled_at[k], pulled[k + 1]));
+      }
+      if (!valid) continue;
+      // pts[..lo) + pulled + pts(hi..]: taut, but perhaps at pts[lo] and
+      // pts[hi] (the island filter of the shortcuts below only skips
+      // candidates, so that costs nothing but a rare shortcut).
+      walk.assign(pts.begin(), pts.begin() + static_cast<std::ptrdiff_t>(lo));
+      walk.insert(walk.end(), pulled.begin(), pulled.end());
+      walk.insert(walk.end(), pts.begin() + static_cast<std::ptrdiff_t>(hi) + 1, pts.end());
+      pts.swap(walk);
+      at.erase(at.begin() + static_cast<std::ptrdiff_t>(lo),
+               at.begin() + static_cast<std::ptrdiff_t>(hi) + 1);
+      at.insert(at.begin() + static_cast<std::ptrdiff_t>(lo), pulled_at.begin(), pulled_at.end());
+      return true;
+    }
+    return false;
+  };
   pull();
+  for (int round = 0; round < kOtherSideRounds && taut_now && pass_other_side(); ++round) {
+  }
   if (shortcut()) pull();  // taut again in the shortcut's corridor
   std::vector<Vec2> smoothed;
   smoothed.reserve(pts.size());

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "expansion.h"
+#include "free_space.h"
 #include "navcore/navcore.h"
 #include "random_grid.h"
 #include "roadmap_impl.h"
@@ -26,6 +27,13 @@ double length_of(const std::vector<detail::IPoint>& p) {
   double length = 0.0;
   for (std::size_t k = 1; k < p.size(); ++k) length += detail::world_distance(p[k - 1], p[k]);
   return length;
+}
+
+RoadmapOptions theta_options(int cones) {
+  RoadmapOptions options;
+  options.graph.kind = GraphKind::theta;
+  options.graph.cones = cones;
+  return options;
 }
 
 // Start and goal on grid points of [0, span)^2 (the lattice convention).
@@ -111,9 +119,7 @@ TEST(Funnel, ShortcutsPassIslands) {
   for (std::uint32_t seed = 1; seed <= 20; ++seed) {
     NavWorld world(WorldDef{.landmarks = 0});
     ASSERT_TRUE(world.set_grid(test::random_grid(seed, 40, 12)));
-    RoadmapOptions theta;
-    theta.graph.kind = GraphKind::theta;
-    theta.graph.cones = 4;
+    const RoadmapOptions theta = theta_options(4);
     std::shared_ptr<const Roadmap> rm;
     ASSERT_TRUE(world.roadmap(theta, &rm));
     const detail::FreeSpace& fs = *rm->impl().space;
@@ -133,6 +139,83 @@ TEST(Funnel, ShortcutsPassIslands) {
   }
   EXPECT_GT(compared, 400);
   EXPECT_GT(past_islands, 10);
+}
+
+// A spanner's path can go round an island on the side that is shorter in
+// the graph but longer once pulled taut; no pull or shortcut crosses to the
+// other side. Smoothing's other-side step walks such an island's other side
+// and pulls that taut. On these maps (many one-cell islands, corners where
+// cells touch diagonally, which the step leaves alone) with Θ_8, 236 of 795
+// smoothed paths stay longer than the optimum without it and 166 with it.
+// Every smoothed path stays valid and no shorter than the optimum.
+TEST(Funnel, SmoothingFindsTheOtherSideOfAnIsland) {
+  std::mt19937 rng(9);
+  int compared = 0, longer = 0;
+  for (std::uint32_t seed = 1; seed <= 20; ++seed) {
+    NavWorld world(WorldDef{.landmarks = 0});
+    ASSERT_TRUE(world.set_grid(test::random_grid(seed, 40, 12)));
+    const RoadmapOptions theta = theta_options(8);
+    std::shared_ptr<const Roadmap> rm;
+    ASSERT_TRUE(world.roadmap(theta, &rm));
+    for (int q = 0; q < 40; ++q) {
+      PathQuery query = lattice_query(rng, 41);
+      const PathResult exact = world.find_path(query, RoadmapOptions{});
+      query.smooth = true;
+      const PathResult smooth = world.find_path(query, theta);
+      ASSERT_EQ(smooth.status, exact.status) << "seed " << seed << " query " << q;
+      if (exact.status != StatusCode::ok) continue;
+      ++compared;
+      ASSERT_TRUE(rm->path_valid(smooth.path)) << "seed " << seed << " query " << q;
+      ASSERT_GE(smooth.length, exact.length * (1 - 1e-9)) << "seed " << seed << " query " << q;
+      if (smooth.length > exact.length * (1 + 1e-9)) ++longer;
+    }
+  }
+  EXPECT_GT(compared, 700);
+  EXPECT_LE(longer, 190);
+}
+
+// The other-side step's bound wraps hull(ring + A + B) (append_convex_hull).
+// Held to what defines the strictly convex hull, on small lattice sets full of
+// repeats and collinear points: every hull point is an input point, every
+// turn is strictly left (counter-clockwise, none in line), and every input
+// point is inside or on it.
+TEST(Funnel, ConvexHullIsTheStrictlyConvexHull) {
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 2000; ++trial) {
+    std::vector<detail::IPoint> points;
+    const int n = 1 + static_cast<int>(rng() % 12);
+    const int span = 1 + static_cast<int>(rng() % 5);
+    for (int k = 0; k < n; ++k)
+      points.push_back({static_cast<detail::i64>(rng() % span), static_cast<detail::i64>(rng() % span)});
+    const std::vector<detail::IPoint> input = points;
+    std::vector<detail::IPoint> hull{{99, 99}};  // appended after what is there
+    detail::append_convex_hull(points, hull);
+    ASSERT_EQ(hull.front(), (detail::IPoint{99, 99}));
+    hull.erase(hull.begin());
+    const std::string what = "trial " + std::to_string(trial);
+    ASSERT_FALSE(hull.empty()) << what;
+    for (const auto& p : hull) ASSERT_NE(std::find(input.begin(), input.end(), p), input.end()) << what;
+    std::vector<detail::IPoint> distinct = input;
+    std::sort(distinct.begin(), distinct.end());
+    distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+    bool in_line = true;
+    for (const auto& p : distinct)
+      in_line = in_line && detail::orient(distinct.front(), distinct.back(), p) == 0;
+    if (in_line) {  // one point, or the two ends of the line
+      ASSERT_EQ(hull.size(), std::min<std::size_t>(distinct.size(), 2)) << what;
+      if (hull.size() == 2) {
+        ASSERT_EQ(hull[0], distinct.front()) << what;
+        ASSERT_EQ(hull[1], distinct.back()) << what;
+      }
+      continue;
+    }
+    const std::size_t h = hull.size();
+    ASSERT_GE(h, 3u) << what;
+    for (std::size_t i = 0; i < h; ++i) {
+      ASSERT_GT(detail::orient(hull[i], hull[(i + 1) % h], hull[(i + 2) % h]), 0) << what;
+      for (const auto& p : input) ASSERT_GE(detail::orient(hull[i], hull[(i + 1) % h], p), 0) << what;
+    }
+  }
 }
 
 // Smoothing's island test reads the boxes of the rings through a path

@@ -170,8 +170,9 @@ void edit_run(NavWorld& world, const Setup& setup, std::mt19937& rng, double ext
     ASSERT_FALSE(built.patched()) << where;
     expect_same_space(patched, built, where);
     expect_mesh_sees_the_same(patched, built, rng, -0.5, extent + 0.5, where);
-    // The patched space's ring boxes are its rings' boxes.
+    // The patched space's ring boxes and hulls are its rings' boxes and hulls.
     ASSERT_TRUE(patched.ring_boxes_are_fresh()) << where;
+    ASSERT_TRUE(patched.ring_hulls_are_fresh()) << where;
     // A patched mesh's vertex index is the one its triangles give.
     if (patched.mesh()) {
       ASSERT_TRUE(patched.mesh()->vertex_index_is_fresh(patched.locations())) << where;
