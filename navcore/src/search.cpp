@@ -617,9 +617,12 @@ void SlicedSearch::smooth_path() {
   //    boundary (valid: every piece runs on a boundary edge, every bend has
   //    the ring on one side) and pulled taut through that corridor, which
   //    finds the way past whatever else is there; kept when valid and shorter.
-  // At most kOtherSideRounds replacements (each one restarts the scan).
+  // At most kOtherSideRounds replacements (each one restarts the scan), and
+  // no walk over more than kMaxRingWalk boundary vertices (on Aurora such
+  // walks were a third of all, half of the step's work, and replaced 9 of
+  // 2,990 paths).
   constexpr int kOtherSideRounds = 4;
-  constexpr std::uint32_t kMaxRingWalk = 4096;  // boundary vertices walked at most
+  constexpr std::uint32_t kMaxRingWalk = 256;
   std::vector<IPoint> hull, walk, pulled;
   std::vector<PointContext> pulled_at;
   std::vector<std::uint32_t> rings_tried, bend_ring;
