@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (CMake preset `fuzz`, clang) and runs each for
-# FUZZ_SECONDS seconds (default 30), seeded from assets/scenes, tests/cli/data
-# and the small shared Moving AI files. Corpora live in build/fuzz/corpus/
-# (never in shared/); crashes are written to build/fuzz/artifacts/ and make the
-# script fail. Turn each finding into a regression test in tests/io.
+# FUZZ_SECONDS seconds (default 30), seeded from assets/scenes, assets/scripts,
+# assets/levels, tests/cli/data, tests/fuzz/rube, the small shared Moving AI
+# files and (fuzz_world) fixed pseudo-random bytes. Corpora live in
+# build/fuzz/corpus/ (never in shared/); crashes are written to
+# build/fuzz/artifacts/ and make the script fail. Turn each finding into a
+# regression test (tests/io for a parser, tests/unit for the library).
 #
 #   scripts/fuzz.sh                 # all targets, 30 s each
 #   FUZZ_SECONDS=300 scripts/fuzz.sh fuzz_scene_json
@@ -30,11 +32,18 @@ cp "$root"/assets/scripts/*.json "$seed_dir/fuzz_script_json/"
 cp "$root"/assets/levels/*.json "$root"/tests/fuzz/rube/*.json "$seed_dir/fuzz_rube_json/"
 cp "$root"/tests/cli/data/*.map "$seed_dir/fuzz_movingai_map/"
 cp "$root"/tests/cli/data/*.scen "$seed_dir/fuzz_movingai_scen/"
-# fuzz_world reads bytes, not text: eight fixed pseudo-random 400-byte seeds
-# (awk's generator, seeded 1..8), each a full world with queries and an edit.
+# fuzz_world reads bytes, not text: eight fixed pseudo-random 400-byte seeds,
+# each a full world with queries and an edit. (A linear congruential
+# generator in shell arithmetic, written as octal escapes: the same bytes
+# with any awk, locale or printf.)
 for i in 1 2 3 4 5 6 7 8; do
-  awk -v seed="$i" 'BEGIN { srand(seed); for (k = 0; k < 400; k++) printf "%c", int(rand() * 256) }' \
-    >"$seed_dir/fuzz_world/seed$i"
+  state=$i escapes=
+  for ((k = 0; k < 400; k++)); do
+    state=$(((state * 1103515245 + 12345) % 2147483648))
+    printf -v octal '%03o' $(((state >> 16) % 256))
+    escapes+="\\0$octal"
+  done
+  printf '%b' "$escapes" >"$seed_dir/fuzz_world/seed$i"
 done
 if [ -d "$movingai" ]; then
   find "$movingai" -name '*.map' -size -16k -exec cp {} "$seed_dir/fuzz_movingai_map/" \;
@@ -64,7 +73,7 @@ for t in "${targets[@]}"; do
   dict_flag=()
   [ -n "$dict" ] && dict_flag=(-dict="$dict")
   echo "== $t: ${seconds}s"
-  if ! "$build/tests/fuzz/$t" "$corpus" "$seed_dir/$t" "${dict_flag[@]}" -max_total_time="$seconds" "${length_flags[@]}" \
+  if ! "$build/tests/fuzz/$t" "$corpus" "$seed_dir/$t" ${dict_flag[@]+"${dict_flag[@]}"} -max_total_time="$seconds" "${length_flags[@]}" \
       -timeout=10 -rss_limit_mb=2048 -artifact_prefix="$artifacts/" -print_final_stats=1 2>"$build/$t.log"; then
     echo "fuzz.sh: $t found a problem; see $build/$t.log and $artifacts/" >&2
     tail -n 40 "$build/$t.log" >&2

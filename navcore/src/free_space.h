@@ -40,7 +40,7 @@ class VisibilityMesh;
 void simplify_ring(std::vector<IPoint>& ring);
 
 /// Appends the convex hull of `points` to `out`: counter-clockwise from the
-/// lowest-leftmost point, strictly convex corners only (fewer than three
+/// leftmost point (the lowest of those), strictly convex corners only (fewer than three
 /// points when they are all in line). Sorts `points` (Andrew's monotone chain,
 /// exact orientation tests).
 void append_convex_hull(std::vector<IPoint>& points, std::vector<IPoint>& out);

@@ -617,6 +617,12 @@ void SlicedSearch::smooth_path() {
   //    boundary (valid: every piece runs on a boundary edge, every bend has
   //    the ring on one side) and pulled taut through that corridor, which
   //    finds the way past whatever else is there; kept when valid and shorter.
+  // The pull runs between the points around A and B, so it may also drop A
+  // or B (corners that hold the path up on this side only). The bound with A
+  // and B fixed can then skip a side that would pay: one from those outer
+  // points is sound for the step too, but lets more walks through than it
+  // mends (Θ_12: instructions +6 % on Caldera and +16 % on arena2 for a p99
+  // of 1.0088 instead of 1.0092), so the cheaper test stays.
   // At most kOtherSideRounds replacements (each one restarts the scan), and
   // no walk over more than kMaxRingWalk boundary vertices (on Aurora such
   // walks were a third of all, half of the step's work, and replaced 9 of

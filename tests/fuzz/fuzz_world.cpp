@@ -24,7 +24,6 @@
 #include <cstdint>
 #include <cstdlib>
 #include <memory>
-#include <numbers>
 #include <utility>
 #include <vector>
 
@@ -34,7 +33,7 @@ namespace {
 
 using namespace navcore;
 
-// A coordinate in [-2, 34]: on the half-unit lattice three times in four, else
+// A coordinate in [-2, 35): on the half-unit lattice three times in four, else
 // with a fraction of 1/64 (corners nearly but not exactly in line).
 double coordinate(FuzzedDataProvider& in) {
   const int cell = in.ConsumeIntegralInRange<int>(-4, 68);

@@ -306,10 +306,6 @@ TEST(OffMeshLinks, ServiceUsesLinksAndRestartsWhenOneToggles) {
 
 namespace {
 
-// Links and shared-goal trees on every roadmap kind: spanners join link ends
-// outside the node hulls, point-node roadmaps (clearance, waypoint graphs)
-// by their own segment-tested joins; every answer is valid and the shared
-// tree's length equals the request's own search on the same roadmap.
 // A spanner search reaches a link from the nodes, not only from the start
 // (it used to relax node -> link end on the visibility graph alone, so a
 // Θ / Yao path took a link only when the start saw its end), and a smoothed
@@ -350,6 +346,10 @@ TEST(OffMeshLinks, SpannerSearchesReachLinksFromNodes) {
   }
 }
 
+// Links and shared-goal trees on every roadmap kind: spanners join link ends
+// outside the node hulls, point-node roadmaps (clearance, waypoint graphs)
+// by their own segment-tested joins; every answer is valid and the shared
+// tree's length equals the request's own search on the same roadmap.
 TEST(OffMeshLinks, EveryRoadmapKindJoinsLinksAndSharedTrees) {
   NavWorld world;
   ASSERT_TRUE(world.set_boundary({{0, 0}, {40, 0}, {40, 20}, {0, 20}}).is_ok());
