@@ -463,10 +463,7 @@ void SlicedSearch::finish_found() {
   read_path(G_);
   result_.length = ws_->state[G_].g;
   result_.unsmoothed_length = result_.length;
-  // (A path that takes an off-mesh link keeps its bends: smoothing works on
-  // one walked stretch from start to goal, and a link's cost is not its
-  // length.)
-  if (smooth_ && result_.path.size() > 2 && result_.links.empty()) smooth_path();
+  if (smooth_ && result_.path.size() > 2) smooth_path();
   finish(StatusCode::ok, nullptr);
 }
 
@@ -477,13 +474,60 @@ void SlicedSearch::finish_found() {
 // qualifies (the path so far ends with a validated bend there), so the
 // result is valid and never longer (triangle inequality).
 void SlicedSearch::smooth_path() {
+  // The path's walked stretches, between the pieces that take off-mesh
+  // links, are smoothed one by one: a link's ends stay where they are (its
+  // cost is not its length, and nothing may bypass it).
+  const std::vector<Vec2> raw = std::move(result_.path);
+  const std::size_t n = raw.size();
+  std::vector<std::uint32_t> vertex(n);  // the search vertex of each point
+  for (std::uint32_t v = G_, k = static_cast<std::uint32_t>(n);; v = ws_->state[v].parent) {
+    vertex[--k] = v;
+    if (v == S_) break;
+  }
+  std::vector<std::uint8_t> takes_link(n, 0);  // piece k -> k + 1 takes a link
+  for (const PathLinkPiece& piece : result_.links) takes_link[piece.piece] = 1;
+  auto end_context = [&](std::uint32_t v) {
+    if (v == S_) return cs_;
+    if (v == G_) return ct_;
+    const std::uint32_t e = end_of(v);
+    return links_->links[e / 2].context[e % 2];
+  };
+  std::vector<Vec2> out;
+  std::vector<PathLinkPiece> out_links;
+  std::vector<IPoint> pts;
+  double length = 0.0;
+  for (std::size_t first = 0; first < n;) {
+    std::size_t last = first;
+    while (last + 1 < n && !takes_link[last]) ++last;
+    pts.clear();
+    for (std::size_t k = first; k <= last; ++k) pts.push_back(vertex_point(vertex[k]));
+    if (pts.size() > 2) smooth_stretch(pts, end_context(vertex[first]), end_context(vertex[last]));
+    for (std::size_t k = 0; k < pts.size(); ++k) {
+      // (The ends as the search had them: the start and goal used, a link's
+      // own end.)
+      out.push_back(k == 0 ? raw[first] : k + 1 == pts.size() ? raw[last] : to_world(pts[k]));
+      if (k > 0) length += world_distance(pts[k - 1], pts[k]);
+    }
+    if (last + 1 == n) break;
+    // The link from raw[last] to raw[last + 1].
+    const std::uint32_t e = end_of(vertex[last + 1]);
+    out_links.push_back({static_cast<std::uint32_t>(out.size() - 1), links_->links[e / 2].id});
+    length += links_->links[e / 2].cost;
+    first = last + 1;
+  }
+  result_.path = std::move(out);
+  result_.links = std::move(out_links);
+  result_.length = length;
+}
+
+// One walked stretch pulled taut and shortcut (smooth_path): pts runs from
+// one end (context first_at) to the other (last_at), its interior points
+// roadmap nodes; on return it is the smoothed stretch, never longer.
+void SlicedSearch::smooth_stretch(std::vector<IPoint>& pts, const PointContext& first_at,
+                                  const PointContext& last_at) {
   const FreeSpace& fs = *fs_;
-  const auto& path = result_.path;
-  const std::size_t raw_last = path.size() - 1;
-  std::vector<IPoint> pts(path.size());
-  pts[0] = s_;
-  pts[raw_last] = t_;
-  for (std::size_t k = 1; k < raw_last; ++k) pts[k] = to_fixed(path[k]);
+  const IPoint stretch_start = pts.front(), stretch_end = pts.back();
+  const std::size_t raw_last = pts.size() - 1;
   auto length_of = [](const std::vector<IPoint>& p) {
     double length = 0.0;
     for (std::size_t k = 1; k < p.size(); ++k) length += world_distance(p[k - 1], p[k]);
@@ -495,8 +539,8 @@ void SlicedSearch::smooth_path() {
   // The ends' contexts come from begin() (a free point costs a point
   // location; the corners between are found by bisection).
   auto context = [&](std::size_t k, std::size_t last, const std::vector<IPoint>& p) {
-    if (k == 0) return cs_;
-    if (k == last) return ct_;
+    if (k == 0) return first_at;
+    if (k == last) return last_at;
     return fs.classify(p[k]);
   };
   std::vector<PointContext> at(pts.size());
@@ -507,7 +551,7 @@ void SlicedSearch::smooth_path() {
   bool taut_now = false;  // pts is the funnel's taut path
   auto pull = [&]() {
     if (!mesh || pts.size() < 3 || !mesh->taut_path(fs, pts, ws_->funnel, taut)) return;
-    if (!(taut.front() == s_) || !(taut.back() == t_)) return;
+    if (!(taut.front() == stretch_start) || !(taut.back() == stretch_end)) return;
     taut_at.resize(taut.size());
     for (std::size_t k = 0; k < taut.size(); ++k) taut_at[k] = context(k, taut.size() - 1, taut);
     for (std::size_t k = 0; k + 1 < taut.size(); ++k) {
@@ -751,14 +795,6 @@ void SlicedSearch::smooth_path() {
   for (int round = 0; round < kOtherSideRounds && taut_now && pass_other_side(); ++round) {
   }
   if (shortcut()) pull();  // taut again in the shortcut's corridor
-  std::vector<Vec2> smoothed;
-  smoothed.reserve(pts.size());
-  for (std::size_t k = 0; k < pts.size(); ++k)
-    smoothed.push_back(k == 0                ? result_.start_used
-                       : k + 1 == pts.size() ? result_.goal_used
-                                             : to_world(pts[k]));
-  result_.path = std::move(smoothed);
-  result_.length = length_of(pts);
 }
 
 }  // namespace detail

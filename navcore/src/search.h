@@ -182,6 +182,8 @@ class SlicedSearch {
   void finish(StatusCode code, const char* message);
   void finish_found();
   void smooth_path();
+  void smooth_stretch(std::vector<detail::IPoint>& pts, const PointContext& first_at,
+                      const PointContext& last_at);
 
   const Roadmap::Impl* rm_ = nullptr;
   const FreeSpace* fs_ = nullptr;

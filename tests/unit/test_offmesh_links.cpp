@@ -162,6 +162,57 @@ TEST(OffMeshLinks, SearchEqualsBruteForceOverTheLinkGraph) {
   EXPECT_GT(used_links, 10);  // the links matter in the sample
 }
 
+// Smoothing a spanner path that takes links: each walked stretch between
+// links is pulled taut on its own, the links stay (same ones, same order),
+// the length stays the walked pieces plus the links' costs, never more than
+// before smoothing and never less than the optimum over the link graph.
+TEST(OffMeshLinks, SmoothedSpannerPathsKeepTheirLinks) {
+  std::mt19937 rng(9002);
+  int with_links = 0, shortened = 0;
+  for (int scene = 0; scene < 16; ++scene) {
+    const int size = 20;
+    const GridMap grid = test::random_grid(rng, size, 20);
+    NavWorld world, plain;
+    ASSERT_TRUE(world.set_grid(grid));
+    ASSERT_TRUE(plain.set_grid(grid));
+    std::vector<OffMeshLinkDef> links;
+    for (int k = 0; k < 4; ++k) {
+      OffMeshLinkDef l;
+      l.a = lattice_point(rng, size);
+      l.b = lattice_point(rng, size);
+      l.cost = distance(l.a, l.b) * static_cast<double>(rng() % 80) / 100.0;  // teleporters
+      links.push_back(l);
+      ASSERT_TRUE(world.add_offmesh_link(l));
+    }
+    RoadmapOptions theta;
+    ASSERT_TRUE(parse_graph_spec("theta:4", &theta.graph));
+    std::shared_ptr<const Roadmap> rm;
+    ASSERT_TRUE(world.roadmap(theta, &rm));
+    for (int q = 0; q < 12; ++q) {
+      PathQuery query{lattice_point(rng, size), lattice_point(rng, size)};
+      const PathResult raw = world.find_path(query, theta);
+      query.smooth = true;
+      const PathResult smooth = world.find_path(query, theta);
+      ASSERT_EQ(smooth.status, raw.status) << "scene " << scene << " query " << q;
+      if (raw.status != StatusCode::ok || raw.links.empty()) continue;
+      ++with_links;
+      const std::string what = "scene " + std::to_string(scene) + " query " + std::to_string(q);
+      ASSERT_EQ(smooth.links.size(), raw.links.size()) << what;
+      for (std::size_t k = 0; k < raw.links.size(); ++k)
+        EXPECT_EQ(smooth.links[k].link, raw.links[k].link) << what;
+      EXPECT_NEAR(recomputed_length(world, smooth), smooth.length, 1e-9 * (1 + smooth.length)) << what;
+      EXPECT_LE(smooth.length, raw.length * (1 + 1e-12)) << what;
+      EXPECT_NEAR(smooth.unsmoothed_length, raw.length, 1e-12 * (1 + raw.length)) << what;
+      const double optimum = brute_force_cost(plain, grid, query.start, query.goal, links);
+      EXPECT_GE(smooth.length, optimum * (1 - 1e-9)) << what;
+      expect_walks_valid(*rm, smooth);
+      if (smooth.length < raw.length * (1 - 1e-9)) ++shortened;
+    }
+  }
+  EXPECT_GT(with_links, 20);
+  EXPECT_GT(shortened, 5);  // the stretches are smoothed (8 of 52 here)
+}
+
 TEST(OffMeshLinks, OneWayDoorAndCheapToggle) {
   // Two rooms, a solid wall between them; a door link through the wall.
   NavWorld world;

@@ -164,7 +164,8 @@ struct PathQuery {
   /// (greedy, farthest first; every bend kept valid). Shortest paths on the
   /// visibility graph are already taut, so this serves the spanners (theta,
   /// yao). Off by default; the length before smoothing is reported. A path
-  /// that takes an off-mesh link is returned as the roadmap found it.
+  /// that takes off-mesh links is smoothed between them: every link piece
+  /// stays, and its cost stays in the length.
   bool smooth = false;
   /// When the goal cannot be reached, or the search hits `max_expansions`,
   /// answer `partial` with the path to the reached point closest to the goal
