@@ -1,16 +1,18 @@
 // libFuzzer target: the geometry pipeline behind a query, not a parser. The
 // bytes become a small world (an optional rectangular boundary, up to six
 // polygons, polygons with a hole and circles, mostly on a half-unit lattice so
-// that edges overlap, touch and meet corners exactly; an agent radius), its
-// exact visibility roadmap and its theta:8 spanner, four queries on both, then
-// one edit of the first obstacle (moved or removed) and the same again.
+// that edges overlap, touch and meet corners exactly; an agent radius; up to
+// two off-mesh links), its exact visibility roadmap and its theta:8 spanner,
+// four queries on both, then one edit of the first obstacle (moved or
+// removed) and the same again.
 //
 // For any input, besides no crash, hang or sanitizer report:
 //  - every refused call says why (a non-empty message);
 //  - both roadmaps answer each query with the same status: a constrained
 //    Θ_m graph with m >= 7 joins exactly what the visibility graph joins;
-//  - a found path is valid (Roadmap::path_valid), runs from the start used to
-//    the goal used, and its length is the sum of its pieces;
+//  - a found path runs from the start used to the goal used, each walked
+//    stretch between off-mesh links is valid (Roadmap::path_valid), and its
+//    length is the walked pieces plus the links' costs;
 //  - the exact length is no longer than the spanner's, raw or smoothed, and
 //    the spanner's raw length is within its stretch bound 1 / (1 - 2 sin(π/8))
 //    of the exact one;
@@ -100,11 +102,31 @@ double piece_sum(const std::vector<Vec2>& path) {
 
 bool close(double a, double b) { return std::fabs(a - b) <= 1e-9 * (1.0 + std::max(a, b)); }
 
-void check_found_path(const Roadmap& rm, const PathResult& r) {
+// A found path: from the start used to the goal used; each walked stretch
+// (between the pieces that take off-mesh links) a valid path; the length the
+// walked pieces plus the links' costs.
+void check_found_path(const NavWorld& world, const Roadmap& rm, const PathResult& r) {
   require(!r.path.empty());
-  require(rm.path_valid(r.path));
   require(r.path.front() == r.start_used && r.path.back() == r.goal_used);
-  require(close(r.length, piece_sum(r.path)));
+  double length = 0.0;
+  std::size_t first = 0, next_link = 0;
+  for (std::size_t k = 0; k + 1 <= r.path.size(); ++k) {
+    const bool link = next_link < r.links.size() && r.links[next_link].piece == k;
+    if (!link && k + 1 < r.path.size()) continue;
+    const std::vector<Vec2> stretch(r.path.begin() + static_cast<std::ptrdiff_t>(first),
+                                    r.path.begin() + static_cast<std::ptrdiff_t>(k) + 1);
+    require(rm.path_valid(stretch));
+    length += piece_sum(stretch);
+    if (link) {
+      const OffMeshLinkDef* def = world.offmesh_link(r.links[next_link].link);
+      require(def != nullptr);
+      length += def->cost;
+      ++next_link;
+    }
+    first = k + 1;
+  }
+  require(next_link == r.links.size());
+  require(close(r.length, length));
 }
 
 struct Roadmaps {
@@ -124,21 +146,23 @@ bool roadmaps_of(NavWorld& world, const RoadmapOptions& exact, const RoadmapOpti
   return true;
 }
 
-void check_queries(const Roadmaps& rms, const std::vector<PathQuery>& queries) {
+void check_queries(NavWorld& world, const Roadmaps& rms, const RoadmapOptions& exact_options,
+                   const RoadmapOptions& spanner_options, const std::vector<PathQuery>& queries) {
+  // Every walked piece of a spanner path is within the stretch bound of the
+  // shortest walk between its ends, and a link costs the same on both.
   constexpr double kStretch = 1.0 / (1.0 - 2.0 * 0.38268343236508984);  // 1 / (1 - 2 sin(π/8))
-  SearchWorkspace workspace;
   for (PathQuery q : queries) {
     q.smooth = false;
-    const PathResult exact = find_path(*rms.exact, workspace, q);
+    const PathResult exact = world.find_path(q, exact_options);
     q.smooth = true;
-    const PathResult spanner = find_path(*rms.spanner, workspace, q);
+    const PathResult spanner = world.find_path(q, spanner_options);
     require(exact.status == spanner.status);
     if (exact.status != StatusCode::ok) {
       require(!exact.message.empty() && !spanner.message.empty());
       continue;
     }
-    check_found_path(*rms.exact, exact);
-    check_found_path(*rms.spanner, spanner);
+    check_found_path(world, *rms.exact, exact);
+    check_found_path(world, *rms.spanner, spanner);
     const double slack = 1e-9 * (1.0 + exact.length);
     require(exact.length <= spanner.length + slack);
     require(spanner.length <= spanner.unsmoothed_length + slack);
@@ -156,7 +180,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   exact.graph = {GraphKind::visibility, 0};
   spanner.graph = {GraphKind::theta, 8};
 
-  NavWorld world;
+  WorldDef def;
+  def.build_threads = 1;  // (threads cost more than they save on worlds this small, under the sanitizers)
+  NavWorld world(def);
   const bool bounded = in.ConsumeBool();
   Ring boundary;
   if (bounded) {
@@ -176,6 +202,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       require(!s.message.empty());
     }
   }
+  // Up to two off-mesh links: doors, ladders and teleporters (a cost from
+  // nothing to twice the straight distance).
+  const int link_count = in.ConsumeIntegralInRange<int>(0, 2);
+  for (int k = 0; k < link_count; ++k) {
+    OffMeshLinkDef link;
+    link.a = {coordinate(in), coordinate(in)};
+    link.b = {coordinate(in), coordinate(in)};
+    link.two_way = in.ConsumeBool();
+    link.cost =
+        std::hypot(link.b.x - link.a.x, link.b.y - link.a.y) * in.ConsumeIntegralInRange<int>(0, 8) / 4.0;
+    const Status s = world.add_offmesh_link(link);
+    if (!s.is_ok()) require(!s.message.empty());
+  }
   std::vector<PathQuery> queries(4);
   for (PathQuery& q : queries) {
     q.start = {coordinate(in), coordinate(in)};
@@ -185,7 +224,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   Roadmaps before;
   if (!roadmaps_of(world, exact, spanner, &before)) return 0;
-  check_queries(before, queries);
+  check_queries(world, before, exact, spanner, queries);
 
   // One edit of the first obstacle, then the carried-over roadmaps against a
   // fresh world's.
@@ -202,8 +241,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   Roadmaps after;
   if (!roadmaps_of(world, exact, spanner, &after)) return 0;
-  check_queries(after, queries);
-  NavWorld fresh;
+  check_queries(world, after, exact, spanner, queries);
+  NavWorld fresh(def);
   if (bounded) require(fresh.set_boundary(boundary).is_ok());
   for (ObstacleId id : world.obstacle_ids()) require(fresh.add_obstacle(*world.obstacle(id)).is_ok());
   Roadmaps rebuilt;
