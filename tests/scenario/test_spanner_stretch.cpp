@@ -31,6 +31,24 @@ std::shared_ptr<const Roadmap> build(NavWorld& world, GraphSpec graph) {
   return rm;
 }
 
+// A shared Moving AI map and its scenarios, the map set as the world's grid.
+struct MapData {
+  std::string path;
+  GridMap grid;
+  std::vector<io::Scenario> scen;
+  NavWorld world;
+};
+// False when the shared data is not there (the test skips); a file that
+// does not load is a failure.
+bool load_map(const std::string& name, MapData* m) {
+  m->path = test::movingai_dir() + "/" + name;
+  if (!std::filesystem::exists(m->path)) return false;
+  EXPECT_TRUE(io::load_movingai_map(m->path, &m->grid).is_ok()) << m->path;
+  EXPECT_TRUE(io::load_movingai_scen(m->path + ".scen", &m->scen).is_ok()) << m->path;
+  EXPECT_TRUE(m->world.set_grid(m->grid).is_ok()) << m->path;
+  return true;
+}
+
 // Checks one query on one spanner; returns false on the first failure.
 void check_query(const Roadmap& exact, const Roadmap& spanner, SearchWorkspace& ws, PathQuery q,
                  const std::string& what, const GridMap* grid) {
@@ -89,14 +107,12 @@ TEST(SpannerStretch, EveryQueryOfEveryBundledScene) {
 class SpannerMaps : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(SpannerMaps, EveryScenarioWithinTheBound) {
-  const std::string path = test::movingai_dir() + "/" + GetParam();
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "no Moving AI data at " << path;
-  GridMap grid;
-  ASSERT_TRUE(io::load_movingai_map(path, &grid).is_ok());
-  std::vector<io::Scenario> scen;
-  ASSERT_TRUE(io::load_movingai_scen(path + ".scen", &scen).is_ok());
-  NavWorld world;
-  ASSERT_TRUE(world.set_grid(grid).is_ok());
+  MapData m;
+  if (!load_map(GetParam(), &m)) GTEST_SKIP() << "no Moving AI data at " << m.path;
+  if (HasFailure()) return;
+  const GridMap& grid = m.grid;
+  const std::vector<io::Scenario>& scen = m.scen;
+  NavWorld& world = m.world;
   const auto exact = build(world, {});
   // Sanitizer builds are several times slower: every fourth scenario there.
   const std::size_t stride = test::sanitized_build() ? 4 : 1;
@@ -110,6 +126,35 @@ TEST_P(SpannerMaps, EveryScenarioWithinTheBound) {
                   std::string(GetParam()) + " scenario " + std::to_string(i), &grid);
       if (HasFatalFailure()) return;
     }
+  }
+}
+
+// Caldera scenarios where the Θ_12 search goes round an island on the side
+// that is cheaper in the spanner but longer once taut (4.7 % and 4.1 % over
+// the optimum after the funnel alone): smoothing's other-side step must bring
+// them to the shortest length.
+TEST(SpannerIslands, WrongSideOfAnIslandIsMended) {
+  MapData m;
+  if (!load_map("sc1/Caldera.map", &m)) GTEST_SKIP() << "no Moving AI data at " << m.path;
+  if (HasFailure()) return;
+  const GridMap& grid = m.grid;
+  const std::vector<io::Scenario>& scen = m.scen;
+  NavWorld& world = m.world;
+  const auto exact = build(world, {});
+  const auto spanner = build(world, {GraphKind::theta, 12});
+  ASSERT_TRUE(exact && spanner);
+  SearchWorkspace ws;
+  for (std::size_t i : {std::size_t{1059}, std::size_t{1006}}) {
+    ASSERT_LT(i, scen.size());
+    PathQuery q{io::scenario_start(scen[i], true), io::scenario_goal(scen[i], true)};
+    const PathResult best = find_path(*exact, ws, q);
+    q.smooth = true;
+    const PathResult smooth = find_path(*spanner, ws, q);
+    ASSERT_EQ(best.status, StatusCode::ok) << "scenario " << i;
+    ASSERT_EQ(smooth.status, StatusCode::ok) << "scenario " << i;
+    EXPECT_GT(smooth.unsmoothed_length, best.length * 1.03) << "scenario " << i;  // a real detour
+    EXPECT_NEAR(smooth.length, best.length, 1e-9 * best.length) << "scenario " << i;
+    EXPECT_EQ(test::check_lattice_path(grid, smooth.path), "") << "scenario " << i;
   }
 }
 
