@@ -79,6 +79,61 @@ IPoint snap_to_boundary(const detail::FreeSpace& fs, IPoint p) {
 
 IPoint snap_point_to_free(const FreeSpace& fs, IPoint p) { return snap_to_boundary(fs, p); }
 
+namespace {
+
+// Inserts p into the convex counter-clockwise polygon `poly` (at least three
+// corners): the edges p sees (p right of them or in line) go, p takes their
+// place. False when p is inside the polygon or on its boundary (a corner p
+// already is counts as inserted). Corners left in line with p stay: they do
+// not change a chain's length.
+bool insert_into_convex(std::vector<IPoint>& poly, IPoint p, std::vector<IPoint>& scratch) {
+  const std::size_t h = poly.size();
+  if (std::find(poly.begin(), poly.end(), p) != poly.end()) return true;
+  auto sees = [&](std::size_t i) { return orient(poly[i], poly[(i + 1) % h], p) <= 0; };
+  std::size_t start = h;  // the first edge p sees after one it does not
+  for (std::size_t i = 0; i < h; ++i) {
+    if (orient(poly[i], poly[(i + 1) % h], p) == 0) {
+      // In line with an edge: between its ends is on the boundary (points
+      // in line are ordered along it by x, then y).
+      const IPoint lo = std::min(poly[i], poly[(i + 1) % h]), hi = std::max(poly[i], poly[(i + 1) % h]);
+      if (lo < p && p < hi) return false;
+    }
+    if (sees(i) && !sees((i + h - 1) % h)) start = i;
+  }
+  if (start == h) return false;  // sees no edge (inside), or every edge
+  std::size_t end = start;       // the first edge after start p does not see
+  while (sees(end % h)) ++end;
+  // Keep poly[end] .. poly[start] (cyclic, counter-clockwise), then p.
+  scratch.clear();
+  for (std::size_t i = end % h;; i = (i + 1) % h) {
+    scratch.push_back(poly[i]);
+    if (i == start) break;
+  }
+  scratch.push_back(p);
+  poly.swap(scratch);
+  return true;
+}
+
+}  // namespace
+
+bool chain_round_hull(std::span<const IPoint> hull, IPoint a, IPoint b, bool clockwise, double* length,
+                      std::vector<IPoint>& poly, std::vector<IPoint>& scratch) {
+  poly.assign(hull.begin(), hull.end());
+  if (poly.size() < 3 || !insert_into_convex(poly, a, scratch) || !insert_into_convex(poly, b, scratch))
+    return false;
+  const auto ia = std::find(poly.begin(), poly.end(), a);
+  if (ia == poly.end()) return false;  // inside hull(polygon + b)
+  const std::size_t h = poly.size();
+  double sum = 0.0;
+  for (std::size_t i = static_cast<std::size_t>(ia - poly.begin()); poly[i] != b;) {
+    const std::size_t next = clockwise ? (i + h - 1) % h : (i + 1) % h;
+    sum += world_distance(poly[i], poly[next]);
+    i = next;
+  }
+  *length = sum;
+  return true;
+}
+
 }  // namespace detail
 
 namespace detail {
@@ -715,23 +770,9 @@ void SlicedSearch::smooth_stretch(std::vector<IPoint>& pts, const PointContext& 
       // left; the other side has it on the right, so the chain runs from A to
       // B clockwise round hull(ring + A + B), i.e. backwards in its
       // counter-clockwise order (forwards when turn < 0).
-      const auto ring_hull = fs.ring_hull(r);
-      hull.assign(ring_hull.begin(), ring_hull.end());
-      hull.push_back(pts[a]);
-      hull.push_back(pts[b]);
-      std::vector<IPoint>& chain = walk;  // (scratch: the walk below is made after)
-      chain.clear();
-      append_convex_hull(hull, chain);
-      const auto ia = std::find(chain.begin(), chain.end(), pts[a]);
-      const auto ib = std::find(chain.begin(), chain.end(), pts[b]);
-      if (ia == chain.end() || ib == chain.end() || ia == ib) continue;  // A or B inside the hull
-      const std::size_t h = chain.size();
       double bound = 0.0;
-      for (std::size_t i = static_cast<std::size_t>(ia - chain.begin()); chain[i] != pts[b];) {
-        const std::size_t next = turn > 0 ? (i + h - 1) % h : (i + 1) % h;
-        bound += world_distance(chain[i], chain[next]);
-        i = next;
-      }
+      // (walk and hull: scratch here; the walk below is made after.)
+      if (!chain_round_hull(fs.ring_hull(r), pts[a], pts[b], turn > 0, &bound, walk, hull)) continue;
       double now = 0.0;
       for (std::size_t k = a + 1; k <= b; ++k) now += world_distance(pts[k - 1], pts[k]);
       if (!(bound < now)) continue;

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "cone_roadmap.h"
@@ -84,6 +85,18 @@ namespace detail {
 /// Appends (node, length, side of the node's hull) to `out`.
 void join_point(const Roadmap::Impl& rm, SearchWorkspace::Impl& ws, IPoint q, const PointContext& cq,
                 std::vector<JoinEdge>& out);
+
+/// The length of the chain from a to b round the convex polygon `hull`
+/// (counter-clockwise, strictly convex, at least three corners), clockwise
+/// (the polygon on the right of the way) or counter-clockwise: the chain of
+/// hull(polygon + a + b) on that side, the shortest way from a to b with the
+/// polygon on that side. Linear in the corners (a and b are inserted into
+/// the polygon), no sort. False when a or b is no corner of hull(polygon +
+/// a + b) (inside the polygon or on its boundary between corners, or inside
+/// the hull of the polygon and the other point). `poly` and `scratch` are
+/// working room (left holding anything).
+bool chain_round_hull(std::span<const IPoint> hull, IPoint a, IPoint b, bool clockwise, double* length,
+                      std::vector<IPoint>& poly, std::vector<IPoint>& scratch);
 
 /// A blocked point moved to the nearest point of the blocked region's
 /// boundary (PathQuery::snap_to_free).

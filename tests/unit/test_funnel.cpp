@@ -13,6 +13,7 @@
 #include "navcore/navcore.h"
 #include "random_grid.h"
 #include "roadmap_impl.h"
+#include "search.h"
 
 namespace navcore {
 namespace {
@@ -216,6 +217,49 @@ TEST(Funnel, ConvexHullIsTheStrictlyConvexHull) {
       for (const auto& p : input) ASSERT_GE(detail::orient(hull[i], hull[(i + 1) % h], p), 0) << what;
     }
   }
+}
+
+// The other-side bound (chain_round_hull, linear, inserting the two points
+// into the ring's hull) against its brute-force twin: the chain of
+// append_convex_hull(hull + a + b). Wherever the twin finds both points on
+// that hull, the fast one does too, with the same length either way round.
+TEST(Funnel, ChainRoundHullEqualsTheHullOfAll) {
+  std::mt19937 rng(11);
+  int compared = 0;
+  std::vector<detail::IPoint> poly, scratch;
+  for (int trial = 0; trial < 4000; ++trial) {
+    std::vector<detail::IPoint> points;
+    const int n = 3 + static_cast<int>(rng() % 10);
+    const auto coordinate = [&] { return static_cast<detail::i64>(rng() % 9) - 4; };
+    for (int k = 0; k < n; ++k) points.push_back({coordinate(), coordinate()});
+    std::vector<detail::IPoint> hull;
+    detail::append_convex_hull(points, hull);
+    if (hull.size() < 3) continue;
+    const detail::IPoint a{coordinate() * 2, coordinate() * 2}, b{coordinate() * 2, coordinate() * 2};
+    if (a == b) continue;
+    std::vector<detail::IPoint> all = hull, twin;
+    all.push_back(a);
+    all.push_back(b);
+    detail::append_convex_hull(all, twin);
+    const auto ia = std::find(twin.begin(), twin.end(), a), ib = std::find(twin.begin(), twin.end(), b);
+    for (bool clockwise : {false, true}) {
+      double fast = 0.0;
+      const bool found = detail::chain_round_hull(hull, a, b, clockwise, &fast, poly, scratch);
+      if (ia == twin.end() || ib == twin.end()) continue;  // (the fast one may still go on where in line)
+      const std::string what = "trial " + std::to_string(trial) + (clockwise ? " clockwise" : "");
+      ASSERT_TRUE(found) << what;
+      const std::size_t h = twin.size();
+      double slow = 0.0;
+      for (std::size_t i = static_cast<std::size_t>(ia - twin.begin()); twin[i] != b;) {
+        const std::size_t next = clockwise ? (i + h - 1) % h : (i + 1) % h;
+        slow += detail::world_distance(twin[i], twin[next]);
+        i = next;
+      }
+      EXPECT_NEAR(fast, slow, 1e-12 * (1 + slow)) << what;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 2000);
 }
 
 // Smoothing's island test reads the boxes of the rings through a path
