@@ -604,15 +604,20 @@ void SlicedSearch::smooth_stretch(std::vector<IPoint>& pts, const PointContext& 
   std::vector<IPoint> taut;
   std::vector<PointContext> taut_at;
   bool taut_now = false;  // pts is the funnel's taut path
+  // Every piece of p valid, and every bend between its ends.
+  auto pieces_valid = [&](const std::vector<IPoint>& p, const std::vector<PointContext>& p_at) {
+    for (std::size_t k = 0; k + 1 < p.size(); ++k) {
+      if (!fs.segment_valid(p_at[k], p_at[k + 1])) return false;
+      if (k > 0 && !bend_valid(fs, p[k - 1], p_at[k], p[k + 1])) return false;
+    }
+    return true;
+  };
   auto pull = [&]() {
     if (!mesh || pts.size() < 3 || !mesh->taut_path(fs, pts, ws_->funnel, taut)) return;
     if (!(taut.front() == stretch_start) || !(taut.back() == stretch_end)) return;
     taut_at.resize(taut.size());
     for (std::size_t k = 0; k < taut.size(); ++k) taut_at[k] = context(k, taut.size() - 1, taut);
-    for (std::size_t k = 0; k + 1 < taut.size(); ++k) {
-      if (!fs.segment_valid(taut_at[k], taut_at[k + 1])) return;
-      if (k > 0 && !bend_valid(fs, taut[k - 1], taut_at[k], taut[k + 1])) return;
-    }
+    if (!pieces_valid(taut, taut_at)) return;
     if (length_of(taut) <= length_of(pts)) {
       pts.swap(taut);
       at.swap(taut_at);
@@ -811,12 +816,10 @@ void SlicedSearch::smooth_stretch(std::vector<IPoint>& pts, const PointContext& 
       pulled_at.front() = at[lo];
       pulled_at.back() = at[hi];
       for (std::size_t k = 1; k + 1 < pulled.size(); ++k) pulled_at[k] = fs.classify(pulled[k]);
-      bool valid = (lo == 0 || bend_valid(fs, pts[lo - 1], at[lo], pulled[1])) &&
-                   (hi == last || bend_valid(fs, pulled[pulled.size() - 2], at[hi], pts[hi + 1]));
-      for (std::size_t k = 0; k + 1 < pulled.size() && valid; ++k) {
-        valid = fs.segment_valid(pulled_at[k], pulled_at[k + 1]) &&
-                (k == 0 || bend_valid(fs, pulled[k - 1], pulled_at[k], pulled[k + 1]));
-      }
+      // Valid in itself, and where it joins the rest of the path.
+      const bool valid = (lo == 0 || bend_valid(fs, pts[lo - 1], at[lo], pulled[1])) &&
+                         (hi == last || bend_valid(fs, pulled[pulled.size() - 2], at[hi], pts[hi + 1])) &&
+                         pieces_valid(pulled, pulled_at);
       if (!valid) continue;
       // pts[..lo) + pulled + pts(hi..]: taut, but perhaps at pts[lo] and
       // pts[hi] (the island filter of the shortcuts below only skips
