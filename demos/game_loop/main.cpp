@@ -282,6 +282,10 @@ Status Game::start(Bounds bounds) {
   view_ =
       ViewTransform::fit(bounds, {0.0, static_cast<double>(kHudHeight), static_cast<double>(options_.width),
                                   static_cast<double>(options_.height - kHudHeight - kLegendHeight)});
+  // Level load: the roadmap and the service's search memory, before the first frame's tick.
+  if (Status st = service_.prepare(roadmap_options()); !st)
+    return Status::invalid("the level has no roadmap for radius " + std::to_string(options_.radius) + ": " +
+                           st.message);
   const auto rm = roadmap();
   if (!rm) return Status::invalid("the level has no roadmap for radius " + std::to_string(options_.radius));
   // Agents at random free spots, apart from each other.
@@ -393,6 +397,9 @@ void Game::handle(const SDL_Event& e) {
       if (k == SDLK_g && graphs_.size() > 1) {
         graph_ = (graph_ + 1) % graphs_.size();
         ++stats_.graph_switches;
+        // The new roadmap and its search memory now, not inside the next tick.
+        if (Status st = service_.prepare(roadmap_options()); !st)
+          std::fprintf(stderr, "graph %s: %s\n", to_string(graphs_[graph_]).c_str(), st.message.c_str());
         // Replan every agent still under way on the new roadmap.
         for (Agent& a : agents_) {
           if (a.has_goal && !a.arrived) plan(a);

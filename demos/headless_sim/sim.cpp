@@ -281,6 +281,7 @@ Status Simulation::setup(const SimConfig& config) {
   if (Status s = m.nav.roadmap(m.roadmap_options, &m.roadmap); !s) return s;
   m.roadmap_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   m.service = std::make_unique<QueryService>(m.nav);
+  if (Status s = m.service->prepare(m.roadmap_options); !s) return s;  // its search memory, before any tick
 #if NAVCORE_SIM_HAS_FCL
   if (Status s = ClearanceService::build(ClearanceGeometry::from_world(m.nav), &m.fcl); !s) return s;
 #endif

@@ -243,6 +243,25 @@ QueryService::QueryService(NavWorld& world, QueryServiceDef def) : impl_(std::ma
 
 QueryService::~QueryService() = default;
 
+Status QueryService::prepare(const RoadmapOptions& options) {
+  Impl& m = *impl_;
+  std::shared_ptr<const Roadmap> roadmap;
+  Status st = m.world->roadmap(options, &roadmap);
+  std::shared_ptr<const OffMeshLinks> links;
+  if (st) st = m.world->offmesh_links(roadmap, &links);
+  if (!st) return st;
+  for (Slot& s : m.slots) s.workspace.reserve(*roadmap, links.get());
+  for (Tree& t : m.trees) {
+    t.tree.reserve(*roadmap, links.get());
+    t.attached.reserve(256);  // (lists of request indices: a crowd of that many attaches without allocating)
+    t.to_join.reserve(256);
+    t.request_of_start.reserve(256);
+  }
+  m.order.reserve(m.slots.size() + m.trees.size());
+  m.ranks.resize(m.slots.size() + m.trees.size());
+  return Status::success();
+}
+
 RequestId QueryService::request(Vec2 start, Vec2 goal, RequestOptions options) {
   Impl& m = *impl_;
   std::uint32_t index;

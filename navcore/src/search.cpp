@@ -21,6 +21,35 @@ SearchWorkspace::~SearchWorkspace() = default;
 SearchWorkspace::SearchWorkspace(SearchWorkspace&&) noexcept = default;
 SearchWorkspace& SearchWorkspace::operator=(SearchWorkspace&&) noexcept = default;
 
+void SearchWorkspace::reserve(const Roadmap& roadmap, const OffMeshLinks* links) {
+  Impl& ws = *impl_;
+  const Roadmap::Impl& rm = roadmap.impl();
+  const std::size_t n = rm.node_world.size();
+  const std::size_t ends = links ? links->end_count() : 0;
+  ws.prepare(n + 2 * ends);  // the per-vertex state (a new stamp, which no query holds yet)
+  // Room written once (resize, then clear): a fresh allocation's pages
+  // fault in when first written, which would then fall in a query.
+  auto room = [](auto& v, std::size_t count) {
+    if (v.capacity() >= count) return;
+    v.resize(count);
+    v.clear();
+  };
+  room(ws.heap, n);
+  room(ws.waiting, n);
+  room(ws.waiting_next, n);
+  if (ws.bucket_head.size() < kOpenListBuckets) ws.bucket_head.assign(kOpenListBuckets, kNoIndex);
+  room(ws.visible, n);
+  room(ws.start_edges, n);
+  room(ws.joined, n);
+  room(ws.goal_edges, rm.point_nodes ? n : 0);
+  room(ws.expansion.stack, n);  // the windows a join's expansion holds at once
+  // The triangular expansion's per-location marks (as its first use sizes them).
+  if (const detail::FreeSpace* fs = rm.space.get()) {
+    const std::size_t locations = fs->locations().size();
+    if (ws.expansion.stamp.size() < locations) ws.expansion.stamp.assign(locations, 0);
+  }
+}
+
 void SearchWorkspace::Impl::prepare(std::size_t n) {
   const std::size_t total = n + 2;
   if (state.size() < total) {
@@ -352,11 +381,10 @@ void SlicedSearch::seed_source() {
   // Buckets of a 128th of the straight distance from the source's key on,
   // 1024 of them (then one for the rest): keys far beyond a path's length
   // stay unsorted. Without a distance (a tree search) there is one bucket.
-  constexpr std::size_t kBuckets = 1025;
   const double straight = world_distance(s_, t_);
   ws_->bucket_base = s.h;
   ws_->bucket_scale = straight > 0.0 ? 128.0 / straight : 0.0;
-  if (ws_->bucket_head.size() < kBuckets) ws_->bucket_head.assign(kBuckets, kNoIndex);
+  if (ws_->bucket_head.size() < kOpenListBuckets) ws_->bucket_head.assign(kOpenListBuckets, kNoIndex);
   ws_->heap.push_back({s.h, 0.0, S_});
 }
 

@@ -17,6 +17,9 @@
 
 namespace navcore {
 
+/// The open list's buckets (SearchWorkspace::Impl::heap; SlicedSearch::seed_source).
+inline constexpr std::size_t kOpenListBuckets = 1025;
+
 struct SearchWorkspace::Impl {
   struct HeapItem {
     double f;

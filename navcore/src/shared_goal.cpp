@@ -10,12 +10,6 @@ namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-// Min-heap order on the offers: cheaper first, then the earlier start.
-bool candidate_greater(const auto& a, const auto& b) {
-  if (a.cost != b.cost) return a.cost > b.cost;
-  return a.start > b.start;
-}
-
 }  // namespace
 
 void SharedGoalTree::begin(const Roadmap& roadmap, const OffMeshLinks* links, Vec2 goal, bool snap_to_free) {
@@ -25,7 +19,7 @@ void SharedGoalTree::begin(const Roadmap& roadmap, const OffMeshLinks* links, Ve
   failed_ = search_.finished();
   starts_.clear();
   offers_.clear();
-  candidates_.clear();
+  heap_.clear();
   settled_.clear();
   settled_taken_ = 0;
   open_offers_ = 0;
@@ -35,18 +29,30 @@ void SharedGoalTree::begin(const Roadmap& roadmap, const OffMeshLinks* links, Ve
   waiting_.assign(vertices, -1);
 }
 
+void SharedGoalTree::reserve(const Roadmap& roadmap, const OffMeshLinks* links) {
+  workspace_.reserve(roadmap, links);
+  const std::size_t ends = links ? links->end_count() : 0;
+  const std::size_t vertices = roadmap.node_count() + 2 + 2 * ends;
+  if (waiting_.size() < vertices) waiting_.assign(vertices, -1);  // (written now: its pages are in)
+  offers_.reserve(1);                                             // a first block
+  starts_.reserve(1);
+  heap_.reserve(256);
+  settled_.reserve(256);
+}
+
 void SharedGoalTree::reserve_offers(std::size_t more) {
-  // Every offer is pushed onto the candidate heap at most once, so this much
-  // room keeps expansions free of allocation.
-  const std::size_t need = candidates_.size() + open_offers_ + more;
-  if (candidates_.capacity() < need) candidates_.reserve(std::max(need, 2 * candidates_.capacity()));
+  // Offers take whole blocks (never moved); a start is on the heap at most
+  // once and settles once, so room for every start keeps expansions free of
+  // allocation.
+  offers_.reserve(offers_.size() + more);
+  if (heap_.capacity() < starts_.size()) heap_.reserve(std::max(starts_.size(), 2 * heap_.capacity()));
   if (settled_.capacity() < starts_.size())
     settled_.reserve(std::max(starts_.size(), 2 * settled_.capacity()));
 }
 
 std::uint32_t SharedGoalTree::attach(Vec2 start, bool snap_to_free) {
   const auto k = static_cast<std::uint32_t>(starts_.size());
-  starts_.emplace_back();
+  starts_.push_back(Start{});
   starts_[k].best = kInfinity;
   starts_[k].world = start;
   ++unsettled_;
@@ -109,7 +115,7 @@ void SharedGoalTree::offer(std::uint32_t start, std::uint32_t vertex, double len
     improve(start, search_.cost(vertex) + length, vertex);
     return;
   }
-  offers_.push_back({start, length, waiting_[vertex]});
+  offers_.push_back({length, start, waiting_[vertex]});
   waiting_[vertex] = static_cast<std::int32_t>(offers_.size() - 1);
   ++open_offers_;
 }
@@ -119,8 +125,48 @@ void SharedGoalTree::improve(std::uint32_t start, double cost, std::uint32_t ver
   if (st.settled || cost >= st.best) return;
   st.best = cost;
   st.via = vertex;
-  candidates_.push_back({cost, start});
-  std::push_heap(candidates_.begin(), candidates_.end(), candidate_greater<Candidate, Candidate>);
+  if (st.heap_slot == kNotQueued) {
+    heap_.push_back(start);  // room: reserve_offers
+    st.heap_slot = static_cast<std::uint32_t>(heap_.size() - 1);
+  }
+  heap_sift_up(st.heap_slot);  // its key only went down
+}
+
+void SharedGoalTree::heap_sift_up(std::size_t slot) {
+  const std::uint32_t start = heap_[slot];
+  while (slot > 0) {
+    const std::size_t parent = (slot - 1) / 2;
+    if (!heap_before(start, heap_[parent])) break;
+    heap_place(slot, heap_[parent]);
+    slot = parent;
+  }
+  heap_place(slot, start);
+}
+
+void SharedGoalTree::heap_sift_down(std::size_t slot) {
+  const std::uint32_t start = heap_[slot];
+  const std::size_t n = heap_.size();
+  while (true) {
+    std::size_t child = 2 * slot + 1;
+    if (child >= n) break;
+    if (child + 1 < n && heap_before(heap_[child + 1], heap_[child])) ++child;
+    if (!heap_before(heap_[child], start)) break;
+    heap_place(slot, heap_[child]);
+    slot = child;
+  }
+  heap_place(slot, start);
+}
+
+std::uint32_t SharedGoalTree::heap_pop() {
+  const std::uint32_t top = heap_.front();
+  starts_[top].heap_slot = kNotQueued;
+  const std::uint32_t last = heap_.back();
+  heap_.pop_back();
+  if (!heap_.empty() && last != top) {
+    heap_place(0, last);
+    heap_sift_down(0);
+  }
+  return top;
 }
 
 void SharedGoalTree::closed(std::uint32_t vertex, double g) {
@@ -135,12 +181,9 @@ void SharedGoalTree::closed(std::uint32_t vertex, double g) {
 }
 
 void SharedGoalTree::settle_decided(double frontier) {
-  while (!candidates_.empty() && candidates_.front().cost <= frontier) {
-    std::pop_heap(candidates_.begin(), candidates_.end(), candidate_greater<Candidate, Candidate>);
-    const Candidate c = candidates_.back();
-    candidates_.pop_back();
-    const Start& st = starts_[c.start];
-    if (!st.settled && c.cost == st.best) settle(c.start);  // else stale
+  while (!heap_.empty() && starts_[heap_.front()].best <= frontier) {
+    const std::uint32_t start = heap_pop();
+    if (!starts_[start].settled) settle(start);  // (settled already when the tree completed)
   }
 }
 

@@ -13,14 +13,45 @@
 // budgeted number of expansions at a time, and keeps what it has grown for
 // later starts. No heap allocation per expansion: offer lists and the offer
 // heap get their room when a start attaches.
+//
+// A unit of work stays small however many starts attach: the starts and
+// their offers live in blocks that are never moved (growing adds a block,
+// not a copy of everything so far: with a thousand starts the offers alone
+// are megabytes, and one doubling copied them within a single attach), and
+// the offer heap holds each unsettled start once (its best offer), so it is
+// as long as the starts, not as the offers made.
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "search.h"
 
 namespace navcore::detail {
+
+/// A growable array in blocks of kBlock elements that never move; clear()
+/// keeps the blocks (and the elements in them, overwritten by later pushes).
+template <class T, std::size_t kBlock>
+class BlockArray {
+ public:
+  std::size_t size() const { return size_; }
+  T& operator[](std::size_t i) { return blocks_[i / kBlock][i % kBlock]; }
+  const T& operator[](std::size_t i) const { return blocks_[i / kBlock][i % kBlock]; }
+  void push_back(T value) {
+    if (size_ == blocks_.size() * kBlock) blocks_.push_back(std::make_unique<T[]>(kBlock));
+    (*this)[size_++] = std::move(value);
+  }
+  void clear() { size_ = 0; }
+  /// Room for n elements without allocating.
+  void reserve(std::size_t n) {
+    while (blocks_.size() * kBlock < n) blocks_.push_back(std::make_unique<T[]>(kBlock));
+  }
+
+ private:
+  std::vector<std::unique_ptr<T[]>> blocks_;
+  std::size_t size_ = 0;
+};
 
 class SharedGoalTree final : public ClosedListener {
  public:
@@ -47,6 +78,9 @@ class SharedGoalTree final : public ClosedListener {
   std::uint64_t expanded() const { return search_.expanded(); }
   /// Starts attached since the tree was begun (their records are kept until then).
   std::size_t start_count() const { return starts_.size(); }
+  /// Sizes the tree's memory for `roadmap` (and its links), so that growing
+  /// a tree on it does not allocate per vertex (QueryService::prepare).
+  void reserve(const Roadmap& roadmap, const OffMeshLinks* links);
 
  private:
   struct Start {
@@ -55,16 +89,14 @@ class SharedGoalTree final : public ClosedListener {
     double best = 0.0;      // cheapest offer so far
     std::uint32_t via = 0;  // the vertex that made it
     bool settled = false;
+    std::uint32_t heap_slot = kNotQueued;  // its place in heap_, while queued
     PathResult result;
   };
-  struct Offer {
+  static constexpr std::uint32_t kNotQueued = 0xffffffffu;
+  struct Offer {    // (16 bytes: the double first)
+    double length;  // |start v|
     std::uint32_t start;
-    double length;      // |start v|
     std::int32_t next;  // next offer waiting on the same vertex, or -1
-  };
-  struct Candidate {
-    double cost;
-    std::uint32_t start;
   };
   void closed(std::uint32_t vertex, double g) override;
   void offer(std::uint32_t start, std::uint32_t vertex, double length);
@@ -74,15 +106,29 @@ class SharedGoalTree final : public ClosedListener {
   void settle_failed(std::uint32_t start, StatusCode code, const char* message);
   void settle_decided(double frontier);
   void reserve_offers(std::size_t more);
+  // The offer heap: unsettled starts with an offer, least best offer first,
+  // ties to the earlier start (a total order: the order starts settle in
+  // does not depend on the heap).
+  bool heap_before(std::uint32_t a, std::uint32_t b) const {
+    const double ca = starts_[a].best, cb = starts_[b].best;
+    return ca < cb || (ca == cb && a < b);
+  }
+  void heap_place(std::size_t slot, std::uint32_t start) {
+    heap_[slot] = start;
+    starts_[start].heap_slot = static_cast<std::uint32_t>(slot);
+  }
+  void heap_sift_up(std::size_t slot);
+  void heap_sift_down(std::size_t slot);
+  std::uint32_t heap_pop();
 
   const Roadmap* roadmap_ = nullptr;
   const OffMeshLinks* links_ = nullptr;
   SearchWorkspace workspace_;
   SlicedSearch search_;
-  std::vector<Start> starts_;
+  BlockArray<Start, 128> starts_;
   std::vector<std::int32_t> waiting_;  // per vertex: first offer waiting for it to close, or -1
-  std::vector<Offer> offers_;
-  std::vector<Candidate> candidates_;  // min-heap of offers made (stale ones skipped)
+  BlockArray<Offer, 4096> offers_;
+  std::vector<std::uint32_t> heap_;  // the offer heap (heap_before), of start indices
   std::vector<std::uint32_t> settled_;
   std::size_t settled_taken_ = 0;  // settled_ before it have been handed out
   std::size_t open_offers_ = 0;    // offers waiting on a vertex

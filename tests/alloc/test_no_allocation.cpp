@@ -18,8 +18,15 @@ namespace {
 std::atomic<bool> g_counting{false};
 std::atomic<std::uint64_t> g_allocations{0};
 
+std::atomic<std::size_t> g_largest{0};  // the largest allocation counted
+
 void* counted_alloc(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (g_counting.load(std::memory_order_relaxed)) {
+    g_allocations.fetch_add(1, std::memory_order_relaxed);
+    std::size_t seen = g_largest.load(std::memory_order_relaxed);
+    while (size > seen && !g_largest.compare_exchange_weak(seen, size, std::memory_order_relaxed)) {
+    }
+  }
   return std::malloc(size == 0 ? 1 : size);
 }
 void* counted_aligned_alloc(std::size_t size, std::align_val_t align) {
@@ -166,3 +173,82 @@ TEST(NoAllocation, SharedGoalTreeOnceWarm) {
 }
 
 }  // namespace
+
+// A prepared service needs no warming: from its very first tick, a tick in
+// which nothing finishes allocates nothing (the search slots' and trees'
+// memory was sized and written by prepare, not by the first search).
+TEST(NoAllocation, PreparedServiceFromItsFirstTick) {
+  NavWorld world;
+  ASSERT_TRUE(world.set_grid(open_corner_grid(404u)).is_ok());
+  const Vec2 start{0.5, 0.5}, goal{63.5, 63.5}, rally{0.5, 63.5};
+  for (const char* spec : {"visibility", "theta:12"}) {
+    RequestOptions o;
+    ASSERT_TRUE(parse_graph_spec(spec, &o.roadmap.graph).is_ok());
+    QueryServiceDef def;
+    def.max_active = 2;
+    def.max_shared_goals = 1;
+    QueryService service(world, def);
+    ASSERT_TRUE(service.prepare(o.roadmap).is_ok()) << spec;
+    const RequestId a = service.request(start, goal, o);
+    const RequestId b = service.request(goal, start, o);
+    RequestOptions shared = o;
+    shared.shared_goal = true;
+    const RequestId c = service.request(start, rally, shared);
+    const RequestId d = service.request(goal, rally, shared);
+    const Counted counted = run_counted(service, 3);
+    for (RequestId id : {a, b, c, d}) EXPECT_EQ(service.status(id), StatusCode::ok) << spec;
+    EXPECT_GT(counted.quiet_ticks, 20u) << spec;
+    EXPECT_EQ(counted.quiet_allocations, 0u) << spec << " over " << counted.quiet_ticks << " ticks";
+  }
+}
+
+// prepare() reports a roadmap it cannot build, naming why.
+TEST(NoAllocation, PrepareReportsAFailedRoadmap) {
+  NavWorld world;
+  ASSERT_TRUE(world.set_grid(open_corner_grid(404u)).is_ok());
+  QueryService service(world);
+  RoadmapOptions bad;
+  bad.radius = -1.0;
+  const Status st = service.prepare(bad);
+  EXPECT_FALSE(st.is_ok());
+  EXPECT_NE(st.message.find("radius"), std::string::npos) << st.message;
+}
+
+// A shared-goal tree with a big crowd grows by small steps: no allocation
+// inside a tick is bigger than one block of offers, however many starts have
+// attached (the offers were one array, and one doubling of it, megabytes
+// with a thousand starts on a large map, fell within a single attach).
+TEST(NoAllocation, SharedGoalTreeGrowsInSmallSteps) {
+  NavWorld world;
+  ASSERT_TRUE(world.set_grid(open_corner_grid(404u)).is_ok());
+  const GridMap grid = open_corner_grid(404u);
+  QueryServiceDef def;
+  def.max_shared_goals = 1;
+  QueryService service(world, def);
+  ASSERT_TRUE(service.prepare().is_ok());
+  RequestOptions o;
+  o.shared_goal = true;
+  const Vec2 rally{63.5, 63.5};
+  std::size_t crowd = 0;
+  for (int round = 0; round < 3; ++round) {
+    for (int y = 0; y < 64; ++y) {
+      for (int x = 0; x < 64; ++x) {
+        if (grid.blocked[static_cast<std::size_t>(y * 64 + x)] || (x + y) % 2 != 0) continue;
+        service.request({x + 0.5, y + 0.5}, rally, o);
+        ++crowd;
+      }
+    }
+  }
+  ASSERT_GT(crowd, 3000u);
+  g_largest = 0;
+  std::uint64_t ticks = 0;
+  while (service.pending() > 0) {
+    g_counting = true;
+    service.tick(TickBudget{3});
+    g_counting = false;
+    ++ticks;
+  }
+  EXPECT_GT(ticks, 100u);
+  // One block of offers is 4096 x 16 bytes; a block of starts is smaller.
+  EXPECT_LE(g_largest.load(), std::size_t{64 * 1024 + 64}) << "over " << ticks << " ticks";
+}

@@ -7,7 +7,8 @@
 //   scenarios  the map's .scen pairs (spread over all buckets), A* each
 //   crowd      every agent (the scenario starts) to one rally point, A* each
 //   shared     the same crowd with shared_goal: one Dijkstra tree serves all
-// Reported per workload: ticks until all are served, tick time p50 / p99 /
+// The service is prepared first (QueryService::prepare), as a game would at
+// level load. Reported per workload: ticks until all are served, tick time p50 / p99 /
 // max (wall, the service's own clock), the largest overrun of the budget,
 // expansions per second of tick time, and the ticks from request to answer
 // (p50 / p99). The service's clock (for the budget and the tick times) is
@@ -50,6 +51,9 @@ Figures serve(NavWorld& world, const std::string& workload,
   def.max_active = max_active;
   if (cpu_clock) def.clock = thread_cpu_us;
   QueryService service(world, def);
+  // As at level load: the slots' and trees' memory is sized before the first
+  // tick (without it each slot's first search pays about 2 ms for it here).
+  if (Status st = service.prepare(roadmap); !st) std::fprintf(stderr, "prepare: %s\n", st.message.c_str());
   std::uint64_t tick = 0;
   std::vector<double> waited;
   std::size_t found = 0;
@@ -86,6 +90,26 @@ Figures serve(NavWorld& world, const std::string& workload,
   f.wait_p50 = percentile(waited, 0.5);
   f.wait_p99 = percentile(waited, 0.99);
   return f;
+}
+
+// The largest step the clock shows between two readings in a loop that does
+// nothing else, over `seconds`: what the machine alone (interrupts, the
+// hypervisor) adds to a tick, which no budget can prevent.
+double clock_skip_us(bool cpu_clock, double seconds) {
+  auto now = [&] {
+    return cpu_clock ? thread_cpu_us()
+                     : std::chrono::duration<double, std::micro>(
+                           std::chrono::steady_clock::now().time_since_epoch())
+                           .count();
+  };
+  const double t0 = now();
+  double last = t0, largest = 0.0;
+  while (last - t0 < seconds * 1e6) {
+    const double t = now();
+    largest = std::max(largest, t - last);
+    last = t;
+  }
+  return largest;
 }
 
 }  // namespace
@@ -172,6 +196,8 @@ int main(int argc, char** argv) {
       "active searches\n\n",
       map.c_str(), graph.c_str(), roadmap->stats().nodes, roadmap->stats().edges, build_ms, agents, budget_us,
       cpu_clock ? "thread CPU" : "wall", max_active);
+  std::printf("The clock alone, read in an empty loop for 2 s, skips up to %.0f us at once.\n\n",
+              clock_skip_us(cpu_clock, 2.0));
   std::printf(
       "| workload | found | ticks | tick p50 us | tick p99 us | tick max us | largest overrun us | "
       "expansions | expansions/s | answer after ticks p50 / p99 |\n");

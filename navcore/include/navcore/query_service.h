@@ -129,11 +129,22 @@ class QueryService {
   /// Every pending request, in handle-index order. Read-only, for debug views.
   std::vector<PendingRequestView> pending_requests() const;
 
+  /// Gets the service ready for requests with these roadmap options, outside
+  /// any tick (at level load, or after a world change that grows the
+  /// roadmap): builds the roadmap if the world has none for them yet, and
+  /// sizes and writes the memory of every search slot and shared-goal tree
+  /// for it (SearchWorkspace::reserve). Without it the first tick that
+  /// serves each slot pays for that once: on a 17,000-node map, about
+  /// 2 ms per slot on this project's test machine. Fails with the status of
+  /// the roadmap build.
+  Status prepare(const RoadmapOptions& options = {});
+
   /// Advances the pending searches within the budget. A tick never exceeds
   /// its expansion budget; it stops on the time budget between units of work
   /// (one expansion, or starting a request: joining its start and goal, and
   /// building its roadmap if the world has none for its options yet), so it
-  /// overruns it by at most one unit.
+  /// overruns it by at most one unit. prepare() keeps the first ticks'
+  /// units that small too.
   TickReport tick(const TickBudget& budget);
 
   struct Impl;

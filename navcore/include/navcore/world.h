@@ -270,6 +270,12 @@ class SearchWorkspace {
   ~SearchWorkspace();
   SearchWorkspace(SearchWorkspace&&) noexcept;
   SearchWorkspace& operator=(SearchWorkspace&&) noexcept;
+  /// Sizes the workspace for queries on `roadmap` (with `links`, its
+  /// off-mesh links, if any) and writes the memory once, so that the first
+  /// query does not pay for it: per node about 120 bytes (the search state
+  /// and an open list with room for every node once). Call it at level
+  /// load; a query still grows what it needs beyond that.
+  void reserve(const Roadmap& roadmap, const OffMeshLinks* links = nullptr);
   struct Impl;
   Impl& impl() { return *impl_; }
 
