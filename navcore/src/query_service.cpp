@@ -228,7 +228,8 @@ struct QueryService::Impl {
       deliver(index, tr.tree.take_result(k), finished);
     }
     // A long-lived tree keeps a record per start it ever served: once idle
-    // with many, it is grown afresh on its next use, which frees them.
+    // with many, it is grown afresh on its next use, which starts the records
+    // over (in the blocks they had).
     constexpr std::size_t kStartsKept = 4096;
     if (tr.attached.empty() && tr.tree.start_count() > kStartsKept) tr.begun = false;
   }

@@ -26,18 +26,21 @@ void SearchWorkspace::reserve(const Roadmap& roadmap, const OffMeshLinks* links)
   const Roadmap::Impl& rm = roadmap.impl();
   const std::size_t n = rm.node_world.size();
   const std::size_t ends = links ? links->end_count() : 0;
-  ws.prepare(n + 2 * ends);  // the per-vertex state (a new stamp, which no query holds yet)
-  // Room written once (resize, then clear): a fresh allocation's pages
-  // fault in when first written, which would then fall in a query.
+  // Arrays only grow, their contents kept: a search in progress (between
+  // two ticks) goes on as if nothing had happened.
+  ws.grow_state(n + 2 + 2 * ends);
+  // Room written once: a fresh allocation's pages fault in when first
+  // written, which would otherwise fall in a query.
   auto room = [](auto& v, std::size_t count) {
     if (v.capacity() >= count) return;
+    const std::size_t used = v.size();
     v.resize(count);
-    v.clear();
+    v.resize(used);
   };
   room(ws.heap, n);
   room(ws.waiting, n);
   room(ws.waiting_next, n);
-  if (ws.bucket_head.size() < kOpenListBuckets) ws.bucket_head.assign(kOpenListBuckets, kNoIndex);
+  if (ws.bucket_head.size() < kOpenListBuckets) ws.bucket_head.resize(kOpenListBuckets, kNoIndex);
   room(ws.visible, n);
   room(ws.start_edges, n);
   room(ws.joined, n);
@@ -46,17 +49,20 @@ void SearchWorkspace::reserve(const Roadmap& roadmap, const OffMeshLinks* links)
   // The triangular expansion's per-location marks (as its first use sizes them).
   if (const detail::FreeSpace* fs = rm.space.get()) {
     const std::size_t locations = fs->locations().size();
-    if (ws.expansion.stamp.size() < locations) ws.expansion.stamp.assign(locations, 0);
+    if (ws.expansion.stamp.size() < locations) ws.expansion.stamp.resize(locations, 0);
   }
 }
 
+void SearchWorkspace::Impl::grow_state(std::size_t total) {
+  if (state.size() >= total) return;
+  // (Stamp 0 is no query's: prepare starts every query at 1 or more.)
+  state.resize(total, VertexState{0.0, 0.0, 0, 0, 0, 0});
+  goal_length.resize(total);
+  goal_stamp.resize(total, 0);
+}
+
 void SearchWorkspace::Impl::prepare(std::size_t n) {
-  const std::size_t total = n + 2;
-  if (state.size() < total) {
-    state.resize(total, VertexState{0.0, 0.0, 0, 0, 0, 0});
-    goal_length.resize(total);
-    goal_stamp.resize(total, 0);
-  }
+  grow_state(n + 2);
   if (++stamp == 0) {  // wrapped: reset every stamp once in 2^32 queries
     for (VertexState& v : state) v.seen = v.closed = 0;
     std::fill(goal_stamp.begin(), goal_stamp.end(), 0);

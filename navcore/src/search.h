@@ -79,6 +79,8 @@ struct SearchWorkspace::Impl {
 
   /// Makes room for a roadmap of n nodes and starts a new query stamp.
   void prepare(std::size_t n);
+  /// Grows the per-vertex arrays to `total` vertices, keeping what they hold.
+  void grow_state(std::size_t total);
 };
 
 namespace detail {

@@ -33,8 +33,9 @@ void SharedGoalTree::reserve(const Roadmap& roadmap, const OffMeshLinks* links) 
   workspace_.reserve(roadmap, links);
   const std::size_t ends = links ? links->end_count() : 0;
   const std::size_t vertices = roadmap.node_count() + 2 + 2 * ends;
-  if (waiting_.size() < vertices) waiting_.assign(vertices, -1);  // (written now: its pages are in)
-  offers_.reserve(1);                                             // a first block
+  // (Grown, its contents kept: a tree growing now goes on unharmed.)
+  if (waiting_.size() < vertices) waiting_.resize(vertices, -1);
+  offers_.reserve(1);  // a first block
   starts_.reserve(1);
   heap_.reserve(256);
   settled_.reserve(256);

@@ -14,12 +14,14 @@
 // later starts. No heap allocation per expansion: offer lists and the offer
 // heap get their room when a start attaches.
 //
-// A unit of work stays small however many starts attach: the starts and
-// their offers live in blocks that are never moved (growing adds a block,
-// not a copy of everything so far: with a thousand starts the offers alone
-// are megabytes, and one doubling copied them within a single attach), and
-// the offer heap holds each unsettled start once (its best offer), so it is
-// as long as the starts, not as the offers made.
+// A unit of work stays small as a crowd attaches: the starts and their
+// offers (most of a tree's memory: with a thousand starts the offers alone
+// are megabytes, and one doubling of them copied all of them within a
+// single attach) live in blocks that are never moved, so growing adds a
+// block, not a copy of everything so far. The offer heap holds each
+// unsettled start once (its best offer), so it is as long as the starts,
+// not as the offers made; it and the other per-start lists still double,
+// at 4 bytes a start.
 #pragma once
 
 #include <cstdint>

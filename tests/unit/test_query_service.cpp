@@ -184,3 +184,58 @@ TEST(QueryService, WorldChangesRestartSearchesOnTheNewRoadmap) {
 }
 
 }  // namespace
+
+// prepare() between ticks (more roadmap options at level load, or again
+// while agents are under way) leaves every search in progress and every
+// kept shared-goal tree as it was: the same results in the same ticks as
+// without it. (It once emptied the open lists of running searches, which
+// then answered unreachable.)
+TEST(QueryService, PrepareBetweenTicksChangesNoResult) {
+  NavWorld world;
+  ASSERT_TRUE(world.set_grid(random_grid(11, 40, 25)).is_ok());
+  ASSERT_TRUE(world.add_offmesh_link({"ladder", {2, 38}, {38, 2}, true, 30.0, true}).is_ok());
+  const auto queries = random_queries(12, 24, 40);
+  RoadmapOptions theta;
+  ASSERT_TRUE(parse_graph_spec("theta:12", &theta.graph).is_ok());
+  struct Outcome {
+    StatusCode status;
+    double length;
+    std::size_t points;
+    int tick;
+  };
+  auto serve = [&](bool prepare_between) {
+    QueryServiceDef def;
+    def.max_active = 3;
+    QueryService service(world, def);
+    std::vector<RequestId> ids;
+    for (std::size_t i = 0; i < queries.size(); ++i) {
+      RequestOptions o;
+      o.shared_goal = i % 3 == 0;  // a third of them share goal (40, 40) or (0, 0)
+      const Vec2 goal = o.shared_goal ? Vec2{i % 2 ? 40.0 : 0.0, i % 2 ? 40.0 : 0.0} : queries[i].second;
+      ids.push_back(service.request(queries[i].first, goal, o));
+    }
+    std::vector<Outcome> out(ids.size(), Outcome{StatusCode::in_progress, 0.0, 0, -1});
+    for (int tick = 0; service.pending() > 0 && tick < 100000; ++tick) {
+      if (prepare_between && tick % 5 == 2) {
+        EXPECT_TRUE(service.prepare(tick % 2 ? theta : RoadmapOptions{}).is_ok());
+      }
+      service.tick(TickBudget{4});
+      for (std::size_t i = 0; i < ids.size(); ++i) {
+        if (out[i].tick >= 0 || service.status(ids[i]) == StatusCode::in_progress) continue;
+        const PathResult* r = service.result(ids[i]);
+        out[i] = {r->status, r->length, r->path.size(), tick};
+      }
+    }
+    return out;
+  };
+  const std::vector<Outcome> plain = serve(false), prepared = serve(true);
+  std::size_t found = 0;
+  for (std::size_t i = 0; i < plain.size(); ++i) {
+    EXPECT_EQ(prepared[i].status, plain[i].status) << "request " << i;
+    EXPECT_EQ(prepared[i].length, plain[i].length) << "request " << i;
+    EXPECT_EQ(prepared[i].points, plain[i].points) << "request " << i;
+    EXPECT_EQ(prepared[i].tick, plain[i].tick) << "request " << i;
+    found += plain[i].status == StatusCode::ok ? 1 : 0;
+  }
+  EXPECT_GT(found, queries.size() / 2);
+}

@@ -272,9 +272,11 @@ class SearchWorkspace {
   SearchWorkspace& operator=(SearchWorkspace&&) noexcept;
   /// Sizes the workspace for queries on `roadmap` (with `links`, its
   /// off-mesh links, if any) and writes the memory once, so that the first
-  /// query does not pay for it: per node about 120 bytes (the search state
-  /// and an open list with room for every node once). Call it at level
-  /// load; a query still grows what it needs beyond that.
+  /// query does not pay for it: per node about 180 bytes (the search state,
+  /// an open list with room for every node once, the join's scratch). Call
+  /// it at level load; a query still grows what it needs beyond that.
+  /// Arrays only grow and keep what they hold, so it may be called between
+  /// the slices of a search in progress.
   void reserve(const Roadmap& roadmap, const OffMeshLinks* links = nullptr);
   struct Impl;
   Impl& impl() { return *impl_; }
