@@ -135,8 +135,9 @@ class QueryService {
   /// sizes and writes the memory of every search slot and shared-goal tree
   /// for it (SearchWorkspace::reserve). Without it the first tick that
   /// serves each slot pays for that once: on a 17,000-node map, about
-  /// 2 ms per slot on this project's test machine. Fails with the status of
-  /// the roadmap build.
+  /// 2 ms per slot on this project's test machine. Safe between ticks with
+  /// requests pending (memory only grows; searches in progress go on
+  /// unchanged). Fails with the status of the roadmap build.
   Status prepare(const RoadmapOptions& options = {});
 
   /// Advances the pending searches within the budget. A tick never exceeds
