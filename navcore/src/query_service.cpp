@@ -252,11 +252,13 @@ Status QueryService::prepare(const RoadmapOptions& options) {
   if (st) st = m.world->offmesh_links(roadmap, &links);
   if (!st) return st;
   for (Slot& s : m.slots) s.workspace.reserve(*roadmap, links.get());
+  // A crowd of this many attaches to a prepared tree without allocating.
+  constexpr std::size_t kPreparedCrowd = 256;
   for (Tree& t : m.trees) {
-    t.tree.reserve(*roadmap, links.get());
-    t.attached.reserve(256);  // (lists of request indices: a crowd of that many attaches without allocating)
-    t.to_join.reserve(256);
-    t.request_of_start.reserve(256);
+    t.tree.reserve(*roadmap, links.get(), kPreparedCrowd);
+    t.attached.reserve(kPreparedCrowd);
+    t.to_join.reserve(kPreparedCrowd);
+    t.request_of_start.reserve(kPreparedCrowd);
   }
   m.order.reserve(m.slots.size() + m.trees.size());
   m.ranks.resize(m.slots.size() + m.trees.size());

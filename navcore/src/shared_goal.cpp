@@ -29,16 +29,15 @@ void SharedGoalTree::begin(const Roadmap& roadmap, const OffMeshLinks* links, Ve
   waiting_.assign(vertices, -1);
 }
 
-void SharedGoalTree::reserve(const Roadmap& roadmap, const OffMeshLinks* links) {
+void SharedGoalTree::reserve(const Roadmap& roadmap, const OffMeshLinks* links, std::size_t starts) {
   workspace_.reserve(roadmap, links);
   const std::size_t ends = links ? links->end_count() : 0;
   const std::size_t vertices = roadmap.node_count() + 2 + 2 * ends;
-  // (Grown, its contents kept: a tree growing now goes on unharmed.)
   if (waiting_.size() < vertices) waiting_.resize(vertices, -1);
   offers_.reserve(1);  // a first block
-  starts_.reserve(1);
-  heap_.reserve(256);
-  settled_.reserve(256);
+  starts_.reserve(starts);
+  heap_.reserve(starts);
+  settled_.reserve(starts);
 }
 
 void SharedGoalTree::reserve_offers(std::size_t more) {

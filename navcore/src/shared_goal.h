@@ -80,9 +80,10 @@ class SharedGoalTree final : public ClosedListener {
   std::uint64_t expanded() const { return search_.expanded(); }
   /// Starts attached since the tree was begun (their records are kept until then).
   std::size_t start_count() const { return starts_.size(); }
-  /// Sizes the tree's memory for `roadmap` (and its links), so that growing
-  /// a tree on it does not allocate per vertex (QueryService::prepare).
-  void reserve(const Roadmap& roadmap, const OffMeshLinks* links);
+  /// Sizes the tree's memory for `roadmap` (and its links) and a crowd of
+  /// `starts`, so that growing a tree on it does not allocate per vertex
+  /// (QueryService::prepare). Only grows: a tree in progress goes on unharmed.
+  void reserve(const Roadmap& roadmap, const OffMeshLinks* links, std::size_t starts);
 
  private:
   struct Start {
