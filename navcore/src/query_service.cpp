@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <memory>
 
 #include "search.h"
 #include "shared_goal.h"
@@ -23,7 +24,7 @@ struct Request {
   std::uint64_t since_tick = 0;
   int slot = -1;  // the active slot serving it, or -1 while waiting
   int tree = -1;  // the shared-goal tree serving it, or -1
-  bool shares_goal() const { return options.shared_goal && !options.allow_partial; }
+  bool shares_goal() const { return options.shared_goal && !options.allow_partial && !options.smooth; }
 };
 
 struct Slot {
@@ -35,7 +36,16 @@ struct Slot {
   std::uint32_t request = 0;
   bool busy = false;
   bool begun = false;
+  // The roadmap its last search began on (kept past the search, not kept
+  // alive): getting the same one again built nothing.
+  std::weak_ptr<const Roadmap> last_roadmap;
 };
+
+// The two name one roadmap object (the same control block, so never a new
+// roadmap that reused a freed one's address).
+bool same_roadmap(const std::weak_ptr<const Roadmap>& a, const std::shared_ptr<const Roadmap>& b) {
+  return !a.owner_before(b) && !b.owner_before(a);
+}
 
 constexpr std::uint32_t kNoRequest = std::numeric_limits<std::uint32_t>::max();
 
@@ -70,6 +80,19 @@ bool same_world(const NavWorld& world, const std::shared_ptr<const Roadmap>& roa
 
 }  // namespace
 
+// What one kind of indivisible unit of work is expected to cost, so that a
+// time-budgeted tick starts it only when it fits in what is left: the largest
+// cost measured lately, each older measurement counting for 0.5 % less per
+// later one (costs shift as requests and roadmaps change, and a slow outlier,
+// say a clock that jumps, is forgotten within a few hundred units). On
+// Aurora's Θ_12 roadmap a smoothing then waits for all but 3 % of those that
+// take longer than expected, by at most 119 us (docs/query-service.md). Zero
+// until measured: the first such unit runs wherever it falls.
+struct UnitCost {
+  double micros = 0.0;
+  void note(double measured) { micros = std::max(measured, micros * 0.995); }
+};
+
 struct QueryService::Impl {
   NavWorld* world = nullptr;
   QueryServiceDef def;
@@ -88,6 +111,10 @@ struct QueryService::Impl {
     std::uint64_t sequence;
   };
   std::vector<Rank> ranks;
+  // The units a tick may put off (tick() says how): joining a request's start
+  // and goal (SlicedSearch::begin, or a tree's goal), joining a start to a
+  // shared-goal tree, and smoothing a found path.
+  UnitCost join_cost, attach_cost, smoothing_cost;
 
   Request* find(RequestId id) {
     if (id.is_null()) return nullptr;
@@ -378,9 +405,24 @@ TickReport QueryService::tick(const TickBudget& budget) {
   TickReport report;
   const double t0 = m.now();
   const bool timed = budget.micros < std::numeric_limits<double>::infinity();
-  auto out_of_time = [&]() { return timed && m.now() - t0 >= budget.micros; };
+  // Under a time budget every unit of work is preceded by a clock reading.
+  // A large unit (UnitCost) is measured from the reading before it to the
+  // next one, so measuring reads the clock no more often.
+  double last_reading = t0;
+  UnitCost* measuring = nullptr;
+  double measured_from = 0.0;
+  auto read_clock = [&] {
+    last_reading = m.now();
+    if (measuring) {
+      measuring->note(last_reading - measured_from);
+      measuring = nullptr;
+    }
+    return last_reading;
+  };
+  auto out_of_time = [&]() { return timed && read_clock() - t0 >= budget.micros; };
   std::uint64_t remaining = budget.expansions;
   bool stop = false;
+  bool tick_worked = false;  // some unit of work has run in this tick
   // Under a time budget the clock is read before every unit of work but the
   // first of a job's turn (the turn itself starts after a reading): `worked`
   // says whether the turn has done one yet.
@@ -392,12 +434,27 @@ TickReport QueryService::tick(const TickBudget& budget) {
     worked = true;
     return true;
   };
+  // Whether a large unit of the kind `cost` measures may start now (just
+  // after a reading). Under a time budget it
+  // waits when it would end past the budget, unless the tick has done
+  // nothing yet: every tick makes progress, and a unit larger than the
+  // budget runs first in a tick. The job's turn then ends; cheaper work of
+  // other jobs may still use the time left. A unit that starts is measured.
+  auto may_start = [&](UnitCost& cost) {
+    if (!timed) return true;
+    if (tick_worked && last_reading - t0 + cost.micros > budget.micros) return false;
+    measuring = &cost;
+    measured_from = last_reading;
+    return true;
+  };
   // Spends up to `share` expansions on one job: one at a time under a time
-  // budget, in one call otherwise.
-  auto expand = [&](auto&& step, auto&& has_work, std::uint64_t share, bool& worked) {
+  // budget, in one call otherwise. `may_start_next` says whether the next
+  // unit may start (see may_start) once the clock allows work.
+  auto expand = [&](auto&& step, auto&& has_work, auto&& may_start_next, std::uint64_t share, bool& worked) {
     std::uint64_t used = 0;
     while (used < share && has_work()) {
-      if (timed && !may_work(worked)) break;
+      if (timed && (!may_work(worked) || !may_start_next())) break;
+      tick_worked = true;
       used += step(timed ? 1 : share - used);
       if (!timed) break;  // an untimed step ran the whole share (or ran out of work)
     }
@@ -442,8 +499,14 @@ TickReport QueryService::tick(const TickBudget& budget) {
         // (Re)start on the current roadmap and links: first service, or the
         // world has changed since the search began. One unit of work.
         if (!s.begun || !same_world(*m.world, s.roadmap, s.links_version)) {
+          if (!may_start(m.join_cost)) continue;  // joins in a later tick
+          tick_worked = true;
           Status st = m.world->roadmap(r.options.roadmap, &s.roadmap);
           if (st) st = m.world->offmesh_links(s.roadmap, &s.links);
+          // (A roadmap other than the slot's last may just have been built:
+          // that is not a join's cost.)
+          if (!same_roadmap(s.last_roadmap, s.roadmap)) measuring = nullptr;
+          s.last_roadmap = s.roadmap;
           progressed = true;
           if (!st) {
             s.search = detail::SlicedSearch{};
@@ -458,15 +521,19 @@ TickReport QueryService::tick(const TickBudget& budget) {
           PathQuery q{r.start, r.goal, r.options.algorithm, r.options.snap_to_free};
           q.allow_partial = r.options.allow_partial;
           q.max_expansions = r.options.max_expansions;
+          q.smooth = r.options.smooth;
           s.search.begin(*s.roadmap, s.workspace.impl(), q, s.links.get());
           s.begun = true;
           if (s.search.finished()) m.complete(s, report.finished);
           continue;
         }
         bool worked = false;
-        const std::uint64_t used =
-            expand([&](std::uint64_t n) { return s.search.step(n); }, [&] { return !s.search.finished(); },
-                   std::min(quantum, remaining), worked);
+        // Under a time budget the search pauses once found, before its
+        // smoothing, which then waits like a join.
+        const std::uint64_t used = expand(
+            [&](std::uint64_t n) { return s.search.step(n, timed); }, [&] { return !s.search.finished(); },
+            [&] { return !s.search.smoothing_next() || may_start(m.smoothing_cost); },
+            std::min(quantum, remaining), worked);
         progressed = progressed || used > 0 || s.search.finished();
         if (s.search.finished()) m.complete(s, report.finished);
         continue;
@@ -475,8 +542,12 @@ TickReport QueryService::tick(const TickBudget& budget) {
       tr.last_used_tick = m.ticks;
       if (!tr.begun || !same_world(*m.world, tr.roadmap, tr.links_version)) {
         // (Re)grow the tree on the current roadmap; every pending start joins again.
+        if (!may_start(m.join_cost)) continue;  // joins its goal in a later tick
+        tick_worked = true;
+        const std::weak_ptr<const Roadmap> held = tr.roadmap;
         Status st = m.world->roadmap(tr.options, &tr.roadmap);
         if (st) st = m.world->offmesh_links(tr.roadmap, &tr.links);
+        if (!same_roadmap(held, tr.roadmap)) measuring = nullptr;  // (as for a slot)
         progressed = true;
         if (!st) {
           const std::vector<std::uint32_t> failed = std::move(tr.attached);
@@ -499,9 +570,13 @@ TickReport QueryService::tick(const TickBudget& budget) {
       // Join waiting starts, one unit of work each.
       bool joined = false, worked = false;
       while (tr.join_cursor < tr.to_join.size()) {
-        if (!may_work(worked)) break;
+        if (tr.to_join[tr.join_cursor] == kNoRequest) {  // cancelled
+          ++tr.join_cursor;
+          continue;
+        }
+        if (!may_work(worked) || !may_start(m.attach_cost)) break;
+        tick_worked = true;
         const std::uint32_t index = tr.to_join[tr.join_cursor++];
-        if (index == kNoRequest) continue;  // cancelled
         const Request& r = m.requests[index];
         const std::uint32_t k = tr.tree.attach(r.start, r.options.snap_to_free);
         if (tr.request_of_start.size() <= k) tr.request_of_start.resize(k + 1, kNoRequest);
@@ -516,17 +591,23 @@ TickReport QueryService::tick(const TickBudget& budget) {
       if (!stop) {
         const std::uint64_t used =
             expand([&](std::uint64_t n) { return tr.tree.step(n); }, [&] { return tr.tree.needs_work(); },
-                   std::min(quantum, remaining), worked);
+                   [] { return true; }, std::min(quantum, remaining), worked);
         progressed = progressed || used > 0;
       }
       const std::uint32_t before = report.finished;
-      if (!stop) m.deliver_settled(tr, report.finished, [&] { return may_work(worked); });
+      if (!stop) {
+        m.deliver_settled(tr, report.finished, [&] {
+          if (!may_work(worked)) return false;
+          tick_worked = true;
+          return true;
+        });
+      }
       progressed = progressed || report.finished != before;
     }
     if (!progressed) break;
   }
   ++m.ticks;
-  report.micros = m.now() - t0;
+  report.micros = read_clock() - t0;
   report.pending = static_cast<std::uint32_t>(pending());
   return report;
 }

@@ -187,6 +187,7 @@ void SlicedSearch::start_common(const Roadmap& roadmap, SearchWorkspace::Impl& w
   result_.roadmap_version = roadmap.world_version();
   expanded_ = 0;
   finished_ = false;
+  smoothing_next_ = false;
   rm_ = &roadmap.impl();
   fs_ = rm_->space.get();
   ws_ = &workspace;
@@ -481,8 +482,14 @@ void SlicedSearch::relax(std::uint32_t from, std::uint32_t to, double len, std::
   queue_push({g + t.h, g, to});
 }
 
-std::uint64_t SlicedSearch::step(std::uint64_t max_expansions) {
+std::uint64_t SlicedSearch::step(std::uint64_t max_expansions, bool pause_before_smoothing) {
   if (finished_) return 0;
+  if (smoothing_next_) {
+    smoothing_next_ = false;
+    smooth_path();
+    finish(StatusCode::ok, nullptr);
+    return 0;
+  }
   const Roadmap::Impl& rm = *rm_;
   SearchWorkspace::Impl& ws = *ws_;
   const auto locs = fs_->locations();
@@ -510,7 +517,7 @@ std::uint64_t SlicedSearch::step(std::uint64_t max_expansions) {
     if (us.closed == stamp_ || item.g > us.g) continue;  // stale entry
     us.closed = stamp_;
     if (u == G_) {
-      finish_found();
+      finish_found(pause_before_smoothing);
       return done;
     }
     ++done;
@@ -548,11 +555,17 @@ std::uint64_t SlicedSearch::step(std::uint64_t max_expansions) {
   return done;
 }
 
-void SlicedSearch::finish_found() {
+void SlicedSearch::finish_found(bool pause_before_smoothing) {
   read_path(G_);
   result_.length = ws_->state[G_].g;
   result_.unsmoothed_length = result_.length;
-  if (smooth_ && result_.path.size() > 2) smooth_path();
+  if (smooth_ && result_.path.size() > 2) {
+    if (pause_before_smoothing) {
+      smoothing_next_ = true;
+      return;
+    }
+    smooth_path();
+  }
   finish(StatusCode::ok, nullptr);
 }
 

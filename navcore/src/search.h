@@ -134,8 +134,15 @@ class SlicedSearch {
   void begin_tree(const Roadmap& roadmap, SearchWorkspace::Impl& workspace, Vec2 source, bool snap_to_free,
                   const OffMeshLinks* links, ClosedListener* listener);
   /// Expands at most `max_expansions` nodes; returns how many it expanded.
-  std::uint64_t step(std::uint64_t max_expansions);
+  /// With `pause_before_smoothing`, a search that reaches its goal with a
+  /// path to smooth stops there: smoothing_next() turns true and the next
+  /// step() does the smoothing (and expands nothing). The smoothing is the
+  /// largest indivisible unit of a query, so a caller on a time budget can
+  /// leave it for a later tick (QueryService). The result is the same.
+  std::uint64_t step(std::uint64_t max_expansions, bool pause_before_smoothing = false);
   bool finished() const { return finished_; }
+  /// The goal is reached and the next step() smooths the path.
+  bool smoothing_next() const { return smoothing_next_; }
   std::uint64_t expanded() const { return expanded_; }
   const PathResult& result() const { return result_; }
   PathResult take_result() { return std::move(result_); }
@@ -198,7 +205,7 @@ class SlicedSearch {
   bool queue_empty() const { return ws_->heap.empty() && ws_->bucket_items == 0; }
   SearchWorkspace::Impl::HeapItem queue_pop();  // not empty
   void finish(StatusCode code, const char* message);
-  void finish_found();
+  void finish_found(bool pause_before_smoothing);
   void smooth_path();
   void smooth_stretch(std::vector<detail::IPoint>& pts, const PointContext& first_at,
                       const PointContext& last_at);
@@ -213,6 +220,7 @@ class SlicedSearch {
   bool astar_ = true;
   bool smooth_ = false;
   bool finished_ = true;
+  bool smoothing_next_ = false;  // found, the path read off, smoothing left for the next step()
   const OffMeshLinks* links_ = nullptr;
   bool reverse_links_ = false;  // a tree: links are taken backwards
   bool direct_ = false;         // the start sees the goal (kept only when a shortcut link may beat it)

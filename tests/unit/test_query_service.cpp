@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
 
 #include "navcore/query_service.h"
 #include "navcore/world.h"
@@ -77,6 +78,129 @@ TEST(QueryService, TimeBudgetOverrunsByAtMostOneUnit) {
     ++ticks;
   }
   EXPECT_EQ(service.pending(), 0u);
+}
+
+// Requests that ask for smoothing get find_path's smoothed result, whatever
+// the budget: under a time budget the search pauses once found and smooths
+// in a unit of its own, possibly a tick later. A smoothed request is served
+// by its own search even when it asks to share its goal.
+TEST(QueryService, SmoothedRequestsEqualSmoothedSearches) {
+  NavWorld world;
+  ASSERT_TRUE(world.set_grid(random_grid(5, 32, 25)).is_ok());
+  const RoadmapOptions theta{{GraphKind::theta, 12}};
+  const auto queries = random_queries(6, 40, 32);
+  int smoothed = 0;
+  for (int mode = 0; mode < 3; ++mode) {
+    double fake = 0.0;
+    QueryServiceDef def;
+    def.max_active = 3;
+    if (mode > 0) def.clock = [&] { return fake += 1.0; };
+    QueryService service(world, def);
+    std::vector<RequestId> ids;
+    for (std::size_t i = 0; i < queries.size(); ++i) {
+      RequestOptions o;
+      o.roadmap = theta;
+      o.smooth = true;
+      o.shared_goal = i % 4 == 0;
+      // (Mode 2: each finished request costs 30 us more, so that a smoothing
+      // no longer fits at the end of a tick and waits for the next.)
+      if (mode == 2) o.on_done = [&](RequestId, const PathResult&) { fake += 30.0; };
+      ids.push_back(service.request(queries[i].first, queries[i].second, std::move(o)));
+    }
+    int ticks = 0;
+    while (service.pending() > 0) {
+      service.tick(mode == 0 ? TickBudget{3} : TickBudget{std::numeric_limits<std::uint64_t>::max(), 60.0});
+      ASSERT_LT(++ticks, 200000);
+    }
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+      const PathResult* r = service.result(ids[i]);
+      ASSERT_NE(r, nullptr);
+      PathQuery q{queries[i].first, queries[i].second};
+      q.smooth = true;
+      const PathResult whole = world.find_path(q, theta);
+      const std::string where = "mode " + std::to_string(mode) + " request " + std::to_string(i);
+      EXPECT_EQ(r->status, whole.status) << where;
+      EXPECT_EQ(r->length, whole.length) << where;
+      EXPECT_EQ(r->unsmoothed_length, whole.unsmoothed_length) << where;
+      EXPECT_EQ(r->path, whole.path) << where;
+      if (whole.length < whole.unsmoothed_length) ++smoothed;
+    }
+  }
+  EXPECT_GT(smoothed, 30);  // smoothing shortened many of them (a third of them per mode)
+}
+
+// Ticks a service with a time budget (on an injected clock) until nothing is
+// pending: the ticks, the requests finished, and the ticks that ended past
+// the budget by more than the readings that stop a tick.
+struct TimedRun {
+  int ticks = 0, overran = 0, finished = 0;
+};
+TimedRun serve_timed(QueryService& service, double budget) {
+  TimedRun run;
+  while (service.pending() > 0 && run.ticks < 100000) {
+    const TickReport rep = service.tick(TickBudget{std::numeric_limits<std::uint64_t>::max(), budget});
+    run.finished += static_cast<int>(rep.finished);
+    if (rep.micros > budget + 3.0) ++run.overran;
+    ++run.ticks;
+  }
+  return run;
+}
+
+// Under a time budget a large unit starts only when the cost measured for
+// its kind fits in what is left of the tick. Here the clock advances one
+// microsecond per reading and every smoothed request costs 40 more (its
+// callback, called within the smoothing's unit), so a smoothing costs about
+// 41: once one has been measured, no tick ends past its 100-microsecond
+// budget by more than the readings that stop it. Starting each smoothing
+// wherever it fell overran in 20 ticks.
+TEST(QueryService, LargeUnitsWaitForATickWithRoom) {
+  NavWorld world;
+  ASSERT_TRUE(world.set_grid(random_grid(9, 32, 25)).is_ok());
+  const RoadmapOptions theta{{GraphKind::theta, 12}};
+  const auto queries = random_queries(10, 60, 32);
+  double fake = 0.0;
+  QueryServiceDef def;
+  def.max_active = 4;
+  def.clock = [&] { return fake += 1.0; };
+  QueryService service(world, def);
+  for (const auto& [a, b] : queries) {
+    RequestOptions o;
+    o.roadmap = theta;
+    o.smooth = true;
+    o.on_done = [&](RequestId, const PathResult& r) {
+      // (A path that was smoothed: the others end in a join or failed.)
+      if (r.status == StatusCode::ok && (r.path.size() > 2 || r.length < r.unsmoothed_length)) fake += 40.0;
+    };
+    service.request(a, b, std::move(o));
+  }
+  const TimedRun run = serve_timed(service, 100.0);
+  EXPECT_EQ(run.finished, 60);
+  EXPECT_LE(run.overran, 1);  // the first smoothing, before one was measured
+  EXPECT_GT(run.ticks, 25);   // each finish takes 41 of a 100 us tick
+}
+
+// The same for joins: in an open room every start sees its goal, so each
+// request is answered by its join, which here costs 41 us with the
+// callback. After the first join of each slot (its roadmap might have been
+// built in it, so it is not measured) and the first measured one, no tick
+// overruns.
+TEST(QueryService, JoinsWaitForATickWithRoom) {
+  NavWorld world;
+  ASSERT_TRUE(world.set_boundary({{0, 0}, {30, 0}, {30, 30}, {0, 30}}).is_ok());
+  double fake = 0.0;
+  QueryServiceDef def;
+  def.max_active = 2;
+  def.clock = [&] { return fake += 1.0; };
+  QueryService service(world, def);
+  for (const auto& [a, b] : random_queries(77, 50, 28)) {
+    RequestOptions o;
+    o.on_done = [&](RequestId, const PathResult&) { fake += 40.0; };
+    service.request({a.x + 1.0, a.y + 1.0}, {b.x + 1.0, b.y + 1.0}, std::move(o));
+  }
+  const TimedRun run = serve_timed(service, 100.0);
+  EXPECT_EQ(run.finished, 50);
+  EXPECT_LE(run.overran, 2);  // the slots' unmeasured first joins
+  EXPECT_GE(run.ticks, 25);   // two joins of 41 us fit in a tick
 }
 
 TEST(QueryService, PriorityFirstAndAgeingPreventsStarvation) {

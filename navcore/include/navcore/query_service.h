@@ -61,8 +61,12 @@ struct RequestOptions {
   RoadmapOptions roadmap{};
   /// Share one Dijkstra tree with every request to the same goal (same
   /// roadmap options and snapping). Ignored with allow_partial (a partial
-  /// path needs the request's own search).
+  /// path needs the request's own search) and with smooth (a tree hands out
+  /// its paths as they are).
   bool shared_goal = false;
+  /// Smooth the path found (PathQuery::smooth), for spanner roadmaps'
+  /// zigzags (the visibility graph's paths are already taut).
+  bool smooth = false;
   /// Answer `partial` (the path to the reached point closest to the goal)
   /// when the goal is unreachable or `max_expansions` runs out.
   bool allow_partial = false;
@@ -145,7 +149,11 @@ class QueryService {
   /// (one expansion, or starting a request: joining its start and goal, and
   /// building its roadmap if the world has none for its options yet), so it
   /// overruns it by at most one unit. prepare() keeps the first ticks'
-  /// units that small too.
+  /// units that small too. The large units (a join of a request's ends or of
+  /// a start to a shared-goal tree, smoothing a path) start only when the
+  /// service expects them to fit in what is left of the time budget (the
+  /// largest such cost it measured lately); otherwise they wait for a later
+  /// tick, where they run first if need be.
   TickReport tick(const TickBudget& budget);
 
   struct Impl;
