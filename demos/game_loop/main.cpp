@@ -318,6 +318,8 @@ void Game::plan(Agent& a) {
   RequestOptions ro;
   ro.roadmap = roadmap_options();
   ro.snap_to_free = true;
+  // A spanner's paths zigzag across open ground: pull them taut.
+  ro.smooth = ro.roadmap.graph.kind == GraphKind::theta || ro.roadmap.graph.kind == GraphKind::yao;
   a.request = service_.request(a.position, a.goal, ro);
   a.arrived = false;
   ++stats_.requests;

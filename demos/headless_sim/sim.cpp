@@ -138,6 +138,8 @@ struct Simulation::Impl {
     RequestOptions o;
     o.snap_to_free = true;
     o.roadmap = roadmap_options;
+    // A spanner's paths zigzag across open ground: pull them taut.
+    o.smooth = roadmap_options.graph.kind == GraphKind::theta || roadmap_options.graph.kind == GraphKind::yao;
     a.request = service->request(to_nav(a.body->GetPosition()), a.goal, o);
     a.phase = Agent::Phase::planning;
     ++requests;

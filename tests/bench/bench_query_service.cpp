@@ -16,9 +16,13 @@
 // a loaded machine leaves out the time the scheduler gives other processes
 // (a tick then overruns only by its own work). --graph picks the roadmap (visibility, theta:M, yao:M); a
 // roadmap this build cannot make is reported and the run exits with 2.
+// --smooth asks every request for a smoothed path (RequestOptions::smooth;
+// a smoothed request is served by its own search, so "shared" then runs
+// like "crowd"). Besides the largest overrun, the count of ticks that
+// overran by more than 50 us.
 //
 //   bench_query_service [--map FILE.map] [--graph SPEC] [--agents N] [--budget-us U] [--max-active K]
-//                       [--workloads scenarios,crowd,shared] [--lattice] [--clock wall|cpu]
+//                       [--workloads scenarios,crowd,shared] [--lattice] [--clock wall|cpu] [--smooth]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -39,14 +43,14 @@ using navcore::bench::thread_cpu_us;
 struct Figures {
   std::string workload;
   std::size_t agents = 0, found = 0;
-  std::uint64_t ticks = 0, expansions = 0;
+  std::uint64_t ticks = 0, expansions = 0, over50 = 0;
   double p50 = 0, p99 = 0, max = 0, overrun = 0, total_ms = 0, expansions_per_s = 0;
   double wait_p50 = 0, wait_p99 = 0;
 };
 
 Figures serve(NavWorld& world, const std::string& workload,
               const std::vector<std::pair<Vec2, Vec2>>& requests, const RoadmapOptions& roadmap, bool shared,
-              double budget_us, unsigned max_active, bool cpu_clock) {
+              double budget_us, unsigned max_active, bool cpu_clock, bool smooth) {
   QueryServiceDef def;
   def.max_active = max_active;
   if (cpu_clock) def.clock = thread_cpu_us;
@@ -61,6 +65,7 @@ Figures serve(NavWorld& world, const std::string& workload,
     RequestOptions o;
     o.roadmap = roadmap;
     o.shared_goal = shared;
+    o.smooth = smooth;
     o.on_done = [&](RequestId, const PathResult& r) {
       waited.push_back(static_cast<double>(tick + 1));
       found += r.status == StatusCode::ok ? 1 : 0;
@@ -78,6 +83,7 @@ Figures serve(NavWorld& world, const std::string& workload,
     tick_us.push_back(rep.micros);
     f.expansions += rep.expansions;
     f.overrun = std::max(f.overrun, rep.micros - budget_us);
+    f.over50 += rep.micros > budget_us + 50.0 ? 1 : 0;
     ++tick;
   }
   f.ticks = tick;
@@ -123,6 +129,7 @@ int main(int argc, char** argv) {
   unsigned max_active = 8;
   bool lattice = false;
   bool cpu_clock = false;
+  bool smooth = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string { return i + 1 < argc ? argv[++i] : ""; };
@@ -143,10 +150,12 @@ int main(int argc, char** argv) {
     } else if (a == "--clock" && i + 1 < argc &&
                (std::string(argv[i + 1]) == "cpu" || std::string(argv[i + 1]) == "wall")) {
       cpu_clock = next() == "cpu";
+    } else if (a == "--smooth") {
+      smooth = true;
     } else {
       std::fprintf(stderr,
                    "usage: %s [--map FILE.map] [--graph SPEC] [--agents N] [--budget-us U] [--max-active K] "
-                   "[--workloads scenarios,crowd,shared] [--lattice] [--clock wall|cpu]\n",
+                   "[--workloads scenarios,crowd,shared] [--lattice] [--clock wall|cpu] [--smooth]\n",
                    argv[0]);
       return 2;
     }
@@ -192,24 +201,23 @@ int main(int argc, char** argv) {
 
   std::printf(
       "map %s, graph %s: %zu nodes, %zu edges, roadmap %.0f ms; %zu agents, budget %.0f us/tick (%s clock), "
-      "%u "
-      "active searches\n\n",
+      "%u active searches%s\n\n",
       map.c_str(), graph.c_str(), roadmap->stats().nodes, roadmap->stats().edges, build_ms, agents, budget_us,
-      cpu_clock ? "thread CPU" : "wall", max_active);
+      cpu_clock ? "thread CPU" : "wall", max_active, smooth ? ", paths smoothed" : "");
   std::printf("The clock alone, read in an empty loop for 2 s, skips up to %.0f us at once.\n\n",
               clock_skip_us(cpu_clock, 2.0));
   std::printf(
       "| workload | found | ticks | tick p50 us | tick p99 us | tick max us | largest overrun us | "
-      "expansions | expansions/s | answer after ticks p50 / p99 |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+      "ticks over by > 50 us | expansions | expansions/s | answer after ticks p50 / p99 |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string w : {"scenarios", "crowd", "shared"}) {
     if (("," + workloads + ",").find("," + w + ",") == std::string::npos) continue;
     const Figures f = serve(world, w, w == "scenarios" ? pairs : crowd, options, w == "shared", budget_us,
-                            max_active, cpu_clock);
-    std::printf("| %s | %zu/%zu | %llu | %.1f | %.1f | %.1f | %.1f | %llu | %.3g | %.0f / %.0f |\n",
+                            max_active, cpu_clock, smooth);
+    std::printf("| %s | %zu/%zu | %llu | %.1f | %.1f | %.1f | %.1f | %llu | %llu | %.3g | %.0f / %.0f |\n",
                 f.workload.c_str(), f.found, f.agents, static_cast<unsigned long long>(f.ticks), f.p50, f.p99,
-                f.max, std::max(0.0, f.overrun), static_cast<unsigned long long>(f.expansions),
-                f.expansions_per_s, f.wait_p50, f.wait_p99);
+                f.max, std::max(0.0, f.overrun), static_cast<unsigned long long>(f.over50),
+                static_cast<unsigned long long>(f.expansions), f.expansions_per_s, f.wait_p50, f.wait_p99);
     std::fflush(stdout);
   }
   return 0;
