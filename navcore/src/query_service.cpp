@@ -24,7 +24,7 @@ struct Request {
   std::uint64_t since_tick = 0;
   int slot = -1;  // the active slot serving it, or -1 while waiting
   int tree = -1;  // the shared-goal tree serving it, or -1
-  bool shares_goal() const { return options.shared_goal && !options.allow_partial && !options.smooth; }
+  bool shares_goal() const { return options.shared_goal && !options.allow_partial; }
 };
 
 struct Slot {
@@ -36,14 +36,16 @@ struct Slot {
   std::uint32_t request = 0;
   bool busy = false;
   bool begun = false;
-  // The roadmap its last search began on (kept past the search, not kept
-  // alive): getting the same one again built nothing.
+  // The roadmap and links its last search began on (kept past the search,
+  // not kept alive): getting the same ones again built and joined nothing.
   std::weak_ptr<const Roadmap> last_roadmap;
+  std::weak_ptr<const OffMeshLinks> last_links;
 };
 
-// The two name one roadmap object (the same control block, so never a new
-// roadmap that reused a freed one's address).
-bool same_roadmap(const std::weak_ptr<const Roadmap>& a, const std::shared_ptr<const Roadmap>& b) {
+// The two name one object (the same control block, so never a new one that
+// reused a freed one's address).
+template <class T>
+bool same_object(const std::weak_ptr<T>& a, const std::shared_ptr<T>& b) {
   return !a.owner_before(b) && !b.owner_before(a);
 }
 
@@ -83,14 +85,19 @@ bool same_world(const NavWorld& world, const std::shared_ptr<const Roadmap>& roa
 // What one kind of indivisible unit of work is expected to cost, so that a
 // time-budgeted tick starts it only when it fits in what is left: the largest
 // cost measured lately, each older measurement counting for 0.5 % less per
-// later one (costs shift as requests and roadmaps change, and a slow outlier,
-// say a clock that jumps, is forgotten within a few hundred units). On
-// Aurora's Θ_12 roadmap a smoothing then waits for all but 3 % of those that
-// take longer than expected, by at most 119 us (docs/query-service.md). Zero
-// until measured: the first such unit runs wherever it falls.
+// later one (costs shift as requests and roadmaps change). A measurement over
+// twice the estimate counts as twice it: a real rise is believed within a few
+// units, a lone outlier (the clock jumping, the thread preempted) is not, and
+// could otherwise keep units of its kind waiting for hundreds of ticks. On
+// Aurora's Θ_12 roadmap a smoothing then runs longer than expected in 3 % of
+// cases, by at most 107 us (docs/query-service.md). Zero until measured: the
+// first such unit runs wherever it falls, and its cost is taken as it is.
 struct UnitCost {
   double micros = 0.0;
-  void note(double measured) { micros = std::max(measured, micros * 0.995); }
+  void note(double measured) {
+    if (micros > 0.0) measured = std::min(measured, 2.0 * micros);
+    micros = std::max(measured, micros * 0.995);
+  }
 };
 
 struct QueryService::Impl {
@@ -242,17 +249,25 @@ struct QueryService::Impl {
     std::replace(tr.request_of_start.begin(), tr.request_of_start.end(), index, kNoRequest);
   }
   // Hands the tree's settled starts to their requests, one unit of work
-  // each (reading its path), while `may_work` allows.
-  template <class MayWork>
-  void deliver_settled(Tree& tr, std::uint32_t& finished, MayWork&& may_work) {
+  // each (reading its path, and smoothing it if asked), while `may_work`
+  // allows, and for a path to smooth `may_smooth` too; `ran` is told of each.
+  template <class MayWork, class MaySmooth, class Ran>
+  void deliver_settled(Tree& tr, std::uint32_t& finished, MayWork&& may_work, MaySmooth&& may_smooth,
+                       Ran&& ran) {
     std::uint32_t k;
-    while (tr.tree.has_settled() && may_work()) {
+    while (tr.tree.has_settled()) {
+      const std::uint32_t index = tr.request_of_start[tr.tree.peek_settled()];
+      if (index == kNoRequest) {  // cancelled meanwhile
+        tr.tree.next_settled(&k);
+        continue;
+      }
+      const bool smooth = requests[index].options.smooth;
+      if (!may_work() || (smooth && tr.tree.path_bends(tr.tree.peek_settled()) && !may_smooth())) break;
       tr.tree.next_settled(&k);
-      const std::uint32_t index = tr.request_of_start[k];
-      if (index == kNoRequest) continue;  // cancelled meanwhile
       tr.request_of_start[k] = kNoRequest;
       tr.attached.erase(std::find(tr.attached.begin(), tr.attached.end(), index));
-      deliver(index, tr.tree.take_result(k), finished);
+      deliver(index, tr.tree.take_result(k, smooth), finished);
+      ran();
     }
     // A long-lived tree keeps a record per start it ever served: once idle
     // with many, it is grown afresh on its next use, which starts the records
@@ -472,6 +487,9 @@ TickReport QueryService::tick(const TickBudget& budget) {
   std::vector<std::uint32_t>& order = m.order;
   m.ranks.resize(m.slots.size() + m.trees.size());
   while (!stop && remaining > 0) {
+    // (A large unit that ended the last round is measured before admitting
+    // and ordering, which are not its cost.)
+    if (measuring) read_clock();
     m.admit();
     order.clear();
     for (std::uint32_t k = 0; k < m.slots.size(); ++k) {
@@ -503,10 +521,12 @@ TickReport QueryService::tick(const TickBudget& budget) {
           tick_worked = true;
           Status st = m.world->roadmap(r.options.roadmap, &s.roadmap);
           if (st) st = m.world->offmesh_links(s.roadmap, &s.links);
-          // (A roadmap other than the slot's last may just have been built:
-          // that is not a join's cost.)
-          if (!same_roadmap(s.last_roadmap, s.roadmap)) measuring = nullptr;
+          // (A roadmap or link table other than the slot's last may just
+          // have been built, or its links joined to it: not a join's cost.)
+          if (!same_object(s.last_roadmap, s.roadmap) || !same_object(s.last_links, s.links))
+            measuring = nullptr;
           s.last_roadmap = s.roadmap;
+          s.last_links = s.links;
           progressed = true;
           if (!st) {
             s.search = detail::SlicedSearch{};
@@ -545,9 +565,11 @@ TickReport QueryService::tick(const TickBudget& budget) {
         if (!may_start(m.join_cost)) continue;  // joins its goal in a later tick
         tick_worked = true;
         const std::weak_ptr<const Roadmap> held = tr.roadmap;
+        const std::weak_ptr<const OffMeshLinks> held_links = tr.links;
         Status st = m.world->roadmap(tr.options, &tr.roadmap);
         if (st) st = m.world->offmesh_links(tr.roadmap, &tr.links);
-        if (!same_roadmap(held, tr.roadmap)) measuring = nullptr;  // (as for a slot)
+        if (!same_object(held, tr.roadmap) || !same_object(held_links, tr.links))
+          measuring = nullptr;  // (as for a slot)
         progressed = true;
         if (!st) {
           const std::vector<std::uint32_t> failed = std::move(tr.attached);
@@ -596,11 +618,9 @@ TickReport QueryService::tick(const TickBudget& budget) {
       }
       const std::uint32_t before = report.finished;
       if (!stop) {
-        m.deliver_settled(tr, report.finished, [&] {
-          if (!may_work(worked)) return false;
-          tick_worked = true;
-          return true;
-        });
+        m.deliver_settled(
+            tr, report.finished, [&] { return may_work(worked); },
+            [&] { return may_start(m.smoothing_cost); }, [&] { tick_worked = true; });
       }
       progressed = progressed || report.finished != before;
     }

@@ -576,34 +576,51 @@ void SlicedSearch::finish_found(bool pause_before_smoothing) {
 // qualifies (the path so far ends with a validated bend there), so the
 // result is valid and never longer (triangle inequality).
 void SlicedSearch::smooth_path() {
-  // The path's walked stretches, between the pieces that take off-mesh
-  // links, are smoothed one by one: a link's ends stay where they are (its
-  // cost is not its length, and nothing may bypass it).
-  const std::vector<Vec2> raw = std::move(result_.path);
-  const std::size_t n = raw.size();
+  const std::size_t n = result_.path.size();
   std::vector<std::uint32_t> vertex(n);  // the search vertex of each point
   for (std::uint32_t v = G_, k = static_cast<std::uint32_t>(n);; v = ws_->state[v].parent) {
     vertex[--k] = v;
     if (v == S_) break;
   }
-  std::vector<std::uint8_t> takes_link(n, 0);  // piece k -> k + 1 takes a link
-  for (const PathLinkPiece& piece : result_.links) takes_link[piece.piece] = 1;
   auto end_context = [&](std::uint32_t v) {
     if (v == S_) return cs_;
     if (v == G_) return ct_;
     const std::uint32_t e = end_of(v);
     return links_->links[e / 2].context[e % 2];
   };
+  std::vector<IPoint> points(n);
+  for (std::size_t k = 0; k < n; ++k) points[k] = vertex_point(vertex[k]);
+  std::vector<PointContext> at(n);
+  std::vector<std::int32_t> link_of_piece(n, -1);
+  at[0] = cs_;
+  at[n - 1] = ct_;
+  for (const PathLinkPiece& piece : result_.links) {
+    // (The piece's far end is the end its link arrives at; both ends name the link.)
+    link_of_piece[piece.piece] = static_cast<std::int32_t>(end_of(vertex[piece.piece + 1]) / 2);
+    at[piece.piece] = end_context(vertex[piece.piece]);
+    at[piece.piece + 1] = end_context(vertex[piece.piece + 1]);
+  }
+  smooth_walks(result_, points, at, link_of_piece);
+}
+
+void SlicedSearch::smooth_walks(PathResult& result, const std::vector<IPoint>& points,
+                                const std::vector<PointContext>& at,
+                                const std::vector<std::int32_t>& link_of_piece) {
+  // The path's walked stretches, between the pieces that take off-mesh
+  // links, are smoothed one by one: a link's ends stay where they are (its
+  // cost is not its length, and nothing may bypass it).
+  const std::vector<Vec2> raw = std::move(result.path);
+  const std::size_t n = raw.size();
   std::vector<Vec2> out;
   std::vector<PathLinkPiece> out_links;
   std::vector<IPoint> pts;
   double length = 0.0;
   for (std::size_t first = 0; first < n;) {
     std::size_t last = first;
-    while (last + 1 < n && !takes_link[last]) ++last;
-    pts.clear();
-    for (std::size_t k = first; k <= last; ++k) pts.push_back(vertex_point(vertex[k]));
-    if (pts.size() > 2) smooth_stretch(pts, end_context(vertex[first]), end_context(vertex[last]));
+    while (last + 1 < n && link_of_piece[last] < 0) ++last;
+    pts.assign(points.begin() + static_cast<std::ptrdiff_t>(first),
+               points.begin() + static_cast<std::ptrdiff_t>(last + 1));
+    if (pts.size() > 2) smooth_stretch(pts, at[first], at[last]);
     for (std::size_t k = 0; k < pts.size(); ++k) {
       // (The ends as the search had them: the start and goal used, a link's
       // own end.)
@@ -612,14 +629,14 @@ void SlicedSearch::smooth_path() {
     }
     if (last + 1 == n) break;
     // The link from raw[last] to raw[last + 1].
-    const std::uint32_t e = end_of(vertex[last + 1]);
-    out_links.push_back({static_cast<std::uint32_t>(out.size() - 1), links_->links[e / 2].id});
-    length += links_->links[e / 2].cost;
+    const OffMeshLinks::Link& link = links_->links[static_cast<std::size_t>(link_of_piece[last])];
+    out_links.push_back({static_cast<std::uint32_t>(out.size() - 1), link.id});
+    length += link.cost;
     first = last + 1;
   }
-  result_.path = std::move(out);
-  result_.links = std::move(out_links);
-  result_.length = length;
+  result.path = std::move(out);
+  result.links = std::move(out_links);
+  result.length = length;
 }
 
 // One walked stretch pulled taut and shortcut (smooth_path): pts runs from

@@ -143,6 +143,17 @@ class SlicedSearch {
   bool finished() const { return finished_; }
   /// The goal is reached and the next step() smooths the path.
   bool smoothing_next() const { return smoothing_next_; }
+  /// Smooths a path on this search's roadmap as PathQuery::smooth smooths a
+  /// search's own (used for paths read off a shared-goal tree). `points` are
+  /// the exact points of result.path; at[k] is point k's context wherever a
+  /// walked stretch ends: the path's ends, and both ends of every piece that
+  /// takes a link (the other entries are not read); link_of_piece[k] is the
+  /// link index (OffMeshLinks::links) of a piece k -> k + 1 that takes one,
+  /// else -1. Replaces result.path, links and length.
+  void smooth_walks(PathResult& result, const std::vector<detail::IPoint>& points,
+                    const std::vector<PointContext>& at, const std::vector<std::int32_t>& link_of_piece);
+  /// The context of the start (for a tree: its source) as begin() classified it.
+  const PointContext& source_context() const { return cs_; }
   std::uint64_t expanded() const { return expanded_; }
   const PathResult& result() const { return result_; }
   PathResult take_result() { return std::move(result_); }

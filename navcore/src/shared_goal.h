@@ -72,11 +72,20 @@ class SharedGoalTree final : public ClosedListener {
   /// settled; false when there is none.
   bool next_settled(std::uint32_t* start);
   bool has_settled() const { return settled_taken_ < settled_.size(); }
+  /// The start next_settled() gives next (when has_settled()).
+  std::uint32_t peek_settled() const { return settled_[settled_taken_]; }
+  /// A settled start's path, not taken yet, bends (has three or more
+  /// points): the paths that take_result() smooths when asked.
+  bool path_bends(std::uint32_t start) const {
+    const Start& st = starts_[start];
+    return st.result.status == StatusCode::in_progress && st.via != search_.source_vertex();
+  }
   /// A settled start's result, its path read off the tree now (call once,
-  /// before the tree is begun again). Settling only marks a start, so that
-  /// one expansion that settles many starts stays one cheap unit of work;
-  /// reading each path is a unit of its own.
-  PathResult take_result(std::uint32_t start);
+  /// before the tree is begun again), and smoothed if asked (as
+  /// PathQuery::smooth would smooth a search's own). Settling only marks a
+  /// start, so that one expansion that settles many starts stays one cheap
+  /// unit of work; reading each path is a unit of its own.
+  PathResult take_result(std::uint32_t start, bool smooth = false);
   std::uint64_t expanded() const { return search_.expanded(); }
   /// Starts attached since the tree was begun (their records are kept until then).
   std::size_t start_count() const { return starts_.size(); }
@@ -106,6 +115,7 @@ class SharedGoalTree final : public ClosedListener {
   void improve(std::uint32_t start, double cost, std::uint32_t vertex);
   void settle(std::uint32_t start);
   void read_path(Start& st, PathResult& r) const;
+  void smooth_path(const Start& st, PathResult& r);
   void settle_failed(std::uint32_t start, StatusCode code, const char* message);
   void settle_decided(double frontier);
   void reserve_offers(std::size_t more);

@@ -82,14 +82,16 @@ TEST(QueryService, TimeBudgetOverrunsByAtMostOneUnit) {
 
 // Requests that ask for smoothing get find_path's smoothed result, whatever
 // the budget: under a time budget the search pauses once found and smooths
-// in a unit of its own, possibly a tick later. A smoothed request is served
-// by its own search even when it asks to share its goal.
+// in a unit of its own, possibly a tick later. A quarter of them share
+// their goal: a tree smooths each path as it hands it out.
 TEST(QueryService, SmoothedRequestsEqualSmoothedSearches) {
   NavWorld world;
   ASSERT_TRUE(world.set_grid(random_grid(5, 32, 25)).is_ok());
   const RoadmapOptions theta{{GraphKind::theta, 12}};
   const auto queries = random_queries(6, 40, 32);
-  int smoothed = 0;
+  std::shared_ptr<const Roadmap> rm;
+  ASSERT_TRUE(world.roadmap(theta, &rm).is_ok());
+  int smoothed = 0, shared_smoothed = 0;
   for (int mode = 0; mode < 3; ++mode) {
     double fake = 0.0;
     QueryServiceDef def;
@@ -120,13 +122,27 @@ TEST(QueryService, SmoothedRequestsEqualSmoothedSearches) {
       const PathResult whole = world.find_path(q, theta);
       const std::string where = "mode " + std::to_string(mode) + " request " + std::to_string(i);
       EXPECT_EQ(r->status, whole.status) << where;
-      EXPECT_EQ(r->length, whole.length) << where;
-      EXPECT_EQ(r->unsmoothed_length, whole.unsmoothed_length) << where;
-      EXPECT_EQ(r->path, whole.path) << where;
+      if (i % 4 == 0) {
+        // Read off the tree: a shortest path of the graph, maybe another of
+        // the same length (to rounding), smoothed as find_path smooths.
+        EXPECT_NEAR(r->unsmoothed_length, whole.unsmoothed_length, 1e-9 * whole.unsmoothed_length) << where;
+        EXPECT_LE(r->length, r->unsmoothed_length) << where;
+        if (r->status == StatusCode::ok) {
+          EXPECT_TRUE(rm->path_valid(r->path)) << where;
+          EXPECT_EQ(r->path.front(), whole.path.front()) << where;
+          EXPECT_EQ(r->path.back(), whole.path.back()) << where;
+        }
+        if (r->length < r->unsmoothed_length) ++shared_smoothed;
+      } else {
+        EXPECT_EQ(r->length, whole.length) << where;
+        EXPECT_EQ(r->unsmoothed_length, whole.unsmoothed_length) << where;
+        EXPECT_EQ(r->path, whole.path) << where;
+      }
       if (whole.length < whole.unsmoothed_length) ++smoothed;
     }
   }
-  EXPECT_GT(smoothed, 30);  // smoothing shortened many of them (a third of them per mode)
+  EXPECT_GT(smoothed, 30);        // smoothing shortened many of them (a third of them per mode)
+  EXPECT_GT(shared_smoothed, 6);  // and many of those a tree served
 }
 
 // Ticks a service with a time budget (on an injected clock) until nothing is
@@ -151,32 +167,36 @@ TimedRun serve_timed(QueryService& service, double budget) {
 // microsecond per reading and every smoothed request costs 40 more (its
 // callback, called within the smoothing's unit), so a smoothing costs about
 // 41: once one has been measured, no tick ends past its 100-microsecond
-// budget by more than the readings that stop it. Starting each smoothing
-// wherever it fell overran in 20 ticks.
+// budget by more than the readings that stop it. The same for a crowd whose
+// tree smooths each path as it hands it out. Starting each smoothing
+// wherever it fell overran in 20 ticks (own searches) and 18 (the tree).
 TEST(QueryService, LargeUnitsWaitForATickWithRoom) {
   NavWorld world;
   ASSERT_TRUE(world.set_grid(random_grid(9, 32, 25)).is_ok());
   const RoadmapOptions theta{{GraphKind::theta, 12}};
   const auto queries = random_queries(10, 60, 32);
-  double fake = 0.0;
-  QueryServiceDef def;
-  def.max_active = 4;
-  def.clock = [&] { return fake += 1.0; };
-  QueryService service(world, def);
-  for (const auto& [a, b] : queries) {
-    RequestOptions o;
-    o.roadmap = theta;
-    o.smooth = true;
-    o.on_done = [&](RequestId, const PathResult& r) {
-      // (A path that was smoothed: the others end in a join or failed.)
-      if (r.status == StatusCode::ok && (r.path.size() > 2 || r.length < r.unsmoothed_length)) fake += 40.0;
-    };
-    service.request(a, b, std::move(o));
+  for (bool shared : {false, true}) {
+    double fake = 0.0;
+    QueryServiceDef def;
+    def.max_active = 4;
+    def.clock = [&] { return fake += 1.0; };
+    QueryService service(world, def);
+    for (const auto& [a, b] : queries) {
+      RequestOptions o;
+      o.roadmap = theta;
+      o.smooth = true;
+      o.shared_goal = shared;
+      o.on_done = [&](RequestId, const PathResult& r) {
+        // (A path that was smoothed: the others end in a join or failed.)
+        if (r.status == StatusCode::ok && (r.path.size() > 2 || r.length < r.unsmoothed_length)) fake += 40.0;
+      };
+      service.request(a, shared ? Vec2{16, 16} : b, std::move(o));
+    }
+    const TimedRun run = serve_timed(service, 100.0);
+    EXPECT_EQ(run.finished, 60) << (shared ? "shared" : "own");
+    EXPECT_LE(run.overran, 1) << (shared ? "shared" : "own");  // the first smoothing, before one was measured
+    EXPECT_GT(run.ticks, 25) << (shared ? "shared" : "own");   // each finish takes 41 of a 100 us tick
   }
-  const TimedRun run = serve_timed(service, 100.0);
-  EXPECT_EQ(run.finished, 60);
-  EXPECT_LE(run.overran, 1);  // the first smoothing, before one was measured
-  EXPECT_GT(run.ticks, 25);   // each finish takes 41 of a 100 us tick
 }
 
 // The same for joins: in an open room every start sees its goal, so each

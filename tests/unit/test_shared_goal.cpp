@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
 
 #include "navcore/query_service.h"
 #include "navcore/world.h"
@@ -80,6 +81,74 @@ TEST(SharedGoal, CrowdPathsEqualIndividualSearches) {
       EXPECT_LT(tree_expansions * 4, individual_expansions);
     }
   }
+}
+
+// A crowd on a spanner asking for smoothed paths: the tree smooths each one
+// as it hands it out, between the pieces that take links. Each is a spanner
+// path no longer than its own search's, made no longer by smoothing, never
+// shorter than the exact optimum, valid, with the same ends and links; many
+// get shorter.
+TEST(SharedGoal, SmoothedCrowdPathsOnASpanner) {
+  int shortened = 0, took_links = 0;
+  for (std::uint32_t seed : {6u, 5u}) {
+    NavWorld world;
+    ASSERT_TRUE(world.set_grid(test::random_grid(seed, 28, 25)).is_ok());
+    if (seed == 5) {  // with links, one of them one-way
+      ASSERT_TRUE(world.add_offmesh_link({"tp", {1, 1}, {27, 27}, false, 2.0, true}).is_ok());
+      ASSERT_TRUE(world.add_offmesh_link({"ladder", {14, 0}, {14, 28}, true, 40.0, true}).is_ok());
+    }
+    const RoadmapOptions theta{{GraphKind::theta, 12}};
+    std::shared_ptr<const Roadmap> rm;
+    ASSERT_TRUE(world.roadmap(theta, &rm).is_ok());
+    // (Towards the teleporter's exit, so that the starts near its entry take it.)
+    const Vec2 rally = seed == 5 ? Vec2{25.5, 25.5} : Vec2{14.5, 14.5};
+    const auto starts = crowd(seed * 7, 60, 28);
+    for (int mode = 0; mode < 2; ++mode) {
+      double fake = 0.0;
+      QueryServiceDef def;
+      if (mode == 1) def.clock = [&] { return fake += 1.0; };
+      QueryService service(world, def);
+      RequestOptions o;
+      o.roadmap = theta;
+      o.shared_goal = true;
+      o.smooth = true;
+      std::vector<RequestId> ids;
+      for (const Vec2& s : starts) ids.push_back(service.request(s, rally, o));
+      for (int ticks = 0; service.pending() > 0; ++ticks) {
+        service.tick(mode == 0 ? TickBudget{25}
+                               : TickBudget{std::numeric_limits<std::uint64_t>::max(), 30.0});
+        ASSERT_LT(ticks, 100000);
+      }
+      for (std::size_t i = 0; i < starts.size(); ++i) {
+        const PathResult* r = service.result(ids[i]);
+        ASSERT_NE(r, nullptr);
+        PathQuery q{starts[i], rally};
+        q.smooth = true;
+        const PathResult own = world.find_path(q, theta);
+        const std::string where =
+            "seed " + std::to_string(seed) + " mode " + std::to_string(mode) + " agent " + std::to_string(i);
+        ASSERT_EQ(r->status, own.status) << where;
+        if (own.status != StatusCode::ok) continue;
+        const PathResult exact = world.find_path({starts[i], rally});
+        // (A tree joins a start to every node it sees and its own search
+        // only to those not hidden behind a grazed one, so the tree's graph
+        // holds the search's, and its path may be the shorter one.)
+        EXPECT_LE(r->unsmoothed_length, own.unsmoothed_length * (1 + 1e-9)) << where;
+        EXPECT_LE(r->length, r->unsmoothed_length) << where;
+        EXPECT_GE(r->length, exact.length * (1 - 1e-9)) << where;
+        EXPECT_EQ(r->path.front(), own.path.front()) << where;
+        EXPECT_EQ(r->path.back(), own.path.back()) << where;
+        EXPECT_EQ(r->links.size(), own.links.size()) << where;
+        if (r->links.empty()) {
+          EXPECT_TRUE(rm->path_valid(r->path)) << where;
+        }
+        if (r->length < r->unsmoothed_length * (1 - 1e-9)) ++shortened;
+        if (!r->links.empty()) ++took_links;
+      }
+    }
+  }
+  EXPECT_GT(shortened, 60);
+  EXPECT_GT(took_links, 4);
 }
 
 TEST(SharedGoal, LaterRequestsAttachToTheGrownTreeAndRunsAreDeterministic) {

@@ -61,11 +61,11 @@ struct RequestOptions {
   RoadmapOptions roadmap{};
   /// Share one Dijkstra tree with every request to the same goal (same
   /// roadmap options and snapping). Ignored with allow_partial (a partial
-  /// path needs the request's own search) and with smooth (a tree hands out
-  /// its paths as they are).
+  /// path needs the request's own search).
   bool shared_goal = false;
   /// Smooth the path found (PathQuery::smooth), for spanner roadmaps'
-  /// zigzags (the visibility graph's paths are already taut).
+  /// zigzags (the visibility graph's paths are already taut). A shared-goal
+  /// tree smooths each path as it hands it out.
   bool smooth = false;
   /// Answer `partial` (the path to the reached point closest to the goal)
   /// when the goal is unreachable or `max_expansions` runs out.
