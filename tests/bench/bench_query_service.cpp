@@ -17,9 +17,8 @@
 // (a tick then overruns only by its own work). --graph picks the roadmap (visibility, theta:M, yao:M); a
 // roadmap this build cannot make is reported and the run exits with 2.
 // --smooth asks every request for a smoothed path (RequestOptions::smooth;
-// a smoothed request is served by its own search, so "shared" then runs
-// like "crowd"). Besides the largest overrun, the count of ticks that
-// overran by more than 50 us.
+// a shared-goal tree smooths each path as it hands it out). Besides the
+// largest overrun, the count of ticks that overran by more than 50 us.
 //
 //   bench_query_service [--map FILE.map] [--graph SPEC] [--agents N] [--budget-us U] [--max-active K]
 //                       [--workloads scenarios,crowd,shared] [--lattice] [--clock wall|cpu] [--smooth]
