@@ -486,8 +486,7 @@ std::uint64_t SlicedSearch::step(std::uint64_t max_expansions, bool pause_before
   if (finished_) return 0;
   if (smoothing_next_) {
     smoothing_next_ = false;
-    smooth_path();
-    finish(StatusCode::ok, nullptr);
+    finish_found(false);
     return 0;
   }
   const Roadmap::Impl& rm = *rm_;
@@ -556,16 +555,18 @@ std::uint64_t SlicedSearch::step(std::uint64_t max_expansions, bool pause_before
 }
 
 void SlicedSearch::finish_found(bool pause_before_smoothing) {
+  // A path of three or more points (the goal not reached from the start
+  // itself) is smoothed. A pause leaves even reading it for the next step:
+  // it allocates, and a tick that finishes nothing allocates nothing.
+  const bool smooths = smooth_ && ws_->state[G_].parent != S_;
+  if (smooths && pause_before_smoothing) {
+    smoothing_next_ = true;
+    return;
+  }
   read_path(G_);
   result_.length = ws_->state[G_].g;
   result_.unsmoothed_length = result_.length;
-  if (smooth_ && result_.path.size() > 2) {
-    if (pause_before_smoothing) {
-      smoothing_next_ = true;
-      return;
-    }
-    smooth_path();
-  }
+  if (smooths) smooth_path();
   finish(StatusCode::ok, nullptr);
 }
 

@@ -8,7 +8,9 @@
 
 #include <atomic>
 #include <cstdlib>
+#include <limits>
 #include <new>
+#include <vector>
 
 #include "navcore/query_service.h"
 #include "navcore/world.h"
@@ -71,12 +73,12 @@ struct Counted {
 };
 
 // Ticks until nothing is pending, counting allocations per tick.
-Counted run_counted(QueryService& service, std::uint64_t budget) {
+Counted run_counted(QueryService& service, TickBudget budget) {
   Counted c;
   while (service.pending() > 0) {
     g_allocations = 0;
     g_counting = true;
-    const TickReport rep = service.tick(TickBudget{budget});
+    const TickReport rep = service.tick(budget);
     g_counting = false;
     if (rep.finished == 0) {
       ++c.quiet_ticks;
@@ -118,7 +120,7 @@ TEST(NoAllocation, SlicedSearchesOnceWarm) {
     drain(service, 3);
     ASSERT_TRUE(service.release(warm).is_ok());
     const RequestId id = service.request(start, goal, o);
-    const Counted c = run_counted(service, 3);
+    const Counted c = run_counted(service, TickBudget{3});
     EXPECT_EQ(service.status(id), StatusCode::ok);
     EXPECT_GT(c.quiet_ticks, 40u);
     EXPECT_GT(c.expansions, 100u);
@@ -142,7 +144,7 @@ TEST(NoAllocation, SpannerSearchesOnceWarm) {
     drain(service, 3);
     ASSERT_TRUE(service.release(warm).is_ok());
     const RequestId id = service.request(start, goal, o);
-    const Counted c = run_counted(service, 3);
+    const Counted c = run_counted(service, TickBudget{3});
     EXPECT_EQ(service.status(id), StatusCode::ok) << spec;
     EXPECT_GT(c.quiet_ticks, 10u) << spec;
     EXPECT_EQ(c.quiet_allocations, 0u) << spec << " over " << c.quiet_ticks << " ticks";
@@ -166,7 +168,7 @@ TEST(NoAllocation, SharedGoalTreeOnceWarm) {
     ASSERT_TRUE(service.release(warm).is_ok());
   }
   const RequestId id = service.request(start, rally_a, o);  // the tree regrows towards a
-  const Counted c = run_counted(service, 3);
+  const Counted c = run_counted(service, TickBudget{3});
   EXPECT_EQ(service.status(id), StatusCode::ok);
   EXPECT_GT(c.quiet_ticks, 40u);
   EXPECT_EQ(c.quiet_allocations, 0u) << "over " << c.quiet_ticks << " ticks";
@@ -195,11 +197,44 @@ TEST(NoAllocation, PreparedServiceFromItsFirstTick) {
     shared.shared_goal = true;
     const RequestId c = service.request(start, rally, shared);
     const RequestId d = service.request(goal, rally, shared);
-    const Counted counted = run_counted(service, 3);
+    const Counted counted = run_counted(service, TickBudget{3});
     for (RequestId id : {a, b, c, d}) EXPECT_EQ(service.status(id), StatusCode::ok) << spec;
     EXPECT_GT(counted.quiet_ticks, 20u) << spec;
     EXPECT_EQ(counted.quiet_allocations, 0u) << spec << " over " << counted.quiet_ticks << " ticks";
   }
+}
+
+// Smoothed requests under a time budget: a search pauses once found and its
+// smoothing waits for a tick with room (here each smoothing, with its
+// callback, costs 200 us of a 300 us budget on an injected clock). The
+// ticks in which a smoothing waits finish nothing, and allocate nothing:
+// reading the path off is left for the smoothing's own unit.
+TEST(NoAllocation, SmoothingThatWaitsAllocatesNothing) {
+  NavWorld world;
+  ASSERT_TRUE(world.set_grid(open_corner_grid(404u)).is_ok());
+  RequestOptions o;
+  o.roadmap.graph = {GraphKind::theta, 12};
+  o.smooth = true;
+  double fake = 0.0;
+  o.on_done = [&](RequestId, const PathResult&) { fake += 200.0; };
+  QueryServiceDef def;
+  def.max_active = 2;
+  def.max_shared_goals = 1;
+  def.clock = [&] { return fake += 1.0; };
+  QueryService service(world, def);
+  ASSERT_TRUE(service.prepare(o.roadmap).is_ok());
+  const Vec2 corners[4] = {{0.5, 0.5}, {63.5, 63.5}, {0.5, 63.5}, {63.5, 0.5}};
+  std::vector<RequestId> ids;
+  for (int round = 0; round < 3; ++round) {
+    for (int k = 0; k < 4; ++k) ids.push_back(service.request(corners[k], corners[(k + 1 + round) % 4], o));
+  }
+  RequestOptions shared = o;
+  shared.shared_goal = true;
+  for (int k = 0; k < 3; ++k) ids.push_back(service.request(corners[k], corners[3], shared));
+  const Counted counted = run_counted(service, TickBudget{std::numeric_limits<std::uint64_t>::max(), 300.0});
+  for (RequestId id : ids) EXPECT_EQ(service.status(id), StatusCode::ok);
+  EXPECT_GT(counted.quiet_ticks, 5u);
+  EXPECT_EQ(counted.quiet_allocations, 0u) << "over " << counted.quiet_ticks << " ticks";
 }
 
 // prepare() reports a roadmap it cannot build, naming why.
