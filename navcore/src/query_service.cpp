@@ -589,9 +589,20 @@ TickReport QueryService::tick(const TickBudget& budget) {
         tr.begun = true;
         continue;
       }
-      // Join waiting starts, one unit of work each.
-      bool joined = false, worked = false;
-      while (tr.join_cursor < tr.to_join.size()) {
+      // Hand out what is settled first, then join waiting starts (one unit
+      // of work each), grow, and hand out again. (First: a path waiting for
+      // room to be smoothed is then the first unit of the turn, so it runs
+      // in a tick that the tree begins, rather than behind attaches forever.)
+      const std::uint32_t before = report.finished;
+      bool worked = false;
+      auto deliver = [&] {
+        m.deliver_settled(
+            tr, report.finished, [&] { return may_work(worked); },
+            [&] { return may_start(m.smoothing_cost); }, [&] { tick_worked = true; });
+      };
+      deliver();
+      bool joined = false;
+      while (!stop && tr.join_cursor < tr.to_join.size()) {
         if (tr.to_join[tr.join_cursor] == kNoRequest) {  // cancelled
           ++tr.join_cursor;
           continue;
@@ -616,12 +627,7 @@ TickReport QueryService::tick(const TickBudget& budget) {
                    [] { return true; }, std::min(quantum, remaining), worked);
         progressed = progressed || used > 0;
       }
-      const std::uint32_t before = report.finished;
-      if (!stop) {
-        m.deliver_settled(
-            tr, report.finished, [&] { return may_work(worked); },
-            [&] { return may_start(m.smoothing_cost); }, [&] { tick_worked = true; });
-      }
+      if (!stop) deliver();
       progressed = progressed || report.finished != before;
     }
     if (!progressed) break;

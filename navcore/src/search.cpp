@@ -507,7 +507,9 @@ std::uint64_t SlicedSearch::step(std::uint64_t max_expansions, bool pause_before
         finish_partial(StatusCode::unreachable);
         return done;
       }
-      finish(StatusCode::unreachable, "no path joins the start and the goal");
+      // (A tree has no goal: closing every vertex is how it completes, and
+      // no one reads a message, whose string would allocate in a tick.)
+      finish(StatusCode::unreachable, listener_ ? nullptr : "no path joins the start and the goal");
       return done;
     }
     const auto item = queue_pop();

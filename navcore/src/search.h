@@ -231,7 +231,7 @@ class SlicedSearch {
   bool astar_ = true;
   bool smooth_ = false;
   bool finished_ = true;
-  bool smoothing_next_ = false;  // found, the path read off, smoothing left for the next step()
+  bool smoothing_next_ = false;  // found; reading the path off and smoothing it left for the next step()
   const OffMeshLinks* links_ = nullptr;
   bool reverse_links_ = false;  // a tree: links are taken backwards
   bool direct_ = false;         // the start sees the goal (kept only when a shortcut link may beat it)

@@ -199,6 +199,36 @@ TEST(QueryService, LargeUnitsWaitForATickWithRoom) {
   }
 }
 
+// A smoothing that waits must not wait forever. Here each smoothed path
+// costs about a whole 100 us budget (its callback), and one more agent
+// heads for the shared goal every tick. The tree hands out what is settled
+// before it joins new starts, so a waiting smoothing is the first unit of
+// the next tick and runs: the crowd keeps up, one path per tick. (Handing
+// out only after the joins left it behind them for good: 1 of 300.)
+TEST(QueryService, WaitingSmoothingsKeepUpWithArrivals) {
+  NavWorld world;
+  ASSERT_TRUE(world.set_grid(random_grid(9, 32, 25)).is_ok());
+  double fake = 0.0;
+  QueryServiceDef def;
+  def.clock = [&] { return fake += 1.0; };
+  QueryService service(world, def);
+  RequestOptions o;
+  o.roadmap = {{GraphKind::theta, 12}};
+  o.smooth = true;
+  o.shared_goal = true;
+  int finished = 0;
+  o.on_done = [&](RequestId, const PathResult& r) {
+    ++finished;
+    if (r.status == StatusCode::ok && (r.path.size() > 2 || r.length < r.unsmoothed_length)) fake += 99.0;
+  };
+  const auto queries = random_queries(21, 300, 32);
+  for (const auto& [a, b] : queries) {
+    service.request(a, {16, 16}, o);
+    service.tick(TickBudget{std::numeric_limits<std::uint64_t>::max(), 100.0});
+  }
+  EXPECT_GT(finished, 250) << finished;
+}
+
 // The same for joins: in an open room every start sees its goal, so each
 // request is answered by its join, which here costs 41 us with the
 // callback. After the first join of each slot (its roadmap might have been

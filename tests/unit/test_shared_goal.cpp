@@ -9,6 +9,7 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "navcore/query_service.h"
 #include "navcore/world.h"
@@ -84,18 +85,26 @@ TEST(SharedGoal, CrowdPathsEqualIndividualSearches) {
 }
 
 // A crowd on a spanner asking for smoothed paths: the tree smooths each one
-// as it hands it out, between the pieces that take links. Each is a spanner
-// path no longer than its own search's, made no longer by smoothing, never
-// shorter than the exact optimum, valid, with the same ends and links; many
-// get shorter.
+// as it hands it out, between the pieces that take links. Where the tree's
+// raw path is the request's own search's, the smoothed path is find_path's
+// to the last bit, links included. Every one is a spanner path no longer
+// than its own search's, made no longer by smoothing, never shorter than
+// the exact optimum, valid stretch by stretch between its links, with the
+// same ends; many get shorter.
 TEST(SharedGoal, SmoothedCrowdPathsOnASpanner) {
-  int shortened = 0, took_links = 0;
+  int shortened = 0, took_links = 0, same_raw = 0;
+  auto link_ids = [](const PathResult& r) {
+    std::vector<std::pair<std::uint32_t, std::uint64_t>> ids;
+    for (const PathLinkPiece& piece : r.links) ids.emplace_back(piece.piece, piece.link.value);
+    return ids;
+  };
   for (std::uint32_t seed : {6u, 5u}) {
     NavWorld world;
     ASSERT_TRUE(world.set_grid(test::random_grid(seed, 28, 25)).is_ok());
     if (seed == 5) {  // with links, one of them one-way
-      ASSERT_TRUE(world.add_offmesh_link({"tp", {1, 1}, {27, 27}, false, 2.0, true}).is_ok());
+      // (The ladder first: the teleporter most paths take is link 1, not 0.)
       ASSERT_TRUE(world.add_offmesh_link({"ladder", {14, 0}, {14, 28}, true, 40.0, true}).is_ok());
+      ASSERT_TRUE(world.add_offmesh_link({"tp", {1, 1}, {27, 27}, false, 2.0, true}).is_ok());
     }
     const RoadmapOptions theta{{GraphKind::theta, 12}};
     std::shared_ptr<const Roadmap> rm;
@@ -103,7 +112,9 @@ TEST(SharedGoal, SmoothedCrowdPathsOnASpanner) {
     // (Towards the teleporter's exit, so that the starts near its entry take it.)
     const Vec2 rally = seed == 5 ? Vec2{25.5, 25.5} : Vec2{14.5, 14.5};
     const auto starts = crowd(seed * 7, 60, 28);
-    for (int mode = 0; mode < 2; ++mode) {
+    // Mode 0: expansion budget; 1: time budget (injected clock); 2: the
+    // tree's raw paths (no smoothing).
+    auto serve = [&](int mode) {
       double fake = 0.0;
       QueryServiceDef def;
       if (mode == 1) def.clock = [&] { return fake += 1.0; };
@@ -111,24 +122,37 @@ TEST(SharedGoal, SmoothedCrowdPathsOnASpanner) {
       RequestOptions o;
       o.roadmap = theta;
       o.shared_goal = true;
-      o.smooth = true;
+      o.smooth = mode != 2;
       std::vector<RequestId> ids;
       for (const Vec2& s : starts) ids.push_back(service.request(s, rally, o));
-      for (int ticks = 0; service.pending() > 0; ++ticks) {
-        service.tick(mode == 0 ? TickBudget{25}
-                               : TickBudget{std::numeric_limits<std::uint64_t>::max(), 30.0});
-        ASSERT_LT(ticks, 100000);
+      for (int ticks = 0; service.pending() > 0 && ticks < 100000; ++ticks) {
+        service.tick(mode == 1 ? TickBudget{std::numeric_limits<std::uint64_t>::max(), 30.0}
+                               : TickBudget{25});
       }
+      std::vector<PathResult> out;
+      for (RequestId id : ids) out.push_back(service.result(id) ? *service.result(id) : PathResult{});
+      return out;
+    };
+    const std::vector<PathResult> raw = serve(2);
+    for (int mode = 0; mode < 2; ++mode) {
+      const std::vector<PathResult> results = serve(mode);
       for (std::size_t i = 0; i < starts.size(); ++i) {
-        const PathResult* r = service.result(ids[i]);
-        ASSERT_NE(r, nullptr);
+        const PathResult* r = &results[i];
         PathQuery q{starts[i], rally};
         q.smooth = true;
         const PathResult own = world.find_path(q, theta);
+        q.smooth = false;
+        const PathResult own_raw = world.find_path(q, theta);
         const std::string where =
             "seed " + std::to_string(seed) + " mode " + std::to_string(mode) + " agent " + std::to_string(i);
         ASSERT_EQ(r->status, own.status) << where;
         if (own.status != StatusCode::ok) continue;
+        if (raw[i].path == own_raw.path && link_ids(raw[i]) == link_ids(own_raw)) {
+          ++same_raw;
+          EXPECT_EQ(r->path, own.path) << where;
+          EXPECT_EQ(r->length, own.length) << where;
+          EXPECT_EQ(link_ids(*r), link_ids(own)) << where;
+        }
         const PathResult exact = world.find_path({starts[i], rally});
         // (A tree joins a start to every node it sees and its own search
         // only to those not hidden behind a grazed one, so the tree's graph
@@ -139,8 +163,16 @@ TEST(SharedGoal, SmoothedCrowdPathsOnASpanner) {
         EXPECT_EQ(r->path.front(), own.path.front()) << where;
         EXPECT_EQ(r->path.back(), own.path.back()) << where;
         EXPECT_EQ(r->links.size(), own.links.size()) << where;
-        if (r->links.empty()) {
-          EXPECT_TRUE(rm->path_valid(r->path)) << where;
+        // Each walked stretch (between the pieces that take links) is valid.
+        std::size_t first = 0;
+        for (std::size_t l = 0; l <= r->links.size(); ++l) {
+          const std::size_t last = l < r->links.size() ? r->links[l].piece : r->path.size() - 1;
+          const std::vector<Vec2> stretch(r->path.begin() + static_cast<std::ptrdiff_t>(first),
+                                          r->path.begin() + static_cast<std::ptrdiff_t>(last + 1));
+          if (stretch.size() >= 2) {
+            EXPECT_TRUE(rm->path_valid(stretch)) << where << " stretch " << l;
+          }
+          first = last + 1;
         }
         if (r->length < r->unsmoothed_length * (1 - 1e-9)) ++shortened;
         if (!r->links.empty()) ++took_links;
@@ -149,6 +181,7 @@ TEST(SharedGoal, SmoothedCrowdPathsOnASpanner) {
   }
   EXPECT_GT(shortened, 60);
   EXPECT_GT(took_links, 4);
+  EXPECT_GT(same_raw, 60);  // most raw paths are the own search's
 }
 
 TEST(SharedGoal, LaterRequestsAttachToTheGrownTreeAndRunsAreDeterministic) {
