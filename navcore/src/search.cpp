@@ -585,49 +585,53 @@ void SlicedSearch::smooth_path() {
     vertex[--k] = v;
     if (v == S_) break;
   }
-  auto end_context = [&](std::uint32_t v) {
-    if (v == S_) return cs_;
-    if (v == G_) return ct_;
-    const std::uint32_t e = end_of(v);
-    return links_->links[e / 2].context[e % 2];
-  };
-  std::vector<IPoint> points(n);
-  for (std::size_t k = 0; k < n; ++k) points[k] = vertex_point(vertex[k]);
-  std::vector<PointContext> at(n);
-  std::vector<std::int32_t> link_of_piece(n, -1);
-  at[0] = cs_;
-  at[n - 1] = ct_;
-  for (const PathLinkPiece& piece : result_.links) {
-    // (The piece's far end is the end its link arrives at; both ends name the link.)
-    link_of_piece[piece.piece] = static_cast<std::int32_t>(end_of(vertex[piece.piece + 1]) / 2);
-    at[piece.piece] = end_context(vertex[piece.piece]);
-    at[piece.piece + 1] = end_context(vertex[piece.piece + 1]);
-  }
-  smooth_walks(result_, points, at, link_of_piece);
+  smooth_vertex_path(result_, vertex, s_, cs_);
 }
 
-void SlicedSearch::smooth_walks(PathResult& result, const std::vector<IPoint>& points,
-                                const std::vector<PointContext>& at,
-                                const std::vector<std::int32_t>& link_of_piece) {
-  // The path's walked stretches, between the pieces that take off-mesh
-  // links, are smoothed one by one: a link's ends stay where they are (its
-  // cost is not its length, and nothing may bypass it).
+PointContext SlicedSearch::vertex_context(std::uint32_t v) const {
+  if (v == S_) return cs_;
+  if (v == G_) return ct_;
+  const std::uint32_t e = end_of(v);
+  return links_->links[e / 2].context[e % 2];
+}
+
+void SlicedSearch::smooth_vertex_path(PathResult& result, const std::vector<std::uint32_t>& vertex,
+                                      IPoint first, const PointContext& first_at) {
+  const std::size_t n = result.path.size();
+  std::vector<IPoint> points(n);
+  points[0] = first;
+  for (std::size_t k = 1; k < n; ++k) points[k] = vertex_point(vertex[k]);
+  // The contexts where walked stretches end: the path's ends and the ends of
+  // every link piece (no piece from the first point takes a link: a start
+  // walks to its first vertex).
+  std::vector<PointContext> at(n);
+  std::vector<std::int32_t> link_of_piece(n, -1);  // piece k -> k + 1: its link's index, or -1
+  at[0] = first_at;
+  at[n - 1] = vertex_context(vertex[n - 1]);
+  for (const PathLinkPiece& piece : result.links) {
+    // (Both ends of the piece name its link.)
+    link_of_piece[piece.piece] = static_cast<std::int32_t>(end_of(vertex[piece.piece + 1]) / 2);
+    at[piece.piece] = vertex_context(vertex[piece.piece]);
+    at[piece.piece + 1] = vertex_context(vertex[piece.piece + 1]);
+  }
+  // The walked stretches, between the pieces that take off-mesh links, are
+  // smoothed one by one: a link's ends stay where they are (its cost is not
+  // its length, and nothing may bypass it).
   const std::vector<Vec2> raw = std::move(result.path);
-  const std::size_t n = raw.size();
   std::vector<Vec2> out;
   std::vector<PathLinkPiece> out_links;
   std::vector<IPoint> pts;
   double length = 0.0;
-  for (std::size_t first = 0; first < n;) {
-    std::size_t last = first;
+  for (std::size_t first_point = 0; first_point < n;) {
+    std::size_t last = first_point;
     while (last + 1 < n && link_of_piece[last] < 0) ++last;
-    pts.assign(points.begin() + static_cast<std::ptrdiff_t>(first),
+    pts.assign(points.begin() + static_cast<std::ptrdiff_t>(first_point),
                points.begin() + static_cast<std::ptrdiff_t>(last + 1));
-    if (pts.size() > 2) smooth_stretch(pts, at[first], at[last]);
+    if (pts.size() > 2) smooth_stretch(pts, at[first_point], at[last]);
     for (std::size_t k = 0; k < pts.size(); ++k) {
       // (The ends as the search had them: the start and goal used, a link's
       // own end.)
-      out.push_back(k == 0 ? raw[first] : k + 1 == pts.size() ? raw[last] : to_world(pts[k]));
+      out.push_back(k == 0 ? raw[first_point] : k + 1 == pts.size() ? raw[last] : to_world(pts[k]));
       if (k > 0) length += world_distance(pts[k - 1], pts[k]);
     }
     if (last + 1 == n) break;
@@ -635,7 +639,7 @@ void SlicedSearch::smooth_walks(PathResult& result, const std::vector<IPoint>& p
     const OffMeshLinks::Link& link = links_->links[static_cast<std::size_t>(link_of_piece[last])];
     out_links.push_back({static_cast<std::uint32_t>(out.size() - 1), link.id});
     length += link.cost;
-    first = last + 1;
+    first_point = last + 1;
   }
   result.path = std::move(out);
   result.links = std::move(out_links);

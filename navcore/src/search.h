@@ -143,17 +143,13 @@ class SlicedSearch {
   bool finished() const { return finished_; }
   /// The goal is reached and the next step() smooths the path.
   bool smoothing_next() const { return smoothing_next_; }
-  /// Smooths a path on this search's roadmap as PathQuery::smooth smooths a
-  /// search's own (used for paths read off a shared-goal tree). `points` are
-  /// the exact points of result.path; at[k] is point k's context wherever a
-  /// walked stretch ends: the path's ends, and both ends of every piece that
-  /// takes a link (the other entries are not read); link_of_piece[k] is the
-  /// link index (OffMeshLinks::links) of a piece k -> k + 1 that takes one,
-  /// else -1. Replaces result.path, links and length.
-  void smooth_walks(PathResult& result, const std::vector<detail::IPoint>& points,
-                    const std::vector<PointContext>& at, const std::vector<std::int32_t>& link_of_piece);
-  /// The context of the start (for a tree: its source) as begin() classified it.
-  const PointContext& source_context() const { return cs_; }
+  /// Smooths a path read off this search's graph as PathQuery::smooth
+  /// smooths a search's own (used for the paths of a shared-goal tree):
+  /// vertex[k] is the search vertex of result.path[k] for k >= 1, and point
+  /// 0 is `first` with context `first_at` (a tree's start is no vertex).
+  /// Replaces result.path, links and length.
+  void smooth_vertex_path(PathResult& result, const std::vector<std::uint32_t>& vertex, detail::IPoint first,
+                          const PointContext& first_at);
   std::uint64_t expanded() const { return expanded_; }
   const PathResult& result() const { return result_; }
   PathResult take_result() { return std::move(result_); }
@@ -218,6 +214,9 @@ class SlicedSearch {
   void finish(StatusCode code, const char* message);
   void finish_found(bool pause_before_smoothing);
   void smooth_path();
+  /// The context of a path's end at vertex v: the start's or goal's (a
+  /// tree's source is its start), or an off-mesh link end's.
+  PointContext vertex_context(std::uint32_t v) const;
   void smooth_stretch(std::vector<detail::IPoint>& pts, const PointContext& first_at,
                       const PointContext& last_at);
 

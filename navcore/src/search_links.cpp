@@ -119,7 +119,7 @@ void SlicedSearch::begin_tree(const Roadmap& roadmap, SearchWorkspace::Impl& wor
   ws.start_ends.clear();
   ws.shortcuts.clear();
   const PointContext cs = fs.classify(s_);
-  cs_ = ct_ = cs;  // (smooth_walks reads the source's context for the paths read off the tree)
+  cs_ = ct_ = cs;  // (smoothing the paths read off the tree reads the source's context)
   ws.joined.clear();
   join_point(*rm_, ws, s_, cs, ws.joined);
   for (const JoinEdge& j : ws.joined) ws.start_edges.emplace_back(j.to, j.length);

@@ -241,34 +241,15 @@ PathResult SharedGoalTree::take_result(std::uint32_t start, bool smooth) {
 }
 
 void SharedGoalTree::smooth_path(const Start& st, PathResult& r) {
-  // The path's exact points and vertices again, as read_path read them off:
-  // the start (no vertex), via, its parents up to the goal.
+  // The path's vertices again, as read_path read them off: the start (no
+  // vertex), via, its parents up to the goal.
   const std::uint32_t source = search_.source_vertex();
-  std::vector<IPoint> points{st.p};
   std::vector<std::uint32_t> vertex{source};  // (the start's entry is never read)
   for (std::uint32_t v = st.via;; v = search_.parent(v)) {
-    points.push_back(search_.vertex_point(v));
     vertex.push_back(v);
     if (v == source) break;
   }
-  const FreeSpace& fs = *roadmap_->impl().space;
-  std::vector<PointContext> at(points.size());
-  std::vector<std::int32_t> link_of_piece(points.size(), -1);
-  auto context_of = [&](std::uint32_t v) {
-    if (v == source) return search_.source_context();
-    const std::uint32_t e = search_.end_of(v);
-    return links_->links[e / 2].context[e % 2];
-  };
-  at.front() = fs.classify(st.p);
-  at.back() = search_.source_context();
-  for (const PathLinkPiece& piece : r.links) {
-    // The piece from a vertex the tree reached by its link (read_path): the
-    // start walks to its first vertex, so piece 0 never takes one.
-    link_of_piece[piece.piece] = static_cast<std::int32_t>(search_.end_of(vertex[piece.piece]) / 2);
-    at[piece.piece] = context_of(vertex[piece.piece]);
-    at[piece.piece + 1] = context_of(vertex[piece.piece + 1]);
-  }
-  search_.smooth_walks(r, points, at, link_of_piece);
+  search_.smooth_vertex_path(r, vertex, st.p, roadmap_->impl().space->classify(st.p));
 }
 
 void SharedGoalTree::read_path(Start& st, PathResult& r) const {
