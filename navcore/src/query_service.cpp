@@ -67,6 +67,8 @@ struct Tree {
   std::size_t join_cursor = 0;                  // to_join before it are joined (or cancelled)
   std::vector<std::uint32_t> request_of_start;  // tree start index -> request, or kNoRequest
   std::uint64_t last_used_tick = 0;
+  std::weak_ptr<const Roadmap> last_roadmap;  // (as for a slot)
+  std::weak_ptr<const OffMeshLinks> last_links;
 
   bool serves(const Request& r) const {
     return in_use && goal == r.goal && snap == r.options.snap_to_free &&
@@ -247,6 +249,19 @@ struct QueryService::Impl {
     drop(tr.attached);
     std::replace(tr.to_join.begin(), tr.to_join.end(), index, kNoRequest);
     std::replace(tr.request_of_start.begin(), tr.request_of_start.end(), index, kNoRequest);
+  }
+  // Gets a slot's or tree's roadmap and links for `options` (the world
+  // builds the roadmap, or joins the links to it, if it has none yet).
+  // `reused`: they are the objects the holder got last time, so that nothing
+  // was built or joined (that would not be a join's cost).
+  template <class Holder>
+  Status fetch(Holder& h, const RoadmapOptions& options, bool& reused) {
+    Status st = world->roadmap(options, &h.roadmap);
+    if (st) st = world->offmesh_links(h.roadmap, &h.links);
+    reused = same_object(h.last_roadmap, h.roadmap) && same_object(h.last_links, h.links);
+    h.last_roadmap = h.roadmap;
+    h.last_links = h.links;
+    return st;
   }
   // Hands the tree's settled starts to their requests, one unit of work
   // each (reading its path, and smoothing it if asked), while `may_work`
@@ -519,14 +534,9 @@ TickReport QueryService::tick(const TickBudget& budget) {
         if (!s.begun || !same_world(*m.world, s.roadmap, s.links_version)) {
           if (!may_start(m.join_cost)) continue;  // joins in a later tick
           tick_worked = true;
-          Status st = m.world->roadmap(r.options.roadmap, &s.roadmap);
-          if (st) st = m.world->offmesh_links(s.roadmap, &s.links);
-          // (A roadmap or link table other than the slot's last may just
-          // have been built, or its links joined to it: not a join's cost.)
-          if (!same_object(s.last_roadmap, s.roadmap) || !same_object(s.last_links, s.links))
-            measuring = nullptr;
-          s.last_roadmap = s.roadmap;
-          s.last_links = s.links;
+          bool reused = false;
+          Status st = m.fetch(s, r.options.roadmap, reused);
+          if (!reused) measuring = nullptr;
           progressed = true;
           if (!st) {
             s.search = detail::SlicedSearch{};
@@ -564,12 +574,9 @@ TickReport QueryService::tick(const TickBudget& budget) {
         // (Re)grow the tree on the current roadmap; every pending start joins again.
         if (!may_start(m.join_cost)) continue;  // joins its goal in a later tick
         tick_worked = true;
-        const std::weak_ptr<const Roadmap> held = tr.roadmap;
-        const std::weak_ptr<const OffMeshLinks> held_links = tr.links;
-        Status st = m.world->roadmap(tr.options, &tr.roadmap);
-        if (st) st = m.world->offmesh_links(tr.roadmap, &tr.links);
-        if (!same_object(held, tr.roadmap) || !same_object(held_links, tr.links))
-          measuring = nullptr;  // (as for a slot)
+        bool reused = false;
+        Status st = m.fetch(tr, tr.options, reused);
+        if (!reused) measuring = nullptr;
         progressed = true;
         if (!st) {
           const std::vector<std::uint32_t> failed = std::move(tr.attached);
